@@ -1,0 +1,187 @@
+//! The particle state, as a structure of arrays.
+//!
+//! Hot loops touch one or two fields at a time (positions in the neighbor search, densities
+//! in the pressure pass), so each field is its own contiguous array rather than one struct per
+//! particle.
+
+use glam::Vec3A;
+use serde::{Deserialize, Serialize};
+
+/// What a particle is; decides which forces act on it and how it is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[repr(u8)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// Moving fluid.
+    #[default]
+    Fluid = 0,
+    /// Erodible solid made from a sampled mesh; static until it erodes.
+    Solid = 1,
+    /// Eroded solid carried by the fluid; moves like fluid, heavier than it.
+    Sediment = 2,
+    /// A static wall particle of the domain box; never erodes.
+    Boundary = 3,
+}
+
+impl Phase {
+    /// The code written to PLY and CSV files.
+    pub fn code(self) -> u8 {
+        self as u8
+    }
+
+    /// The phase for a code read back from a file.
+    pub fn from_code(code: u8) -> Option<Phase> {
+        match code {
+            0 => Some(Phase::Fluid),
+            1 => Some(Phase::Solid),
+            2 => Some(Phase::Sediment),
+            3 => Some(Phase::Boundary),
+            _ => None,
+        }
+    }
+
+    /// True for particles that the integrator moves.
+    pub fn is_dynamic(self) -> bool {
+        matches!(self, Phase::Fluid | Phase::Sediment)
+    }
+}
+
+/// All particles of a world, one array per attribute, all of the same length.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Particles {
+    /// Positions in metres.
+    pub position: Vec<Vec3A>,
+    /// Velocities in m/s.
+    pub velocity: Vec<Vec3A>,
+    /// Accelerations from the last force evaluation, m/s².
+    pub acceleration: Vec<Vec3A>,
+    /// Densities from the last summation, kg/m³.
+    pub density: Vec<f32>,
+    /// Pressures from the equation of state, Pa.
+    pub pressure: Vec<f32>,
+    /// Masses in kg (ρ0·spacing³ for fluid).
+    pub mass: Vec<f32>,
+    /// The phase of each particle.
+    pub phase: Vec<Phase>,
+    /// Colour-field surface normal (not unit; its length says how much of a surface it is).
+    pub normal: Vec<Vec3A>,
+    /// Boundary volume weight ψ (Akinci et al. 2012) for static particles, 0 for fluid.
+    pub psi: Vec<f32>,
+    /// Force the fluid exerts on each static particle in the last step (N); what erodes it.
+    pub traction: Vec<Vec3A>,
+    /// Erodible mass left on a solid particle, or sediment mass carried by a fluid particle (kg).
+    pub sediment: Vec<f32>,
+}
+
+impl Particles {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// Appends one particle at rest with the given mass and phase.
+    pub fn push(&mut self, position: Vec3A, velocity: Vec3A, mass: f32, phase: Phase) {
+        self.position.push(position);
+        self.velocity.push(velocity);
+        self.acceleration.push(Vec3A::ZERO);
+        self.density.push(0.0);
+        self.pressure.push(0.0);
+        self.mass.push(mass);
+        self.phase.push(phase);
+        self.normal.push(Vec3A::ZERO);
+        self.psi.push(0.0);
+        self.traction.push(Vec3A::ZERO);
+        self.sediment.push(0.0);
+    }
+
+    /// Reorders every array so that new index `i` holds old particle `order[i]`; used to keep
+    /// spatial neighbors close in memory. `scratch` avoids allocating on every call.
+    pub fn permute(&mut self, order: &[u32], scratch: &mut PermuteScratch) {
+        assert_eq!(order.len(), self.len(), "permutation length");
+        permute_vec(&mut self.position, order, &mut scratch.v3);
+        permute_vec(&mut self.velocity, order, &mut scratch.v3);
+        permute_vec(&mut self.acceleration, order, &mut scratch.v3);
+        permute_vec(&mut self.normal, order, &mut scratch.v3);
+        permute_vec(&mut self.traction, order, &mut scratch.v3);
+        permute_vec(&mut self.density, order, &mut scratch.f);
+        permute_vec(&mut self.pressure, order, &mut scratch.f);
+        permute_vec(&mut self.mass, order, &mut scratch.f);
+        permute_vec(&mut self.psi, order, &mut scratch.f);
+        permute_vec(&mut self.sediment, order, &mut scratch.f);
+        permute_vec(&mut self.phase, order, &mut scratch.phase);
+    }
+
+    /// Count of particles in `phase`.
+    pub fn count(&self, phase: Phase) -> usize {
+        self.phase.iter().filter(|&&p| p == phase).count()
+    }
+
+    /// Total mass including sediment carried by fluid particles (kg); conserved by erosion.
+    pub fn total_mass(&self) -> f64 {
+        let mut m = 0.0f64;
+        for i in 0..self.len() {
+            if self.phase[i] == Phase::Boundary {
+                continue;
+            }
+            m += self.mass[i] as f64;
+            if self.phase[i] == Phase::Fluid {
+                m += self.sediment[i] as f64;
+            }
+        }
+        m
+    }
+
+    /// Kinetic energy of the moving particles (J).
+    pub fn kinetic_energy(&self) -> f64 {
+        (0..self.len())
+            .filter(|&i| self.phase[i].is_dynamic())
+            .map(|i| 0.5 * self.mass[i] as f64 * self.velocity[i].length_squared() as f64)
+            .sum()
+    }
+
+    /// Largest speed among moving particles (m/s).
+    pub fn max_speed(&self) -> f32 {
+        (0..self.len())
+            .filter(|&i| self.phase[i].is_dynamic())
+            .map(|i| self.velocity[i].length())
+            .fold(0.0, f32::max)
+    }
+}
+
+/// Reusable buffers for [`Particles::permute`].
+#[derive(Debug, Default)]
+pub struct PermuteScratch {
+    v3: Vec<Vec3A>,
+    f: Vec<f32>,
+    phase: Vec<Phase>,
+}
+
+fn permute_vec<T: Copy>(data: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {
+    scratch.clear();
+    scratch.extend(order.iter().map(|&o| data[o as usize]));
+    std::mem::swap(data, scratch);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn permute_moves_every_field_together() {
+        let mut p = Particles::default();
+        for i in 0..4 {
+            p.push(Vec3A::splat(i as f32), Vec3A::ZERO, i as f32, Phase::Fluid);
+        }
+        p.phase[3] = Phase::Solid;
+        let mut s = PermuteScratch::default();
+        p.permute(&[3, 2, 1, 0], &mut s);
+        assert_eq!(p.mass, vec![3.0, 2.0, 1.0, 0.0]);
+        assert_eq!(p.position[0], Vec3A::splat(3.0));
+        assert_eq!(p.phase[0], Phase::Solid);
+    }
+}

@@ -1,0 +1,206 @@
+use super::StageSpec;
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// The SPH solver settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SphSettings {
+    /// Where the loop runs.
+    pub backend: Backend,
+    /// Rest density ρ0 (kg/m³).
+    pub rest_density: f32,
+    /// Support radius h as a multiple of the spacing.
+    pub support_ratio: f32,
+    /// Neighbor search (kind `neighbor_search`).
+    pub neighbor_search: StageSpec,
+    /// Kernel per role (kind `kernel`).
+    pub kernels: KernelRoles,
+    /// Equation of state (kind `eos`).
+    pub eos: StageSpec,
+    /// Pressure force form.
+    pub pressure_form: PressureForm,
+    /// Dynamic viscosity μ (Pa·s) for Müller's viscosity force (eq. 14).
+    pub viscosity: f32,
+    /// Monaghan artificial viscosity α (0 disables it).
+    pub artificial_viscosity: f32,
+    /// Colour-field surface tension.
+    pub surface_tension: SurfaceTension,
+    /// Gravity (m/s²).
+    pub gravity: Vec3,
+    /// XSPH velocity smoothing ε (0 disables it).
+    pub xsph: f32,
+    /// Walls of the domain.
+    pub boundary: BoundarySettings,
+    /// Time integrator (kind `integrator`).
+    pub integrator: StageSpec,
+    /// Time step control.
+    pub time_step: TimeStep,
+    /// Blow-up guard: a speed above this stops the run (m/s).
+    pub max_speed: f32,
+    /// Reorder particles in memory along the spatial sort every this many steps (0: never).
+    pub reorder_every: u32,
+}
+
+impl Default for SphSettings {
+    fn default() -> Self {
+        SphSettings {
+            backend: Backend::Cpu,
+            rest_density: 1000.0,
+            support_ratio: 2.0,
+            neighbor_search: StageSpec::named("sorted_grid"),
+            kernels: KernelRoles::default(),
+            eos: StageSpec::named("tait"),
+            pressure_form: PressureForm::Momentum,
+            viscosity: 0.01,
+            artificial_viscosity: 0.0,
+            surface_tension: SurfaceTension::default(),
+            gravity: Vec3::new(0.0, -9.81, 0.0),
+            xsph: 0.0,
+            boundary: BoundarySettings::default(),
+            integrator: StageSpec::named("leapfrog"),
+            time_step: TimeStep::default(),
+            max_speed: 100.0,
+            reorder_every: 25,
+        }
+    }
+}
+
+crate::string_enum! {
+    /// The solver backend.
+    pub enum Backend {
+        /// rayon over particles.
+        Cpu => "cpu",
+        /// wgpu compute shaders.
+        Wgpu => "wgpu",
+    }
+}
+
+impl Default for Backend {
+    fn default() -> Self {
+        Backend::Cpu
+    }
+}
+
+/// Kernel names per role.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct KernelRoles {
+    /// Density summation (Müller: poly6).
+    pub density: String,
+    /// Pressure gradient (Müller: spiky).
+    pub pressure: String,
+    /// Viscosity Laplacian (Müller: viscosity).
+    pub viscosity: String,
+    /// Colour field (Müller: poly6).
+    pub surface_tension: String,
+}
+
+impl Default for KernelRoles {
+    fn default() -> Self {
+        KernelRoles {
+            density: "poly6".into(),
+            pressure: "spiky".into(),
+            viscosity: "viscosity".into(),
+            surface_tension: "poly6".into(),
+        }
+    }
+}
+
+crate::string_enum! {
+    /// How the pressure force is symmetrized.
+    pub enum PressureForm {
+        /// Müller eq. 10: −Σ m_j (p_i + p_j)/(2ρ_j) ∇W.
+        Symmetric => "symmetric",
+        /// −Σ m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W, which conserves momentum exactly.
+        Momentum => "momentum",
+    }
+}
+
+impl Default for PressureForm {
+    fn default() -> Self {
+        PressureForm::Momentum
+    }
+}
+
+/// Colour-field surface tension (Müller eqs. 15–19).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SurfaceTension {
+    /// Tension coefficient σ (N/m); 0 disables the force.
+    pub coefficient: f32,
+    /// |n| threshold (1/m) above which a particle counts as surface.
+    pub threshold: f32,
+}
+
+impl Default for SurfaceTension {
+    fn default() -> Self {
+        SurfaceTension { coefficient: 0.0, threshold: 7.0 }
+    }
+}
+
+/// The domain walls.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BoundarySettings {
+    /// How walls act.
+    pub kind: BoundaryKind,
+    /// Layers of wall particles (for `particles`).
+    pub layers: u32,
+    /// Wall friction (0 = free slip), as a viscosity multiplier.
+    pub friction: f32,
+    /// Restitution for `clamp` (0 = stick, 1 = elastic).
+    pub restitution: f32,
+    /// Leave the top face open.
+    pub open_top: bool,
+}
+
+impl Default for BoundarySettings {
+    fn default() -> Self {
+        BoundarySettings {
+            kind: BoundaryKind::Particles,
+            layers: 2,
+            friction: 0.1,
+            restitution: 0.3,
+            open_top: true,
+        }
+    }
+}
+
+crate::string_enum! {
+    /// Wall model.
+    pub enum BoundaryKind {
+        /// Layers of static particles with Akinci volume weights.
+        Particles => "particles",
+        /// Reflect positions and velocities at the box faces.
+        Clamp => "clamp",
+    }
+}
+
+impl Default for BoundaryKind {
+    fn default() -> Self {
+        BoundaryKind::Particles
+    }
+}
+
+/// Time step control.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TimeStep {
+    /// Adapt dt each step (CFL, viscous and force limits); otherwise use `dt`.
+    pub adaptive: bool,
+    /// Fixed step, and the first step when adaptive (s).
+    pub dt: f32,
+    /// CFL number λ in dt ≤ λ h / max(c, |v|).
+    pub cfl: f32,
+    /// Smallest step allowed (s); below it the run stops as unstable.
+    pub min_dt: f32,
+    /// Largest step allowed (s).
+    pub max_dt: f32,
+}
+
+impl Default for TimeStep {
+    fn default() -> Self {
+        TimeStep { adaptive: true, dt: 1e-4, cfl: 0.4, min_dt: 1e-7, max_dt: 2e-3 }
+    }
+}

@@ -1,0 +1,58 @@
+use crate::error::Result;
+use crate::world::World;
+
+/// Wall-clock time per phase of one step, in milliseconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct PhaseTimes {
+    /// Neighbor search (and reordering).
+    pub neighbors: f64,
+    /// Density summation and equation of state.
+    pub density: f64,
+    /// Pressure, viscosity, surface tension and boundary forces.
+    pub forces: f64,
+    /// Time integration.
+    pub integrate: f64,
+    /// Erosion and deposition.
+    pub erosion: f64,
+}
+
+impl PhaseTimes {
+    /// Sum of all phases.
+    pub fn total(&self) -> f64 {
+        self.neighbors + self.density + self.forces + self.integrate + self.erosion
+    }
+
+    /// Adds another step's times.
+    pub fn accumulate(&mut self, o: &PhaseTimes) {
+        self.neighbors += o.neighbors;
+        self.density += o.density;
+        self.forces += o.forces;
+        self.integrate += o.integrate;
+        self.erosion += o.erosion;
+    }
+}
+
+/// What one solver step reports.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct StepStats {
+    /// The time step taken (s).
+    pub dt: f32,
+    /// Largest particle speed after the step (m/s).
+    pub max_speed: f32,
+    /// Mean |ρ − ρ0| / ρ0 over fluid particles.
+    pub density_error: f32,
+    /// Time per phase.
+    pub times: PhaseTimes,
+    /// Mass eroded in this step (kg).
+    pub eroded_mass: f64,
+    /// Mass deposited in this step (kg).
+    pub deposited_mass: f64,
+}
+
+/// Runs the simulation loop on some backend (`cpu` with rayon, `wgpu` compute).
+pub trait Solver: Send {
+    /// The backend name.
+    fn name(&self) -> &str;
+    /// Advances `world` by one (adaptive) step.
+    fn step(&mut self, world: &mut World) -> Result<StepStats>;
+}
