@@ -1,0 +1,20 @@
+//! `spherode stages`: what the registry holds, so users know the names a pipeline may use.
+
+use spherode_core::{Origin, Registry};
+
+/// Prints every stage by kind, with its origin for plugin stages.
+pub fn run(reg: &Registry) -> anyhow::Result<()> {
+    let mut kind = "";
+    for info in reg.list() {
+        if info.kind != kind {
+            kind = info.kind;
+            println!("{kind}:");
+        }
+        let origin = match &info.origin {
+            Origin::Builtin => String::new(),
+            Origin::Plugin(p) => format!("  [plugin {}]", p.display()),
+        };
+        println!("  {:<22} {}{}", info.name, info.summary, origin);
+    }
+    Ok(())
+}

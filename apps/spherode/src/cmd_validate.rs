@@ -1,0 +1,23 @@
+//! `spherode validate`: fail fast on a broken pipeline before a long run.
+
+use crate::pipeline_input::load_checked;
+use spherode_core::Registry;
+use std::path::PathBuf;
+
+/// Arguments of `spherode validate`.
+#[derive(clap::Args)]
+pub struct ValidateArgs {
+    /// The pipeline file.
+    pub pipeline: PathBuf,
+    /// Override a key: `--set sph.neighbor_search.kind=hash_grid` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+}
+
+/// Loads, resolves and checks the pipeline, then prints it with every default filled in.
+pub fn run(args: &ValidateArgs, reg: &mut Registry) -> anyhow::Result<()> {
+    let p = load_checked(&args.pipeline, &args.sets, reg)?;
+    println!("{}", p.to_ron());
+    eprintln!("{}: ok", args.pipeline.display());
+    Ok(())
+}

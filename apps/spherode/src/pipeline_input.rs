@@ -1,0 +1,37 @@
+//! Loading a pipeline the way every subcommand needs it: file, `--set` overrides, plugins,
+//! stage names and physics checked.
+
+use anyhow::Context;
+use spherode_core::pipeline::{apply_overrides, load_pipeline, validate_physics, validate_stages};
+use spherode_core::{plugin_host, Origin, Pipeline, Registry};
+use std::path::{Path, PathBuf};
+
+/// Loads `path`, applies `sets`, loads the pipeline's plugins into `reg`, and validates.
+pub fn load_checked(path: &Path, sets: &[String], reg: &mut Registry) -> anyhow::Result<Pipeline> {
+    let base = load_pipeline(path)?;
+    let p = apply_overrides(&base, sets)?;
+    load_pipeline_plugins(&p.plugins, reg)?;
+    validate_stages(&p, reg).with_context(|| format!("{}", path.display()))?;
+    validate_physics(&p).with_context(|| format!("{}", path.display()))?;
+    Ok(p)
+}
+
+/// Loads the plugins a pipeline names that are not loaded yet.
+pub fn load_pipeline_plugins(paths: &[PathBuf], reg: &mut Registry) -> anyhow::Result<()> {
+    for path in paths {
+        if !is_loaded(reg, path) {
+            plugin_host::load_plugin(path, reg)?;
+        }
+    }
+    Ok(())
+}
+
+/// True when some stage in `reg` came from the library at `path` (already loaded by
+/// `--plugin`, say), so loading it again would only clash on names.
+fn is_loaded(reg: &Registry, path: &Path) -> bool {
+    let want = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    reg.list().iter().any(|info| match &info.origin {
+        Origin::Plugin(p) => std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()) == want,
+        Origin::Builtin => false,
+    })
+}
