@@ -15,6 +15,7 @@ pub mod mesh;
 pub mod neighborhoods;
 pub mod particles;
 pub mod pipeline;
+pub mod plugin_host;
 pub mod point_cloud;
 pub mod registry;
 pub mod stages;

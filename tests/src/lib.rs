@@ -44,3 +44,46 @@ pub fn temp_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).expect("create temp dir");
     dir
 }
+
+/// Helpers for the pixel tests in `tests/tests/render_*.rs`.
+pub mod render {
+    use spherode_core::registry::RendererKind;
+    use spherode_core::{Error, Image, Registry, Renderer};
+
+    /// Every renderer name, software first.
+    pub const ALL: [&str; 4] = ["cpu_splat", "splat", "hq_splat", "sphere_impostor"];
+
+    /// A registry with the built-in renderers.
+    pub fn registry() -> Registry {
+        let mut reg = Registry::new();
+        spherode_render::register_builtin(&mut reg);
+        reg
+    }
+
+    /// Renderer `name`, or `None` (after printing why) when it needs a GPU that is missing;
+    /// with `SPHERODE_REQUIRE_GPU=1` a missing GPU fails the test instead.
+    pub fn renderer(reg: &Registry, name: &str) -> Option<Box<dyn Renderer>> {
+        match reg.create::<RendererKind>(name, &ron::Value::Unit) {
+            Ok(r) => Some(r),
+            Err(Error::Gpu(msg)) => {
+                crate::gpu_available_or_skip(name, Some(&msg));
+                None
+            }
+            Err(e) => panic!("creating renderer {name}: {e}"),
+        }
+    }
+
+    /// Writes `img` to `$SPHERODE_TEST_IMAGES/<name>.png` when that variable is set, so a
+    /// failing pixel test can be looked at.
+    pub fn dump(name: &str, img: &Image) {
+        if let Ok(dir) = std::env::var("SPHERODE_TEST_IMAGES") {
+            let path = std::path::Path::new(&dir).join(format!("{name}.png"));
+            spherode_render::write_png(&path, img).expect("write debug image");
+        }
+    }
+
+    /// True when pixel (x, y) differs from the background pixel `bg`.
+    pub fn covered(img: &Image, x: u32, y: u32, bg: [u8; 4]) -> bool {
+        img.pixel(x, y) != bg
+    }
+}

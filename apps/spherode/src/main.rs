@@ -14,6 +14,7 @@ mod pipeline_input;
 mod progress;
 mod registry;
 mod run;
+mod sample_pipeline;
 mod simulation;
 
 use clap::{Parser, Subcommand};

@@ -3,6 +3,7 @@
 use crate::checkpoint;
 use crate::pipeline_input::load_checked;
 use crate::progress;
+use crate::sample_pipeline;
 use crate::simulation::Simulation;
 use anyhow::Context;
 use spherode_core::atomic_file::write_bytes_atomic;
@@ -46,6 +47,9 @@ pub fn run(args: &RunArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()
             (p, out, None)
         }
     };
+    if sample_pipeline::is_sample_only(&pipeline) {
+        return sample_pipeline::run(&pipeline, reg, &out, quiet);
+    }
     let interrupted = Arc::new(AtomicBool::new(false));
     {
         let flag = interrupted.clone();

@@ -8,10 +8,10 @@ use crate::metrics::{self, Row};
 use anyhow::Context;
 use spherode_core::atomic_file::write_bytes_atomic;
 use spherode_core::registry::ExporterKind;
+use spherode_core::pipeline::Backend;
 use spherode_core::{
     Exporter, Frame, Lighting, Phase, PhaseTimes, Pipeline, Registry, Renderer, Solver, World,
 };
-use spherode_sph::CpuSolver;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -26,13 +26,21 @@ pub fn initial_world(p: &Pipeline) -> anyhow::Result<World> {
     Ok(spherode_sph::build_world(p, &solids)?)
 }
 
+/// The solver the pipeline's `sph.backend` names.
+pub fn create_solver(p: &Pipeline, reg: &Registry, world: &World) -> anyhow::Result<Box<dyn Solver>> {
+    Ok(match p.sph.backend {
+        Backend::Cpu => Box::new(spherode_sph::CpuSolver::new(p, reg, world)?),
+        Backend::Wgpu => Box::new(spherode_gpu::sph::WgpuSolver::new(p, reg, world)?),
+    })
+}
+
 /// A run with outputs under `out`.
 pub struct Simulation {
     /// The resolved pipeline.
     pub pipeline: Pipeline,
     /// The world being advanced.
     pub world: World,
-    solver: CpuSolver,
+    solver: Box<dyn Solver>,
     exporters: Vec<Box<dyn Exporter>>,
     renderer: Option<Box<dyn Renderer>>,
     /// Name of the renderer actually used (after any fallback).
@@ -70,7 +78,7 @@ impl Simulation {
                 (w, 0, 0.0, 0.0, solid, Vec::new())
             }
         };
-        let solver = CpuSolver::new(&pipeline, reg, &world)?;
+        let solver = create_solver(&pipeline, reg, &world)?;
         let mut exporters: Vec<Box<dyn Exporter>> = Vec::new();
         let ex = &pipeline.export;
         let params = ron::from_str::<ron::Value>(&format!(
@@ -157,6 +165,7 @@ impl Simulation {
 
     /// Exports, renders and records metrics for the current state as the next frame.
     pub fn write_frame(&mut self) -> anyhow::Result<()> {
+        self.solver.sync(&mut self.world)?;
         let k = self.next_frame;
         let p = &self.pipeline;
         let frame = Frame {
@@ -219,7 +228,8 @@ impl Simulation {
     }
 
     /// Saves the whole state so `--resume` continues bit-exactly.
-    pub fn save_checkpoint(&self) -> anyhow::Result<()> {
+    pub fn save_checkpoint(&mut self) -> anyhow::Result<()> {
+        self.solver.sync(&mut self.world)?;
         checkpoint::save(
             &self.out,
             &Checkpoint {

@@ -16,6 +16,13 @@ impl Default for ErosionSettings {
 }
 
 /// What a solid is made of: how hard it is to wear away.
+///
+/// `density` sets the mass of the solid's particles (density·spacing³) and `erodible_fraction`
+/// their initial erodible mass, when the world is built. `critical_stress` and `erodibility`
+/// act during the run through the erosion model: the model's `params` take them from here
+/// unless they set their own. The defaults make a soft, sand-like solid that a dam-break wave
+/// of a few tenths of a metre visibly wears within a second or two (surfaces recede at
+/// k·(τ − τ_c)/density, about 4 cm/s at 30 Pa above τ_c).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Material {
@@ -32,8 +39,8 @@ pub struct Material {
 impl Default for Material {
     fn default() -> Self {
         Material {
-            critical_stress: 2.0,
-            erodibility: 0.05,
+            critical_stress: 10.0,
+            erodibility: 2.0,
             density: 1600.0,
             erodible_fraction: 1.0,
         }

@@ -9,6 +9,7 @@ mod load;
 mod overrides;
 mod render;
 mod run;
+mod sample;
 mod scene;
 mod sph;
 mod validate;
@@ -18,6 +19,7 @@ pub use load::{load_pipeline, parse_pipeline};
 pub use overrides::apply_overrides;
 pub use render::{CameraSpec, ColorBy, PhaseColors, RenderSettings};
 pub use run::{ExportSettings, RunSettings};
+pub use sample::SampleSettings;
 pub use scene::{FluidBlock, Scene, SolidSpec};
 pub use sph::{
     Backend, BoundaryKind, BoundarySettings, KernelRoles, PressureForm, SphSettings,
@@ -38,6 +40,8 @@ pub struct Pipeline {
     pub seed: u64,
     /// Plugin libraries to load before stages are resolved.
     pub plugins: Vec<PathBuf>,
+    /// A mesh to sample into a point cloud, for sampling pipelines.
+    pub sample: Option<SampleSettings>,
     /// What is simulated: the domain, fluid blocks and solids.
     pub scene: Scene,
     /// SPH settings.
@@ -58,6 +62,7 @@ impl Default for Pipeline {
             name: "untitled".into(),
             seed: 1,
             plugins: Vec::new(),
+            sample: None,
             scene: Scene::default(),
             sph: SphSettings::default(),
             erosion: None,

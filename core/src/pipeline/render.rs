@@ -19,6 +19,9 @@ pub struct RenderSettings {
     pub fov: f32,
     /// How particles are coloured.
     pub color_by: ColorBy,
+    /// Field value mapped to the two ends of the colormap; `None` uses each frame's range
+    /// (speed from 0).
+    pub color_range: Option<[f32; 2]>,
     /// Draw only fluid particles whose colour-field normal marks them as surface.
     pub surface_only: bool,
     /// Splat radius as a multiple of the particle spacing.
@@ -42,6 +45,7 @@ impl Default for RenderSettings {
             camera: None,
             fov: 40.0,
             color_by: ColorBy::Phase,
+            color_range: None,
             surface_only: false,
             radius_scale: 0.9,
             show_boundary: false,

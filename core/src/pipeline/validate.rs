@@ -1,4 +1,4 @@
-use super::{Backend, BoundaryKind, Pipeline};
+use super::{BoundaryKind, Pipeline};
 use crate::error::{Error, Result};
 use crate::registry::*;
 
@@ -15,6 +15,9 @@ pub fn validate_stages(p: &Pipeline, registry: &Registry) -> Result<()> {
         &sph.kernels.surface_tension,
     ] {
         registry.check::<KernelKind>(k)?;
+    }
+    if let Some(s) = &p.sample {
+        registry.check::<SamplerKind>(&s.sampler.kind)?;
     }
     if let Some(e) = &p.erosion {
         registry.check::<ErosionKind>(&e.model.kind)?;
@@ -36,8 +39,18 @@ pub fn validate_physics(p: &Pipeline) -> Result<()> {
     if s.domain.is_empty() || s.domain.volume() <= 0.0 {
         return bad("scene.domain is empty (min must be below max on every axis)".into());
     }
-    if s.fluid.is_empty() && s.solids.is_empty() {
-        return bad("the scene has no fluid block and no solid".into());
+    if let Some(sample) = &p.sample {
+        if sample.mesh.as_os_str().is_empty() {
+            return bad("sample.mesh names no file".into());
+        }
+        if sample.count == 0 && sample.spacing.is_none() {
+            return bad("sample: set count (surface samplers) or spacing (volume)".into());
+        }
+        if sample.spacing.is_some_and(|d| !(d.is_finite() && d > 0.0)) {
+            return bad("sample.spacing must be positive".into());
+        }
+    } else if s.fluid.is_empty() && s.solids.is_empty() {
+        return bad("the scene has no fluid block, no solid and no sample section".into());
     }
     for (i, b) in s.fluid.iter().enumerate() {
         let block = crate::Aabb::new(b.min, b.max);
@@ -81,10 +94,6 @@ pub fn validate_physics(p: &Pipeline) -> Result<()> {
     }
     if !(sph.max_speed > 0.0) {
         return bad("sph.max_speed must be positive".into());
-    }
-    if sph.backend == Backend::Wgpu && p.erosion.is_some() {
-        // The GPU loop has no erosion pass; say so instead of silently skipping it.
-        return bad("erosion runs on the cpu backend only; set sph.backend to cpu".into());
     }
     let r = &p.run;
     if !(r.duration > 0.0 && r.fps > 0.0) {

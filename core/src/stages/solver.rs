@@ -53,6 +53,12 @@ pub struct StepStats {
 pub trait Solver: Send {
     /// The backend name.
     fn name(&self) -> &str;
-    /// Advances `world` by one (adaptive) step.
+    /// Advances `world` by one (adaptive) step. A device backend may advance only the clock
+    /// here and keep particle arrays on the device until [`Solver::sync`].
     fn step(&mut self, world: &mut World) -> Result<StepStats>;
+    /// Brings `world.particles` up to date with the backend's own copy (before a frame or a
+    /// checkpoint is written); CPU solvers work on `world` directly and need nothing here.
+    fn sync(&mut self, _world: &mut World) -> Result<()> {
+        Ok(())
+    }
 }

@@ -8,6 +8,7 @@
 mod context;
 mod readback;
 mod scope;
+pub mod sph;
 
 pub use context::{context, GpuContext};
 pub use readback::{padded_bytes_per_row, read_texture_rgba8};

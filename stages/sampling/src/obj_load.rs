@@ -23,6 +23,8 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
 /// Parses OBJ text; `file` names it in errors and becomes the mesh's `source`.
 pub fn parse_obj(text: &str, file: &Path) -> Result<Mesh> {
     scan_obj(text, file)?;
+    // tobj's `merging`/`reordering` features add fields; another crate may enable them.
+    #[allow(clippy::needless_update)]
     let options = tobj::LoadOptions {
         single_index: true,
         triangulate: true,
@@ -32,11 +34,15 @@ pub fn parse_obj(text: &str, file: &Path) -> Result<Mesh> {
     };
     let mut reader = std::io::Cursor::new(text.as_bytes());
     // Materials are irrelevant to sampling: never open the .mtl at all.
-    let (models, _materials) =
-        tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
-            .map_err(|e| Error::parse(Location::file(file), format!("OBJ: {e}")))?;
+    let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |_| {
+        Err(tobj::LoadError::OpenFileFailed)
+    })
+    .map_err(|e| Error::parse(Location::file(file), format!("OBJ: {e}")))?;
 
-    let mut mesh = Mesh { source: Some(file.to_path_buf()), ..Mesh::default() };
+    let mut mesh = Mesh {
+        source: Some(file.to_path_buf()),
+        ..Mesh::default()
+    };
     let mut normals: Vec<Vec3> = Vec::new();
     let mut colors: Vec<[f32; 3]> = Vec::new();
     let mut all_normals = true;
@@ -45,9 +51,17 @@ pub fn parse_obj(text: &str, file: &Path) -> Result<Mesh> {
         let m = &model.mesh;
         let base = mesh.positions.len() as u32;
         let count = m.positions.len() / 3;
-        mesh.positions.extend(m.positions.chunks_exact(3).map(|p| Vec3::new(p[0], p[1], p[2])));
+        mesh.positions.extend(
+            m.positions
+                .chunks_exact(3)
+                .map(|p| Vec3::new(p[0], p[1], p[2])),
+        );
         if m.normals.len() == count * 3 && count > 0 {
-            normals.extend(m.normals.chunks_exact(3).map(|n| Vec3::new(n[0], n[1], n[2])));
+            normals.extend(
+                m.normals
+                    .chunks_exact(3)
+                    .map(|n| Vec3::new(n[0], n[1], n[2])),
+            );
         } else {
             all_normals = false;
         }
@@ -57,7 +71,8 @@ pub fn parse_obj(text: &str, file: &Path) -> Result<Mesh> {
             all_colors = false;
         }
         for tri in m.indices.chunks_exact(3) {
-            mesh.triangles.push([base + tri[0], base + tri[1], base + tri[2]]);
+            mesh.triangles
+                .push([base + tri[0], base + tri[1], base + tri[2]]);
         }
     }
     if all_normals && !normals.is_empty() {
@@ -70,7 +85,10 @@ pub fn parse_obj(text: &str, file: &Path) -> Result<Mesh> {
     if mesh.triangles.is_empty() {
         return Err(Error::parse(
             Location::file(file),
-            format!("every one of the {} triangles has zero area", mesh.skipped_degenerate),
+            format!(
+                "every one of the {} triangles has zero area",
+                mesh.skipped_degenerate
+            ),
         ));
     }
     Ok(mesh)

@@ -62,23 +62,34 @@ pub(crate) fn scan_obj(text: &str, file: &Path) -> Result<ScanSummary> {
         }
     }
     if !any_content {
-        return Err(Error::parse(Location::file(file), "empty OBJ file (no records)"));
+        return Err(Error::parse(
+            Location::file(file),
+            "empty OBJ file (no records)",
+        ));
     }
     if summary.faces == 0 {
         return Err(Error::parse(
             Location::file(file),
-            format!("no faces: the file has {} vertices but no `f` records", summary.vertices),
+            format!(
+                "no faces: the file has {} vertices but no `f` records",
+                summary.vertices
+            ),
         ));
     }
-    if let Some(&(line_no, index)) =
-        pending_faces.iter().find(|(_, idx)| *idx as usize > summary.vertices)
+    if let Some(&(line_no, index)) = pending_faces
+        .iter()
+        .find(|(_, idx)| *idx as usize > summary.vertices)
     {
         return Err(out_of_range(file, line_no, index, summary.vertices));
     }
     Ok(summary)
 }
 
-fn check_vertex<'a>(tokens: impl Iterator<Item = &'a str>, file: &Path, line_no: usize) -> Result<()> {
+fn check_vertex<'a>(
+    tokens: impl Iterator<Item = &'a str>,
+    file: &Path,
+    line_no: usize,
+) -> Result<()> {
     let mut n = 0;
     for (k, tok) in tokens.enumerate() {
         n += 1;
@@ -138,18 +149,36 @@ mod tests {
     #[test]
     fn good_file_is_counted() {
         let s = scan("# tri\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf -3 -2 -1\n").unwrap();
-        assert_eq!(s, ScanSummary { vertices: 3, faces: 2 });
+        assert_eq!(
+            s,
+            ScanSummary {
+                vertices: 3,
+                faces: 2
+            }
+        );
     }
 
     #[test]
     fn bad_records_name_their_line() {
-        let e = scan("v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n").unwrap_err().to_string();
+        let e = scan("v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("t.obj:3:"), "{e}");
-        let e = scan("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n").unwrap_err().to_string();
+        let e = scan("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("t.obj:4:") && e.contains("vertex 4"), "{e}");
-        let e = scan("v 0 0 1e39\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap_err().to_string();
+        let e = scan("v 0 0 1e39\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("t.obj:1:") && e.contains("not finite"), "{e}");
-        assert!(scan("\n# nothing\n").unwrap_err().to_string().contains("empty"));
-        assert!(scan("v 0 0 0\n").unwrap_err().to_string().contains("no faces"));
+        assert!(scan("\n# nothing\n")
+            .unwrap_err()
+            .to_string()
+            .contains("empty"));
+        assert!(scan("v 0 0 0\n")
+            .unwrap_err()
+            .to_string()
+            .contains("no faces"));
     }
 }

@@ -59,9 +59,19 @@ pub fn weld_positions(mesh: &Mesh, tolerance: f32) -> Welded {
     let triangles = mesh
         .triangles
         .iter()
-        .map(|t| [remap[t[0] as usize], remap[t[1] as usize], remap[t[2] as usize]])
+        .map(|t| {
+            [
+                remap[t[0] as usize],
+                remap[t[1] as usize],
+                remap[t[2] as usize],
+            ]
+        })
         .collect();
-    Welded { remap, vertex_count: reps.len(), triangles }
+    Welded {
+        remap,
+        vertex_count: reps.len(),
+        triangles,
+    }
 }
 
 /// Edges used by an odd number of triangles: the rims of holes. Empty for a closed surface
@@ -76,8 +86,11 @@ pub fn open_edges(welded: &Welded) -> Vec<[u32; 2]> {
             }
         }
     }
-    let mut open: Vec<[u32; 2]> =
-        uses.into_iter().filter(|(_, n)| n % 2 == 1).map(|(e, _)| e).collect();
+    let mut open: Vec<[u32; 2]> = uses
+        .into_iter()
+        .filter(|(_, n)| n % 2 == 1)
+        .map(|(e, _)| e)
+        .collect();
     open.sort_unstable();
     open
 }
@@ -93,7 +106,11 @@ pub fn smooth_normals(mesh: &Mesh, welded: &Welded) -> Vec<Vec3> {
             acc[v as usize] += n;
         }
     }
-    welded.remap.iter().map(|&r| acc[r as usize].normalize_or_zero()).collect()
+    welded
+        .remap
+        .iter()
+        .map(|&r| acc[r as usize].normalize_or_zero())
+        .collect()
 }
 
 #[cfg(test)]

@@ -1,1 +1,33 @@
-//! placeholder
+//! spherode-sph: SPH on the CPU.
+//!
+//! Neighbor searches ([`neighbors`]), kernels ([`kernels`]), equations of state ([`eos`]),
+//! integrators ([`integrators`]), the rayon solver ([`CpuSolver`]) with its forces and
+//! boundaries, the world builder ([`build_world`]), and the erosion models ([`erosion`]).
+//! [`register_builtin`] puts every stage of this crate into a registry.
+
+pub mod bench;
+pub mod eos;
+pub mod erosion;
+pub mod integrators;
+pub mod kernels;
+pub mod neighbors;
+mod solver;
+pub mod validation;
+mod world_build;
+
+pub use kernels::{KernelImpl, SphKernel, TabulatedKernel};
+pub use solver::{expected_top_speed, phase_counts, CpuSolver};
+pub use validation::front_position;
+pub use world_build::build_world;
+
+use spherode_core::Registry;
+
+/// Registers the neighbor searches, kernels, equations of state, integrators and erosion
+/// models of this crate.
+pub fn register_builtin(reg: &mut Registry) {
+    neighbors::register(reg);
+    kernels::register(reg);
+    eos::register(reg);
+    integrators::register(reg);
+    erosion::register_builtin(reg);
+}

@@ -1,20 +1,26 @@
 //! `spherode compare`: every combination of `--vary` values on the same scene and seed,
-//! timed per phase and checked against the first variant (and reference data where the
-//! scene has some), written as `summary.csv` and `report.md`.
+//! timed and checked against the first variant (and reference data where the scene has
+//! some), written as `summary.csv`, `report.md` and PNG plots.
+//!
+//! What is measured follows the keys varied: `sample.*` compares samplers on the pipeline's
+//! `sample` mesh, `render.*` compares renderers on the pipeline's first frame, anything else
+//! runs the simulation.
 
-mod measure;
+mod machine;
+mod plots;
+mod render_variant;
 mod report;
+mod sample_variant;
+mod sim_variant;
 mod variants;
 
 use crate::pipeline_input::load_checked;
 use crate::progress;
 use anyhow::Context;
-use spherode_core::Registry;
+use spherode_core::{Image, Registry};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-
-pub use measure::VariantResult;
 
 /// Arguments of `spherode compare`.
 #[derive(clap::Args)]
@@ -28,7 +34,7 @@ pub struct CompareArgs {
     /// Fixed overrides applied to every variant.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
-    /// Solver steps per repeat.
+    /// Solver steps per repeat (simulation comparisons).
     #[arg(long, default_value_t = 100)]
     pub steps: u64,
     /// Repeats per variant; times are medians over repeats.
@@ -39,9 +45,64 @@ pub struct CompareArgs {
     pub out: Option<PathBuf>,
 }
 
+/// What a comparison measures, from the keys it varies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Solver variants: time per phase, accuracy of the end state.
+    Simulation,
+    /// Sampler variants: speed, distance to the mesh, spacing.
+    Sampling,
+    /// Renderer variants: speed, difference from the first image.
+    Rendering,
+}
+
+/// What one variant measured; the columns depend on the mode.
+#[derive(Debug, Clone)]
+pub enum Measured {
+    /// A simulation variant.
+    Sim(sim_variant::SimResult),
+    /// A sampler variant.
+    Sample(sample_variant::SampleResult),
+    /// A renderer variant.
+    Render(render_variant::RenderResult),
+}
+
+/// One finished variant.
+#[derive(Debug, Clone)]
+pub struct VariantResult {
+    /// The variant's values, joined.
+    pub label: String,
+    /// The measurements.
+    pub measured: Measured,
+    /// The variant's last rendered frame, for the strip.
+    pub image: Option<Image>,
+}
+
+fn mode_of(axes: &[variants::Axis]) -> anyhow::Result<Mode> {
+    let of = |k: &str| {
+        if k.starts_with("sample.") {
+            Mode::Sampling
+        } else if k.starts_with("render.") {
+            Mode::Rendering
+        } else {
+            Mode::Simulation
+        }
+    };
+    let first = of(&axes[0].key);
+    if let Some(a) = axes.iter().find(|a| of(&a.key) != first) {
+        anyhow::bail!(
+            "--vary {} cannot be compared in the same run as --vary {}: vary sample.*, render.* and solver keys in separate comparisons",
+            a.key,
+            axes[0].key
+        );
+    }
+    Ok(first)
+}
+
 /// Runs all variants and writes the report; Ctrl-C keeps the rows already finished.
 pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()> {
     let axes = variants::parse_axes(&args.vary)?;
+    let mode = mode_of(&axes)?;
     let combos = variants::combinations(&axes);
     // Resolve every variant before running any, so a typo fails in a second, not an hour.
     let mut pipelines = Vec::with_capacity(combos.len());
@@ -50,6 +111,12 @@ pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Resul
         sets.extend(combo.iter().map(|(k, v)| format!("{k}={v}")));
         let p = load_checked(&args.pipeline, &sets, reg)
             .with_context(|| format!("variant {}", variants::label(combo)))?;
+        if mode == Mode::Sampling && p.sample.is_none() {
+            anyhow::bail!("{}: varying sample.* needs a `sample` section", args.pipeline.display());
+        }
+        if mode == Mode::Rendering && p.render.is_none() {
+            anyhow::bail!("{}: varying render.* needs a `render` section", args.pipeline.display());
+        }
         pipelines.push(p);
     }
     let out = args
@@ -71,20 +138,24 @@ pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Resul
         }
         let label = variants::label(combo);
         pb.set_message(label.clone());
-        let r = measure::measure(p, reg, &label, args.steps, args.repeat, &interrupted)?;
+        let r = match mode {
+            Mode::Simulation => sim_variant::measure(p, reg, &label, args, &interrupted)?,
+            Mode::Sampling => sample_variant::measure(p, reg, &label, args)?,
+            Mode::Rendering => render_variant::measure(p, reg, &label, args, results.first())?,
+        };
         let Some(r) = r else { break };
         results.push(r);
-        let baseline = results[0].clone();
-        report::write(&out, &axes, &baseline, &results, args)?;
+        report::write(&out, &axes, &results, args)?;
         pb.inc(1);
     }
     pb.finish_and_clear();
     if results.is_empty() {
         anyhow::bail!("interrupted before the first variant finished");
     }
+    plots::write(&out, &results)?;
     if !quiet {
-        println!("{}", report::table(&results[0].clone(), &results));
-        eprintln!("wrote {}/summary.csv and {}/report.md", out.display(), out.display());
+        println!("{}", report::table(&results));
+        eprintln!("wrote summary.csv, report.md and plots to {}", out.display());
     }
     Ok(())
 }

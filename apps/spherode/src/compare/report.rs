@@ -1,42 +1,24 @@
-//! `summary.csv` and `report.md` for a comparison.
+//! `summary.csv` and `report.md` for a comparison, one row per variant.
 
-use super::measure::VariantResult;
+use super::machine::{build_profile, machine};
+use super::sim_variant::SimResult;
 use super::variants::Axis;
-use super::CompareArgs;
+use super::{CompareArgs, Measured, VariantResult};
 use spherode_core::atomic_file::write_bytes_atomic;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Header of `summary.csv`.
-const CSV_HEADER: &str = "variant,particles,steps,ms_neighbors,ms_density,ms_forces,ms_integrate,ms_erosion,ms_total,particle_steps_per_s,sim_time,density_error,kinetic_energy,ke_rel_diff_vs_first,com_shift_vs_first_m,dam_break_T,dam_break_Z,reference_Z";
-
-/// Writes both files from the rows finished so far.
+/// Writes both files from the rows finished so far (so Ctrl-C keeps them).
 pub fn write(
     out: &Path,
     axes: &[Axis],
-    baseline: &VariantResult,
     rows: &[VariantResult],
     args: &CompareArgs,
 ) -> anyhow::Result<()> {
-    let mut csv = String::from(CSV_HEADER);
-    csv.push('\n');
-    for r in rows {
-        let (ke, com) = versus(baseline, r);
-        let (t, z, zr) = match r.dam_break {
-            Some(d) => (
-                format!("{:.4}", d.t),
-                format!("{:.4}", d.z),
-                d.reference_z.map(|z| format!("{z:.4}")).unwrap_or_default(),
-            ),
-            None => Default::default(),
-        };
-        let _ = writeln!(
-            csv,
-            "\"{}\",{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.0},{:.6},{:.5},{:.6e},{:.4e},{:.4e},{},{},{}",
-            r.label, r.particles, r.steps, r.ms.neighbors, r.ms.density, r.ms.forces,
-            r.ms.integrate, r.ms.erosion, r.ms.total(), r.particle_steps_per_s, r.sim_time,
-            r.density_error, r.kinetic_energy, ke, com, t, z, zr
-        );
+    let (header, lines) = csv_rows(rows);
+    let mut csv = format!("variant,{header}\n");
+    for (r, line) in rows.iter().zip(lines) {
+        let _ = writeln!(csv, "\"{}\",{line}", r.label);
     }
     write_bytes_atomic(&out.join("summary.csv"), csv.as_bytes())?;
 
@@ -45,76 +27,160 @@ pub fn write(
     let _ = writeln!(md, "- machine: {}", machine());
     let _ = writeln!(md, "- build profile: {}", build_profile());
     let _ = writeln!(md, "- threads: {}", rayon::current_num_threads());
-    let _ = writeln!(md, "- steps per repeat: {}, repeats: {} (times are medians)", args.steps, args.repeat);
+    let _ = writeln!(md, "- repeats: {} (times are medians)", args.repeat);
+    if matches!(rows[0].measured, Measured::Sim(_)) {
+        let _ = writeln!(md, "- steps per repeat: {}", args.steps);
+    }
     for a in axes {
         let _ = writeln!(md, "- varied `{}`: {}", a.key, a.values.join(", "));
     }
-    let _ = writeln!(md, "\n{}", table(baseline, rows));
-    let _ = writeln!(
-        md,
-        "\nAccuracy columns compare each variant's end state with the first variant's: relative \
-         kinetic-energy difference and the shift of the fluid's centre of mass. For a dam break, \
-         Z is the surge front over the column width at dimensionless time T, beside Martin & Moyce \
-         (1952) at the same T."
-    );
+    let _ = writeln!(md, "\n{}", table(rows));
+    let _ = writeln!(md, "{}", explanation(&rows[0].measured));
+    let _ = writeln!(md, "\n![time per phase](phases.png)\n");
+    if matches!(rows[0].measured, Measured::Sim(_)) {
+        let _ = writeln!(md, "![metric against time](metric.png)\n");
+    }
+    if rows.iter().any(|r| r.image.is_some()) {
+        let _ = writeln!(md, "![last frame of each variant](frames.png)");
+    }
     write_bytes_atomic(&out.join("report.md"), md.as_bytes())?;
     Ok(())
 }
 
-/// The comparison as a Markdown table.
-pub fn table(baseline: &VariantResult, rows: &[VariantResult]) -> String {
-    let mut s = String::from(
-        "| variant | ms/step | neighbors | density | forces | integrate | erosion | M particle-steps/s | density err | ΔKE vs first | Δcom vs first (m) | dam break Z (ref) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-    );
-    for r in rows {
-        let (ke, com) = versus(baseline, r);
-        let db = match r.dam_break {
-            Some(d) => match d.reference_z {
-                Some(z) => format!("{:.3} ({z:.3}) at T={:.2}", d.z, d.t),
-                None => format!("{:.3} at T={:.2}", d.z, d.t),
-            },
-            None => "-".into(),
-        };
-        let _ = writeln!(
-            s,
-            "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} | {:.4} | {:+.2e} | {:.2e} | {} |",
-            r.label, r.ms.total(), r.ms.neighbors, r.ms.density, r.ms.forces, r.ms.integrate,
-            r.ms.erosion, r.particle_steps_per_s / 1e6, r.density_error, ke, com, db
-        );
+fn explanation(m: &Measured) -> &'static str {
+    match m {
+        Measured::Sim(_) => {
+            "Accuracy columns compare each variant's end state with the first variant's: the \
+             relative kinetic-energy difference and the shift of the fluid's centre of mass. For a \
+             dam break, Z is the surge front over the column width at dimensionless time T = \
+             t·√(2g/a), beside Martin & Moyce (1952) at the same T."
+        }
+        Measured::Sample(_) => {
+            "Distances to the mesh are over the mesh's bounding-box diagonal (for up to 2,000 \
+             points); spacing is the nearest-neighbor distance between output points."
+        }
+        Measured::Render(_) => {
+            "Differences are against the first variant's image: the mean absolute channel \
+             difference, and the share of pixels off by more than 10 %."
+        }
     }
-    s
 }
 
-fn versus(base: &VariantResult, r: &VariantResult) -> (f64, f64) {
+fn ke_and_com(base: &SimResult, r: &SimResult) -> (f64, f64) {
     let ke = if base.kinetic_energy.abs() > 0.0 {
         (r.kinetic_energy - base.kinetic_energy) / base.kinetic_energy
     } else {
         r.kinetic_energy
     };
-    let d: f32 = (0..3).map(|k| (r.center_of_mass[k] - base.center_of_mass[k]).powi(2)).sum();
-    (ke, d.sqrt() as f64)
+    let d: f64 = (0..3).map(|k| (r.center_of_mass[k] - base.center_of_mass[k]).powi(2)).sum();
+    (ke, d.sqrt())
 }
 
-/// CPU model and core count, from /proc/cpuinfo where it exists.
-pub fn machine() -> String {
-    let model = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|m| m.trim().to_string())
-        })
-        .unwrap_or_else(|| std::env::consts::ARCH.to_string());
-    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    format!("{model}, {cores} cores, {}", std::env::consts::OS)
-}
-
-/// `release` or `debug`, as the binary was built.
-pub fn build_profile() -> &'static str {
-    if cfg!(debug_assertions) {
-        "debug (numbers are not representative; use --release)"
-    } else {
-        "release"
+fn csv_rows(rows: &[VariantResult]) -> (&'static str, Vec<String>) {
+    match &rows[0].measured {
+        Measured::Sim(base) => (
+            "particles,steps,ms_neighbors,ms_density,ms_forces,ms_integrate,ms_erosion,ms_total,particle_steps_per_s,sim_time,density_error,kinetic_energy,ke_rel_diff_vs_first,com_shift_vs_first_m,dam_break_T,dam_break_Z,reference_Z",
+            rows.iter()
+                .filter_map(|r| match &r.measured {
+                    Measured::Sim(s) => {
+                        let (ke, com) = ke_and_com(base, s);
+                        let (t, z, zr) = match s.dam_break {
+                            Some(d) => (
+                                format!("{:.4}", d.t),
+                                format!("{:.4}", d.z),
+                                d.reference_z.map(|z| format!("{z:.4}")).unwrap_or_default(),
+                            ),
+                            None => Default::default(),
+                        };
+                        Some(format!(
+                            "{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.0},{:.6},{:.5},{:.6e},{:.4e},{:.4e},{t},{z},{zr}",
+                            s.particles, s.steps, s.ms.neighbors, s.ms.density, s.ms.forces,
+                            s.ms.integrate, s.ms.erosion, s.ms_total,
+                            s.particles as f64 / (s.ms_total * 1e-3).max(1e-12),
+                            s.sim_time, s.density_error, s.kinetic_energy, ke, com
+                        ))
+                    }
+                    _ => None,
+                })
+                .collect(),
+        ),
+        Measured::Sample(_) => (
+            "points,seconds,points_per_s,mean_distance_rel,max_distance_rel,min_spacing,mean_spacing",
+            rows.iter()
+                .filter_map(|r| match &r.measured {
+                    Measured::Sample(s) => Some(format!(
+                        "{},{:.5},{:.0},{:.3e},{:.3e},{:.4e},{:.4e}",
+                        s.points, s.seconds, s.points_per_s, s.mean_distance, s.max_distance,
+                        s.min_spacing, s.mean_spacing
+                    )),
+                    _ => None,
+                })
+                .collect(),
+        ),
+        Measured::Render(_) => (
+            "splats,ms,splats_per_s,mean_difference,differing_pixels",
+            rows.iter()
+                .filter_map(|r| match &r.measured {
+                    Measured::Render(s) => Some(format!(
+                        "{},{:.3},{:.0},{:.5},{:.5}",
+                        s.splats, s.ms, s.splats_per_s, s.mean_difference, s.differing_pixels
+                    )),
+                    _ => None,
+                })
+                .collect(),
+        ),
     }
+}
+
+/// The comparison as a Markdown table.
+pub fn table(rows: &[VariantResult]) -> String {
+    let mut s = String::new();
+    match &rows[0].measured {
+        Measured::Sim(base) => {
+            s.push_str("| variant | ms/step | neighbors | density | forces | integrate | erosion | M particle-steps/s | density err | ΔKE vs first | Δcom vs first (m) | dam break Z (Martin–Moyce) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+            for r in rows {
+                let Measured::Sim(m) = &r.measured else { continue };
+                let (ke, com) = ke_and_com(base, m);
+                let db = match m.dam_break {
+                    Some(d) => match d.reference_z {
+                        Some(z) => format!("{:.3} ({z:.3}) at T={:.2}", d.z, d.t),
+                        None => format!("{:.3} at T={:.2}", d.z, d.t),
+                    },
+                    None => "-".into(),
+                };
+                let _ = writeln!(
+                    s,
+                    "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} | {:.4} | {:+.2e} | {:.2e} | {} |",
+                    r.label, m.ms_total, m.ms.neighbors, m.ms.density, m.ms.forces, m.ms.integrate,
+                    m.ms.erosion, m.particles as f64 / (m.ms_total * 1e-3).max(1e-12) / 1e6,
+                    m.density_error, ke, com, db
+                );
+            }
+        }
+        Measured::Sample(_) => {
+            s.push_str("| variant | points | seconds | M points/s | mean dist / diag | max dist / diag | min spacing | mean spacing |\n|---|---|---|---|---|---|---|---|\n");
+            for r in rows {
+                let Measured::Sample(m) = &r.measured else { continue };
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {:.4} | {:.2} | {:.2e} | {:.2e} | {:.3e} | {:.3e} |",
+                    r.label, m.points, m.seconds, m.points_per_s / 1e6, m.mean_distance,
+                    m.max_distance, m.min_spacing, m.mean_spacing
+                );
+            }
+        }
+        Measured::Render(_) => {
+            s.push_str("| variant | splats | ms/image | M splats/s | mean diff vs first | pixels off > 10 % |\n|---|---|---|---|---|---|\n");
+            for r in rows {
+                let Measured::Render(m) = &r.measured else { continue };
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {:.2} | {:.2} | {:.4} | {:.2} % |",
+                    r.label, m.splats, m.ms, m.splats_per_s / 1e6, m.mean_difference,
+                    100.0 * m.differing_pixels
+                );
+            }
+        }
+    }
+    s
 }

@@ -11,6 +11,26 @@ use serde::{Deserialize, Serialize};
 use spherode_core::pipeline::Material;
 use spherode_core::{Error, Result};
 
+spherode_core::string_enum! {
+    /// How a solid particle's shear stress is measured.
+    pub enum StressSource {
+        /// From the near-wall flow: τ = μ|ū_t|/d̄ + ρ0·C_f·|ū_t|² (zero in still water).
+        Velocity => "velocity",
+        /// From the solver's traction: its tangential part per particle area.
+        Traction => "traction",
+    }
+}
+
+impl Default for StressSource {
+    fn default() -> Self {
+        StressSource::Velocity
+    }
+}
+
+/// Default friction coefficient C_f of the quadratic (turbulent) wall friction law, a value
+/// typical of flow over a rough bed.
+pub const DEFAULT_FRICTION: f32 = 0.01;
+
 /// Parameters of `shear_threshold`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -21,12 +41,21 @@ pub struct ShearThresholdParams {
     /// Erodibility k (kg/(m²·s·Pa), i.e. s/m): erodible mass lost per particle area and second
     /// per pascal above τ_c. Default: [`Material`]'s.
     pub erodibility: f32,
+    /// How the shear stress is measured.
+    pub stress: StressSource,
+    /// Friction coefficient C_f of the quadratic wall friction law (for `velocity`).
+    pub friction_coefficient: f32,
 }
 
 impl Default for ShearThresholdParams {
     fn default() -> Self {
         let m = Material::default();
-        ShearThresholdParams { critical_stress: m.critical_stress, erodibility: m.erodibility }
+        ShearThresholdParams {
+            critical_stress: m.critical_stress,
+            erodibility: m.erodibility,
+            stress: StressSource::default(),
+            friction_coefficient: DEFAULT_FRICTION,
+        }
     }
 }
 
@@ -35,7 +64,8 @@ impl ShearThresholdParams {
     pub fn validate(&self) -> Result<()> {
         let n = "shear_threshold";
         non_negative(n, "critical_stress", self.critical_stress)?;
-        non_negative(n, "erodibility", self.erodibility)
+        non_negative(n, "erodibility", self.erodibility)?;
+        non_negative(n, "friction_coefficient", self.friction_coefficient)
     }
 }
 
@@ -47,6 +77,10 @@ pub struct SedimentTransportParams {
     pub critical_stress: f32,
     /// Erodibility k (kg/(m²·s·Pa)). Default: [`Material`]'s.
     pub erodibility: f32,
+    /// How the shear stress is measured.
+    pub stress: StressSource,
+    /// Friction coefficient C_f of the quadratic wall friction law (for `velocity`).
+    pub friction_coefficient: f32,
     /// Share of each eroded increment that goes into suspension in the neighbouring fluid
     /// (0..1, below 1 so a solid particle never reaches zero mass); the rest stays with the
     /// particle and leaves with it as a `Sediment` grain when its erodible mass is spent.
@@ -74,6 +108,8 @@ impl Default for SedimentTransportParams {
         SedimentTransportParams {
             critical_stress: m.critical_stress,
             erodibility: m.erodibility,
+            stress: StressSource::default(),
+            friction_coefficient: DEFAULT_FRICTION,
             suspended_fraction: 0.5,
             capacity: 0.05,
             settling_speed: 0.05,
@@ -91,6 +127,7 @@ impl SedimentTransportParams {
         let n = "sediment_transport";
         non_negative(n, "critical_stress", self.critical_stress)?;
         non_negative(n, "erodibility", self.erodibility)?;
+        non_negative(n, "friction_coefficient", self.friction_coefficient)?;
         non_negative(n, "capacity", self.capacity)?;
         non_negative(n, "settling_speed", self.settling_speed)?;
         non_negative(n, "deposition_speed", self.deposition_speed)?;
@@ -112,7 +149,12 @@ impl SedimentTransportParams {
 
     /// The erosion part alone, shared with `shear_threshold`.
     pub fn shear(&self) -> ShearThresholdParams {
-        ShearThresholdParams { critical_stress: self.critical_stress, erodibility: self.erodibility }
+        ShearThresholdParams {
+            critical_stress: self.critical_stress,
+            erodibility: self.erodibility,
+            stress: self.stress,
+            friction_coefficient: self.friction_coefficient,
+        }
     }
 }
 

@@ -1,0 +1,63 @@
+//! Pipelines that only sample a mesh: `cloud.ply`, and a picture when there is a `render`
+//! section.
+
+use spherode_core::atomic_file::write_bytes_atomic;
+use spherode_core::registry::SamplerKind;
+use spherode_core::{Pipeline, Registry, SampleRequest};
+use std::path::Path;
+use std::time::Instant;
+
+/// True when the pipeline samples a mesh and simulates nothing.
+pub fn is_sample_only(p: &Pipeline) -> bool {
+    p.sample.is_some() && p.scene.fluid.is_empty() && p.scene.solids.is_empty()
+}
+
+/// Samples, writes `cloud.ply` (and `frames/frame_00000.png`), and a `summary.json`.
+pub fn run(p: &Pipeline, reg: &Registry, out: &Path, quiet: bool) -> anyhow::Result<()> {
+    let s = p.sample.as_ref().expect("checked by is_sample_only");
+    let mesh = spherode_sampling::load_obj(&s.mesh)?;
+    let sampler = reg.create::<SamplerKind>(&s.sampler.kind, &s.sampler.params)?;
+    let request = SampleRequest { count: s.count, spacing: s.spacing, seed: p.seed, normals: s.normals };
+    let t0 = Instant::now();
+    let sampled = sampler.sample(&mesh, &request)?;
+    let secs = t0.elapsed().as_secs_f64();
+    let cloud = &sampled.cloud;
+    spherode_export::write_cloud_ply(&out.join("cloud.ply"), cloud, p.export.ascii)?;
+    if let Some(settings) = &p.render {
+        let (mut r, warning) = spherode_render::renderer_with_fallback(reg, &settings.renderer)?;
+        if let Some(w) = warning {
+            eprintln!("warning: {w}");
+        }
+        let splats = spherode_render::splats_from_cloud(cloud, None);
+        let camera = spherode_render::camera_for(settings, &cloud.bounds());
+        let image = r.render(&splats, &camera, &settings.lighting)?;
+        spherode_render::write_png(&out.join("frames").join("frame_00000.png"), &image)?;
+    }
+    let summary = serde_json::json!({
+        "name": p.name,
+        "mesh": s.mesh,
+        "sampler": s.sampler.kind,
+        "points": cloud.len(),
+        "triangles": mesh.triangles.len(),
+        "triangles_used": sampled.report.triangles_used,
+        "skipped_degenerate": sampled.report.skipped,
+        "min_distance": sampled.report.min_distance,
+        "seconds": secs,
+        "points_per_second": cloud.len() as f64 / secs.max(1e-12),
+    });
+    write_bytes_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    if !quiet {
+        eprintln!(
+            "{}: {} points from {} triangles ({} used, {} skipped) with {} in {:.3} s; wrote {}",
+            s.mesh.display(),
+            cloud.len(),
+            mesh.triangles.len(),
+            sampled.report.triangles_used,
+            sampled.report.skipped,
+            s.sampler.kind,
+            secs,
+            out.join("cloud.ply").display()
+        );
+    }
+    Ok(())
+}

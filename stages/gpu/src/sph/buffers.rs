@@ -1,0 +1,123 @@
+//! The particle and grid buffers on the device, and copying them back.
+
+use crate::{checked, wait_idle, GpuContext};
+use spherode_core::{Error, Result, World};
+use wgpu::util::DeviceExt;
+
+/// Every storage buffer the SPH passes use.
+pub struct Buffers {
+    /// xyz position, w mass (ψ = ρ0·V_b for static particles).
+    pub pos: wgpu::Buffer,
+    /// xyz velocity.
+    pub vel: wgpu::Buffer,
+    /// Phase code per particle.
+    pub phase: wgpu::Buffer,
+    /// Density and pressure.
+    pub rho_p: wgpu::Buffer,
+    /// xyz acceleration.
+    pub acc: wgpu::Buffer,
+    /// Particles per cell.
+    pub cell_count: wgpu::Buffer,
+    /// First sorted slot of each cell.
+    pub cell_start: wgpu::Buffer,
+    /// Each particle's cell.
+    pub cell_of: wgpu::Buffer,
+    /// Each particle's rank within its cell.
+    pub rank: wgpu::Buffer,
+    /// Particle indices sorted by cell.
+    pub sorted: wgpu::Buffer,
+    /// Per-block totals of the cell-count scan.
+    pub block_sums: wgpu::Buffer,
+    /// Pressure against density, sampled from the pipeline's equation of state.
+    pub eos_table: wgpu::Buffer,
+}
+
+const STORAGE: wgpu::BufferUsages = wgpu::BufferUsages::STORAGE
+    .union(wgpu::BufferUsages::COPY_DST)
+    .union(wgpu::BufferUsages::COPY_SRC);
+
+impl Buffers {
+    /// Uploads the world; static particles carry their Akinci mass ψ = ρ0·V_b in `pos.w`.
+    pub fn upload(
+        ctx: &GpuContext,
+        world: &World,
+        cells: usize,
+        eos_table: &[f32],
+    ) -> Result<Buffers> {
+        let p = &world.particles;
+        let n = p.len();
+        let pos: Vec<[f32; 4]> = (0..n)
+            .map(|i| {
+                let m = if p.phase[i].is_dynamic() { p.mass[i] } else { p.psi[i] };
+                let x = p.position[i];
+                [x.x, x.y, x.z, m]
+            })
+            .collect();
+        let vel: Vec<[f32; 4]> = p.velocity.iter().map(|v| [v.x, v.y, v.z, 0.0]).collect();
+        let phase: Vec<u32> = p.phase.iter().map(|ph| ph.code() as u32).collect();
+        let blocks = cells.div_ceil(256).max(1);
+        checked(ctx, "SPH buffers", |d| {
+            let init = |label: &str, bytes: &[u8]| {
+                d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents: bytes,
+                    usage: STORAGE,
+                })
+            };
+            let zeroed = |label: &str, size: usize| {
+                d.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(label),
+                    size: size.max(16) as u64,
+                    usage: STORAGE,
+                    mapped_at_creation: false,
+                })
+            };
+            Buffers {
+                pos: init("pos", bytemuck::cast_slice(&pos)),
+                vel: init("vel", bytemuck::cast_slice(&vel)),
+                phase: init("phase", bytemuck::cast_slice(&phase)),
+                rho_p: zeroed("rho_p", n * 8),
+                acc: zeroed("acc", n * 16),
+                cell_count: zeroed("cell_count", cells * 4),
+                cell_start: zeroed("cell_start", cells * 4),
+                cell_of: zeroed("cell_of", n * 4),
+                rank: zeroed("rank", n * 4),
+                sorted: zeroed("sorted", n * 4),
+                block_sums: zeroed("block_sums", blocks * 4),
+                eos_table: init("eos_table", bytemuck::cast_slice(eos_table)),
+            }
+        })
+    }
+}
+
+/// Copies `buffer` back to the host.
+pub fn download(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
+    let size = buffer.size();
+    let staging = checked(ctx, "staging buffer", |d| {
+        d.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("sph staging"),
+            size,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        })
+    })?;
+    checked(ctx, "buffer copy", |d| {
+        let mut enc = d.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        enc.copy_buffer_to_buffer(buffer, 0, &staging, 0, size);
+        ctx.queue.submit([enc.finish()]);
+    })?;
+    let (tx, rx) = std::sync::mpsc::channel();
+    staging.map_async(wgpu::MapMode::Read, .., move |r| {
+        let _ = tx.send(r);
+    });
+    wait_idle(ctx)?;
+    rx.recv()
+        .map_err(|_| Error::Gpu("SPH readback: map callback never ran".into()))?
+        .map_err(|e| Error::Gpu(format!("SPH readback: mapping failed: {e}")))?;
+    let bytes = staging
+        .get_mapped_range(..)
+        .map_err(|e| Error::Gpu(format!("SPH readback: {e}")))?
+        .to_vec();
+    staging.unmap();
+    Ok(bytes)
+}

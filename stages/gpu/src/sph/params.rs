@@ -1,0 +1,22 @@
+//! The uniform block every SPH pass reads (layout matches `shaders/common.wgsl`).
+
+use bytemuck::{Pod, Zeroable};
+
+/// Solver constants for the GPU, packed in vec4s so the WGSL and Rust layouts agree
+/// without padding rules.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct Params {
+    /// xyz: grid origin, w: cell size.
+    pub origin: [f32; 4],
+    /// nx, ny, nz, number of cells.
+    pub dims: [u32; 4],
+    /// particles, scan blocks, pressure form (0 symmetric, 1 momentum), unused.
+    pub counts: [u32; 4],
+    /// xyz: gravity, w: dt.
+    pub gravity: [f32; 4],
+    /// h, rest density, dynamic viscosity, wall friction.
+    pub fluid: [f32; 4],
+    /// density at the EOS table's start and end, table length, unused.
+    pub eos: [f32; 4],
+}

@@ -1,0 +1,62 @@
+//! Assembling each pass's WGSL: the shared header, the kernels the pipeline chose, the pass.
+
+use spherode_core::registry::KernelKind;
+use spherode_core::{Error, Kernel, Registry, Result};
+
+/// The kernel functions each pass may call, by role.
+pub struct KernelSources {
+    wgsl: String,
+}
+
+impl KernelSources {
+    /// Looks up the WGSL of the kernels chosen for density, pressure and viscosity, giving
+    /// each kernel's functions a prefix of its own so that two roles may share one kernel and
+    /// two kernels may not collide.
+    pub fn new(reg: &Registry, density: &str, pressure: &str, viscosity: &str) -> Result<Self> {
+        let mut wgsl = String::new();
+        let mut included: Vec<String> = Vec::new();
+        let mut prefix_of = |name: &str, wgsl: &mut String| -> Result<String> {
+            let prefix = format!("k{}_", included.len());
+            if let Some(pos) = included.iter().position(|n| n == name) {
+                return Ok(format!("k{pos}_"));
+            }
+            let kernel: Box<dyn Kernel> = reg.create::<KernelKind>(name, &ron::Value::Unit)?;
+            let src = kernel.wgsl().ok_or_else(|| {
+                Error::Invalid(format!(
+                    "kernel '{name}' has no WGSL, so the wgpu backend cannot use it; pick another kernel or backend \"cpu\""
+                ))
+            })?;
+            wgsl.push_str(&format!("// kernel '{name}'\n"));
+            wgsl.push_str(&src.replace("kernel_", &prefix));
+            wgsl.push('\n');
+            included.push(name.to_string());
+            Ok(prefix)
+        };
+        let d = prefix_of(density, &mut wgsl)?;
+        let p = prefix_of(pressure, &mut wgsl)?;
+        let v = prefix_of(viscosity, &mut wgsl)?;
+        wgsl.push_str(&format!(
+            "fn density_w(r: f32, h: f32) -> f32 {{ return {d}w(r, h); }}\n\
+             fn pressure_grad_w(r: vec3<f32>, h: f32) -> vec3<f32> {{ return {p}grad_w(r, h); }}\n\
+             fn viscosity_laplacian_w(r: f32, h: f32) -> f32 {{ return {v}laplacian_w(r, h); }}\n"
+        ));
+        Ok(KernelSources { wgsl })
+    }
+
+    /// Full source of one pass.
+    pub fn pass_source(&self, pass: &str) -> String {
+        let body = match pass {
+            "count" => include_str!("shaders/count.wgsl"),
+            "scan_blocks" => include_str!("shaders/scan_blocks.wgsl"),
+            "scan_sums" => include_str!("shaders/scan_sums.wgsl"),
+            "add_offsets" => include_str!("shaders/add_offsets.wgsl"),
+            "scatter" => include_str!("shaders/scatter.wgsl"),
+            "density" => include_str!("shaders/density.wgsl"),
+            "forces" => include_str!("shaders/forces.wgsl"),
+            "integrate" => include_str!("shaders/integrate.wgsl"),
+            other => panic!("no SPH pass called {other}"),
+        };
+        let kernels = if matches!(pass, "density" | "forces") { self.wgsl.as_str() } else { "" };
+        format!("{}\n{kernels}\n{body}", include_str!("shaders/common.wgsl"))
+    }
+}

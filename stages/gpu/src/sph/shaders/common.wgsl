@@ -1,0 +1,29 @@
+// Shared by every SPH pass: the parameters and the uniform grid's cell arithmetic.
+struct Params {
+    origin: vec4<f32>,   // xyz: grid origin, w: cell size
+    dims: vec4<u32>,     // nx, ny, nz, number of cells
+    counts: vec4<u32>,   // particles, scan blocks, pressure form (0 symmetric, 1 momentum), 0
+    gravity: vec4<f32>,  // xyz: gravity, w: dt
+    fluid: vec4<f32>,    // h, rest density, dynamic viscosity, wall friction
+    eos: vec4<f32>,      // density at table start, density at table end, table length, 0
+}
+
+@group(0) @binding(0) var<uniform> P: Params;
+
+fn cell_coord(x: vec3<f32>) -> vec3<i32> {
+    let c = vec3<i32>(floor((x - P.origin.xyz) / P.origin.w));
+    return clamp(c, vec3<i32>(0), vec3<i32>(P.dims.xyz) - vec3<i32>(1));
+}
+
+fn cell_id(c: vec3<i32>) -> u32 {
+    return u32(c.x) + P.dims.x * (u32(c.y) + P.dims.y * u32(c.z));
+}
+
+fn in_grid(c: vec3<i32>) -> bool {
+    return all(c >= vec3<i32>(0)) && all(c < vec3<i32>(P.dims.xyz));
+}
+
+// Phases as stored: 0 fluid, 1 solid, 2 sediment, 3 boundary.
+fn is_dynamic(phase: u32) -> bool {
+    return phase == 0u || phase == 2u;
+}

@@ -1,0 +1,57 @@
+// Pass 6: density by summation over the 27 cells around each moving particle (Müller eq. 3;
+// a static particle contributes its Akinci mass ψ = ρ0·V_b, stored in pos.w), then pressure from
+// the tabulated equation of state.
+@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> phase: array<u32>;
+@group(0) @binding(3) var<storage, read> cell_start: array<u32>;
+@group(0) @binding(4) var<storage, read> cell_count: array<u32>;
+@group(0) @binding(5) var<storage, read> sorted: array<u32>;
+@group(0) @binding(6) var<storage, read_write> rho_p: array<vec2<f32>>;
+@group(0) @binding(7) var<storage, read> eos_table: array<f32>;
+
+fn eos_pressure(rho: f32) -> f32 {
+    let len = P.eos.z;
+    let t = clamp((rho - P.eos.x) / (P.eos.y - P.eos.x), 0.0, 1.0) * (len - 1.0);
+    let k = min(u32(floor(t)), u32(len) - 2u);
+    let f = t - f32(k);
+    return mix(eos_table[k], eos_table[k + 1u], f);
+}
+
+@compute @workgroup_size(128)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= P.counts.x) {
+        return;
+    }
+    if (!is_dynamic(phase[i])) {
+        rho_p[i] = vec2<f32>(P.fluid.y, 0.0);
+        return;
+    }
+    let h = P.fluid.x;
+    let h2 = h * h;
+    let xi = pos[i].xyz;
+    let ci = cell_coord(xi);
+    var rho = 0.0;
+    for (var dz = -1; dz <= 1; dz = dz + 1) {
+        for (var dy = -1; dy <= 1; dy = dy + 1) {
+            for (var dx = -1; dx <= 1; dx = dx + 1) {
+                let c = ci + vec3<i32>(dx, dy, dz);
+                if (!in_grid(c)) {
+                    continue;
+                }
+                let id = cell_id(c);
+                let s = cell_start[id];
+                let e = s + cell_count[id];
+                for (var k = s; k < e; k = k + 1u) {
+                    let pj = pos[sorted[k]];
+                    let d = xi - pj.xyz;
+                    let r2 = dot(d, d);
+                    if (r2 < h2) {
+                        rho = rho + pj.w * density_w(sqrt(r2), h);
+                    }
+                }
+            }
+        }
+    }
+    rho_p[i] = vec2<f32>(rho, eos_pressure(rho));
+}

@@ -1,0 +1,78 @@
+// Pass 7: accelerations of moving particles: pressure (symmetric Müller eq. 10 or the
+// momentum-conserving form), viscosity (eq. 14), Akinci boundary pressure and friction from
+// static particles, gravity.
+@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> phase: array<u32>;
+@group(0) @binding(4) var<storage, read> cell_start: array<u32>;
+@group(0) @binding(5) var<storage, read> cell_count: array<u32>;
+@group(0) @binding(6) var<storage, read> sorted: array<u32>;
+@group(0) @binding(7) var<storage, read> rho_p: array<vec2<f32>>;
+@group(0) @binding(8) var<storage, read_write> acc: array<vec4<f32>>;
+
+@compute @workgroup_size(128)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= P.counts.x) {
+        return;
+    }
+    if (!is_dynamic(phase[i])) {
+        acc[i] = vec4<f32>(0.0);
+        return;
+    }
+    let h = P.fluid.x;
+    let h2 = h * h;
+    let rest = P.fluid.y;
+    let mu = P.fluid.z;
+    let friction = P.fluid.w;
+    let momentum = P.counts.z == 1u;
+    let xi = pos[i].xyz;
+    let vi = vel[i].xyz;
+    let rpi = rho_p[i];
+    let pi_term = rpi.y / (rpi.x * rpi.x);
+    let ci = cell_coord(xi);
+    var a = P.gravity.xyz;
+    for (var dz = -1; dz <= 1; dz = dz + 1) {
+        for (var dy = -1; dy <= 1; dy = dy + 1) {
+            for (var dx = -1; dx <= 1; dx = dx + 1) {
+                let c = ci + vec3<i32>(dx, dy, dz);
+                if (!in_grid(c)) {
+                    continue;
+                }
+                let id = cell_id(c);
+                let s = cell_start[id];
+                let e = s + cell_count[id];
+                for (var k = s; k < e; k = k + 1u) {
+                    let j = sorted[k];
+                    if (j == i) {
+                        continue;
+                    }
+                    let pj = pos[j];
+                    let d = xi - pj.xyz;
+                    let r2 = dot(d, d);
+                    if (r2 >= h2 || r2 < 1e-18) {
+                        continue;
+                    }
+                    let r = sqrt(r2);
+                    let grad = pressure_grad_w(d, h);
+                    let lap = viscosity_laplacian_w(r, h);
+                    let vj = vel[j].xyz;
+                    if (is_dynamic(phase[j])) {
+                        let rpj = rho_p[j];
+                        if (momentum) {
+                            a = a - pj.w * (pi_term + rpj.y / (rpj.x * rpj.x)) * grad;
+                        } else {
+                            a = a - pj.w * (rpi.y + rpj.y) / (2.0 * rpj.x * rpi.x) * grad;
+                        }
+                        a = a + mu * pj.w * (vj - vi) / (rpj.x * rpi.x) * lap;
+                    } else {
+                        // Static particle: mirrored pressure and wall friction (Akinci 2012).
+                        a = a - pj.w * pi_term * grad;
+                        a = a + friction * mu * pj.w * (vj - vi) / (rest * rpi.x) * lap;
+                    }
+                }
+            }
+        }
+    }
+    acc[i] = vec4<f32>(a, 0.0);
+}

@@ -1,0 +1,52 @@
+//! All pairs: O(N²), obviously correct; the oracle the grids are tested against.
+
+use super::csr::{fill, Scan};
+use super::within;
+use glam::Vec3A;
+use spherode_core::{NeighborSearch, Neighborhoods};
+
+/// Tests every pair (in parallel over query points).
+#[derive(Debug, Default, Clone)]
+pub struct BruteForce;
+
+struct Pairs<'a> {
+    pos: &'a [Vec3A],
+    r2: f32,
+}
+
+impl Scan for Pairs<'_> {
+    #[inline]
+    fn scan<F: FnMut(u32)>(&self, i: usize, mut emit: F) {
+        let p = self.pos[i];
+        for (j, &q) in self.pos.iter().enumerate() {
+            if within(p, q, self.r2) {
+                emit(j as u32);
+            }
+        }
+    }
+}
+
+impl BruteForce {
+    /// Like [`NeighborSearch::find`], but leaves the lists of points where `query` is false
+    /// empty (the solver skips wall particles this way).
+    pub fn find_where(
+        &mut self,
+        positions: &[Vec3A],
+        radius: f32,
+        query: &(impl Fn(usize) -> bool + Sync),
+        out: &mut Neighborhoods,
+    ) {
+        let s = Pairs { pos: positions, r2: radius * radius };
+        fill(positions.len(), &s, query, out);
+    }
+}
+
+impl NeighborSearch for BruteForce {
+    fn name(&self) -> &str {
+        "brute_force"
+    }
+
+    fn find(&mut self, positions: &[Vec3A], radius: f32, out: &mut Neighborhoods) {
+        self.find_where(positions, radius, &|_| true, out);
+    }
+}

@@ -1,0 +1,75 @@
+//! Density by summation (Müller eq. 3) with Akinci et al. 2012 boundary contributions, and
+//! pressure from the equation of state.
+//!
+//! ρ_i = m_i Σ_j W_ij + (ρ0_i/ρ0) Σ_b ψ_b W_ib over dynamic neighbors j and static
+//! neighbors b. For one fluid (all m_j = m_i) the first sum is exactly Σ_j m_j W_ij; writing
+//! it with m_i (a number density times the particle's own mass) keeps a heavy sediment grain
+//! from raising the density its fluid neighbors see (Solenthaler & Pajarola 2008), and its
+//! pressure is that of fluid at the same compression, so pressure is continuous across the
+//! interface.
+
+use super::config::Config;
+use crate::kernels::SphKernel;
+use rayon::prelude::*;
+use spherode_core::{EquationOfState, Neighborhoods, Particles};
+
+/// Fills `density` and `pressure` of every dynamic particle; static ones get ρ0 and 0.
+pub(crate) fn density_pass<D: SphKernel>(
+    k: &D,
+    nb: &Neighborhoods,
+    p: &mut Particles,
+    cfg: &Config,
+    eos: &dyn EquationOfState,
+) {
+    let (pos, mass, phase, psi) = (&p.position, &p.mass, &p.phase, &p.psi);
+    (&mut p.density, &mut p.pressure).into_par_iter().with_min_len(256).enumerate().for_each(
+        |(i, (rho, pr))| {
+            let ph = phase[i];
+            if !ph.is_dynamic() {
+                *rho = cfg.rho0;
+                *pr = 0.0;
+                return;
+            }
+            let xi = pos[i];
+            let (mut fluid, mut wall) = (0.0f32, 0.0f32);
+            for &j in nb.of(i) {
+                let j = j as usize;
+                let r2 = (xi - pos[j]).length_squared();
+                let w = k.w(r2.sqrt(), r2);
+                if phase[j].is_dynamic() {
+                    fluid += w;
+                } else {
+                    wall += psi[j] * w;
+                }
+            }
+            let rest = cfg.rest_density(ph, mass[i]);
+            *rho = mass[i] * fluid + rest / cfg.rho0 * wall;
+            // The EOS sees the fluid density at the same compression, so pressure is continuous
+            // across a fluid–sediment interface (one stiffness for all phases).
+            *pr = eos.pressure(*rho * (cfg.rho0 / rest), cfg.rho0);
+        },
+    );
+}
+
+/// ψ_b = ρ0 / Σ_k W(x_b − x_k) over static neighbors k (Akinci et al. 2012): the fluid mass a
+/// wall particle stands in for, smaller where walls are dense. `nb` must hold the lists of
+/// static particles.
+pub(crate) fn psi_pass<D: SphKernel>(k: &D, nb: &Neighborhoods, p: &mut Particles, rho0: f32) {
+    let (pos, phase) = (&p.position, &p.phase);
+    p.psi.par_iter_mut().with_min_len(256).enumerate().for_each(|(b, psi)| {
+        if phase[b].is_dynamic() {
+            *psi = 0.0;
+            return;
+        }
+        let xb = pos[b];
+        let mut sum = 0.0f32;
+        for &j in nb.of(b) {
+            let j = j as usize;
+            if !phase[j].is_dynamic() {
+                let r2 = (xb - pos[j]).length_squared();
+                sum += k.w(r2.sqrt(), r2);
+            }
+        }
+        *psi = if sum > 0.0 { rho0 / sum } else { 0.0 };
+    });
+}

@@ -1,0 +1,79 @@
+//! One force evaluation: walls, neighbor search, density and pressure, forces; the closure
+//! the integrator calls.
+
+use super::boundary::clamp;
+use super::config::Config;
+use super::density::{density_pass, psi_pass};
+use super::forces::{forces_pass, traction_pass};
+use crate::kernels::KernelImpl;
+use crate::neighbors::{SearchImpl, SortedGrid};
+use crate::with_kernel;
+use spherode_core::pipeline::BoundaryKind;
+use spherode_core::{EquationOfState, Neighborhoods, Particles, Phase, PhaseTimes};
+use std::time::Instant;
+
+/// The per-step machinery and its reusable buffers (nothing here outlives a step's meaning:
+/// the state is all in `World`).
+pub(crate) struct Engine {
+    pub cfg: Config,
+    pub search: SearchImpl,
+    pub nbrs: Neighborhoods,
+    pub density_k: KernelImpl,
+    pub pressure_k: KernelImpl,
+    pub viscosity_k: KernelImpl,
+    pub tension_k: KernelImpl,
+    pub eos: Box<dyn EquationOfState>,
+    pub touches: Vec<bool>,
+    pub times: PhaseTimes,
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+impl Engine {
+    /// Brings `acceleration`, `density`, `pressure`, `normal` and `traction` up to date with
+    /// the positions and velocities (after applying the clamp walls).
+    pub fn evaluate(&mut self, p: &mut Particles) {
+        let t = Instant::now();
+        // Particle walls hold the fluid; the clamp is then only a backstop at the box.
+        match self.cfg.boundary {
+            BoundaryKind::Clamp | BoundaryKind::Particles => {
+                clamp(p, &self.cfg.domain, self.cfg.restitution, self.cfg.open_top)
+            }
+        }
+        let phase = &p.phase;
+        // Wall particles need no lists of their own: their traction is scattered from the
+        // fluid side. Solid particles keep theirs (erosion reads them).
+        self.search.find_where(&p.position, self.cfg.radius, &|i| phase[i] != Phase::Boundary, &mut self.nbrs);
+        self.times.neighbors += ms(t);
+
+        let t = Instant::now();
+        let (nb, cfg, eos) = (&self.nbrs, &self.cfg, self.eos.as_ref());
+        with_kernel!(&self.density_k, |k| density_pass(k, nb, p, cfg, eos));
+        self.times.density += ms(t);
+
+        let t = Instant::now();
+        self.touches.resize(p.len(), false);
+        let (kv, ks, touches) = (&self.viscosity_k, &self.tension_k, &mut self.touches);
+        with_kernel!(&self.pressure_k, |k| {
+            forces_pass(k, kv, ks, nb, p, cfg, touches);
+            traction_pass(k, kv, nb, p, cfg, touches);
+        });
+        self.times.forces += ms(t);
+    }
+
+    /// Recomputes ψ of every static particle with the density kernel.
+    pub fn compute_psi(&mut self, p: &mut Particles) {
+        compute_psi(&self.density_k, p, self.cfg.radius, self.cfg.rho0);
+    }
+}
+
+/// ψ_b = ρ0 / Σ_k W(x_b − x_k) over static neighbors, with a search of its own (set-up only).
+pub(crate) fn compute_psi(k: &KernelImpl, p: &mut Particles, radius: f32, rho0: f32) {
+    let mut grid = SortedGrid::default();
+    let mut nb = Neighborhoods::default();
+    let phase = &p.phase;
+    grid.find_where(&p.position, radius, &|i| !phase[i].is_dynamic(), &mut nb);
+    with_kernel!(k, |kk| psi_pass(kk, &nb, p, rho0));
+}

@@ -1,0 +1,181 @@
+//! Accelerations of dynamic particles: pressure (Müller eq. 10 or the momentum-conserving
+//! form, written for particles of different masses after Solenthaler & Pajarola 2008 so a
+//! heavy sediment grain feels buoyancy −V∇p and sinks), viscosity (eq. 14), Monaghan artificial viscosity, colour-field surface tension
+//! (eqs. 15–19, whose gradient is also the surface normal renderers use), boundary pressure
+//! and friction (Akinci et al. 2012), gravity. And the equal-and-opposite force on static
+//! particles (`traction`), which erosion wears solids with.
+
+use super::config::Config;
+use crate::kernels::{KernelImpl, SphKernel};
+use glam::Vec3A;
+use rayon::prelude::*;
+use spherode_core::pipeline::PressureForm;
+use spherode_core::{Neighborhoods, Particles};
+
+/// Acceleration of dynamic particle i from static particle b at offset `d` = x_i − x_b:
+/// −(ρ0_i/ρ0) ψ_b (p_i/ρ_i²) ∇W_ib (Akinci's boundary pressure) plus wall friction in the
+/// form of eq. 14 with the wall's volume ψ_b/ρ0 and zero wall velocity. The same function
+/// gives the reaction on b, so the two cancel exactly.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn wall_accel<P: SphKernel>(
+    kp: &P,
+    kv: &KernelImpl,
+    cfg: &Config,
+    d: Vec3A,
+    r: f32,
+    psi_b: f32,
+    p_i: f32,
+    rho_i: f32,
+    rest_i: f32,
+    v_i: Vec3A,
+) -> Vec3A {
+    let pressure = kp.grad(d, r) * (-(rest_i / cfg.rho0) * psi_b * p_i / (rho_i * rho_i));
+    let friction = v_i * (-cfg.wall_mu * psi_b / (cfg.rho0 * rho_i) * kv.lap(r));
+    pressure + friction
+}
+
+/// Fills `acceleration` and `normal` of dynamic particles, and marks in `touches` those
+/// with a static neighbor (whose reactions [`traction_pass`] then collects).
+pub(crate) fn forces_pass<P: SphKernel>(
+    kp: &P,
+    kv: &KernelImpl,
+    ks: &KernelImpl,
+    nb: &Neighborhoods,
+    p: &mut Particles,
+    cfg: &Config,
+    touches: &mut [bool],
+) {
+    let (pos, vel, mass, phase, psi, rho, pres) =
+        (&p.position, &p.velocity, &p.mass, &p.phase, &p.psi, &p.density, &p.pressure);
+    let ls = 0.5 * cfg.h;
+    (&mut p.acceleration, &mut p.normal, touches).into_par_iter().with_min_len(128).enumerate().for_each(
+        |(i, (acc, nrm, touch))| {
+            let ph = phase[i];
+            if !ph.is_dynamic() {
+                *acc = Vec3A::ZERO;
+                *touch = false;
+                return;
+            }
+            let (xi, vi, ri, pi) = (pos[i], vel[i], rho[i], pres[i]);
+            let rest_i = cfg.rest_density(ph, mass[i]);
+            let mi = mass[i];
+            // (m_i/ρ_i)² p_i: Solenthaler & Pajarola's multiphase form of the momentum
+            // pressure force, identical to m_j(p_i/ρ_i² + p_j/ρ_j²) for equal masses.
+            let vol_i = mi / ri;
+            let vi2p = vol_i * vol_i * pi;
+            let mut a_p = Vec3A::ZERO;
+            let mut a_v = Vec3A::ZERO;
+            let mut a_art = Vec3A::ZERO;
+            let mut a_w = Vec3A::ZERO;
+            let mut n = Vec3A::ZERO;
+            let mut lap_c = 0.0f32;
+            let mut wall = false;
+            for &j in nb.of(i) {
+                let j = j as usize;
+                let d = xi - pos[j];
+                let r = d.length();
+                if !phase[j].is_dynamic() {
+                    wall = true;
+                    a_w += wall_accel(kp, kv, cfg, d, r, psi[j], pi, ri, rest_i, vi);
+                    continue;
+                }
+                let (mj, rj, pj) = (mass[j], rho[j], pres[j]);
+                let g = kp.grad(d, r);
+                match cfg.form {
+                    PressureForm::Momentum => {
+                        let vj = mj / rj;
+                        a_p -= g * ((vi2p + vj * vj * pj) / mi)
+                    }
+                    PressureForm::Symmetric => a_p -= g * (mj * (pi + pj) / (2.0 * rj * ri)),
+                }
+                let vol_j = mj / rj;
+                let dv = vel[j] - vi;
+                a_v += dv * (vol_j * kv.lap(r));
+                if cfg.alpha > 0.0 {
+                    let vr = -dv.dot(d);
+                    if vr < 0.0 {
+                        let mu_ij = ls * vr / (r * r + 0.01 * ls * ls);
+                        let pi_ij = -cfg.alpha * cfg.c * mu_ij / (0.5 * (ri + rj));
+                        a_art -= g * (mj * pi_ij);
+                    }
+                }
+                n += ks.grad(d, r) * vol_j;
+                lap_c += ks.lap(r) * vol_j;
+            }
+            let mut a = a_p + a_v * (cfg.mu / ri) + a_art + a_w + cfg.gravity;
+            let nl = n.length();
+            if cfg.sigma > 0.0 && nl > cfg.threshold {
+                a -= n * (cfg.sigma * lap_c / (nl * ri));
+            }
+            *acc = a;
+            *nrm = n;
+            *touch = wall;
+        },
+    );
+}
+
+/// traction_b = −Σ_i m_i a_{i←b} over the dynamic particles i touching static b. Serial, in
+/// particle order, over the few particles that touch a wall: deterministic, and walls need no
+/// neighbor lists of their own.
+pub(crate) fn traction_pass<P: SphKernel>(
+    kp: &P,
+    kv: &KernelImpl,
+    nb: &Neighborhoods,
+    p: &mut Particles,
+    cfg: &Config,
+    touches: &[bool],
+) {
+    for (i, t) in p.traction.iter_mut().enumerate() {
+        if !p.phase[i].is_dynamic() {
+            *t = Vec3A::ZERO;
+        }
+    }
+    for i in 0..p.len() {
+        if !touches[i] {
+            continue;
+        }
+        let (xi, vi, ri, pi, mi) =
+            (p.position[i], p.velocity[i], p.density[i], p.pressure[i], p.mass[i]);
+        let rest_i = cfg.rest_density(p.phase[i], mi);
+        for &b in nb.of(i) {
+            let b = b as usize;
+            if p.phase[b].is_dynamic() {
+                continue;
+            }
+            let d = xi - p.position[b];
+            let a = wall_accel(kp, kv, cfg, d, d.length(), p.psi[b], pi, ri, rest_i, vi);
+            p.traction[b] -= a * mi;
+        }
+    }
+}
+
+/// XSPH (Monaghan 1989): v_i += ε Σ_j (m_j / ρ̄_ij)(v_j − v_i) W_ij, computed into `out`
+/// and then added, so every particle sees the old velocities.
+pub(crate) fn xsph_pass<D: SphKernel>(
+    k: &D,
+    nb: &Neighborhoods,
+    p: &mut Particles,
+    eps: f32,
+    out: &mut Vec<Vec3A>,
+) {
+    out.resize(p.len(), Vec3A::ZERO);
+    let (pos, vel, mass, phase, rho) = (&p.position, &p.velocity, &p.mass, &p.phase, &p.density);
+    out.par_iter_mut().with_min_len(256).enumerate().for_each(|(i, o)| {
+        *o = Vec3A::ZERO;
+        if !phase[i].is_dynamic() {
+            return;
+        }
+        let (xi, vi, ri) = (pos[i], vel[i], rho[i]);
+        for &j in nb.of(i) {
+            let j = j as usize;
+            if j == i || !phase[j].is_dynamic() {
+                continue;
+            }
+            let r2 = (xi - pos[j]).length_squared();
+            *o += (vel[j] - vi) * (mass[j] / (0.5 * (ri + rho[j])) * k.w(r2.sqrt(), r2));
+        }
+        *o *= eps;
+    });
+    p.velocity.par_iter_mut().zip(out.par_iter()).for_each(|(v, o)| *v += *o);
+}

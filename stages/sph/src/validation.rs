@@ -1,0 +1,43 @@
+//! Measurements the validation scenes are judged by (dam-break front, hydrostatic
+//! pressure), shared by the tests, the benches and the app.
+
+use spherode_core::{Phase, World};
+
+/// The dam-break surge front: the largest x of any fluid particle (m).
+pub fn front_position(world: &World) -> f32 {
+    let p = &world.particles;
+    (0..p.len()).filter(|&i| p.phase[i] == Phase::Fluid).map(|i| p.position[i].x).fold(f32::NEG_INFINITY, f32::max)
+}
+
+/// The highest fluid particle (m): the free-surface height of a tank at rest.
+pub fn surface_height(world: &World) -> f32 {
+    let p = &world.particles;
+    (0..p.len()).filter(|&i| p.phase[i] == Phase::Fluid).map(|i| p.position[i].y).fold(f32::NEG_INFINITY, f32::max)
+}
+
+/// Mean pressure of the fluid particles whose height lies in [y0, y1) (Pa); `None` if none.
+pub fn mean_pressure_in_band(world: &World, y0: f32, y1: f32) -> Option<f32> {
+    let p = &world.particles;
+    let (mut s, mut n) = (0.0f64, 0usize);
+    for i in 0..p.len() {
+        if p.phase[i] == Phase::Fluid && p.position[i].y >= y0 && p.position[i].y < y1 {
+            s += p.pressure[i] as f64;
+            n += 1;
+        }
+    }
+    (n > 0).then(|| (s / n as f64) as f32)
+}
+
+/// Total momentum Σ m v of the dynamic particles (kg·m/s), in f64.
+pub fn momentum(world: &World) -> [f64; 3] {
+    let p = &world.particles;
+    let mut m = [0.0f64; 3];
+    for i in 0..p.len() {
+        if p.phase[i].is_dynamic() {
+            for (a, out) in m.iter_mut().enumerate() {
+                *out += p.mass[i] as f64 * p.velocity[i][a] as f64;
+            }
+        }
+    }
+    m
+}

@@ -1,0 +1,79 @@
+//! The same seed gives bit-identical worlds on 1 and 2 threads, and a world handed to a new
+//! solver mid-run (a checkpoint) continues exactly as the uninterrupted run.
+
+mod common;
+
+use glam::Vec3;
+use spherode_core::{Pipeline, Solver, World};
+use spherode_sph::{build_world, CpuSolver};
+
+fn scene() -> Pipeline {
+    let mut p = common::pipeline("dam_break");
+    p.scene.domain.max.x = 0.12;
+    p.sph.reorder_every = 7;
+    p
+}
+
+fn run(p: &Pipeline, threads: usize, steps: u64) -> World {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        let reg = common::registry();
+        let mut world = build_world(p, &[]).unwrap();
+        let mut solver = CpuSolver::new(p, &reg, &world).unwrap();
+        for _ in 0..steps {
+            solver.step(&mut world).unwrap();
+        }
+        world
+    })
+}
+
+#[test]
+fn one_and_two_threads_agree_bit_for_bit() {
+    let p = scene();
+    let (a, b) = (run(&p, 1, 40), run(&p, 2, 40));
+    assert!(a.particles.velocity.iter().any(|v| v.length() > 0.0));
+    assert_eq!(a, b);
+}
+
+#[test]
+fn all_searches_and_integrators_give_identical_or_sane_runs() {
+    let mut p = scene();
+    let reference = run(&p, 2, 15);
+    for search in ["hash_grid", "brute_force"] {
+        p.sph.neighbor_search.kind = search.into();
+        p.sph.reorder_every = 0;
+        let mut q = scene();
+        q.sph.reorder_every = 0;
+        let (w, r) = (run(&p, 2, 15), run(&q, 2, 15));
+        assert_eq!(w, r, "{search} equals sorted_grid on the same particle order");
+    }
+    for integ in ["symplectic_euler", "velocity_verlet"] {
+        let mut q = scene();
+        q.sph.integrator.kind = integ.into();
+        let w = run(&q, 2, 15);
+        let (x, y) = (w.particles.kinetic_energy(), reference.particles.kinetic_energy());
+        assert!((x - y).abs() <= 0.2 * y, "{integ}: kinetic energy {x} vs {y}");
+    }
+}
+
+#[test]
+fn resume_equals_uninterrupted() {
+    let p = scene();
+    let reg = common::registry();
+    let mut world = build_world(&p, &[]).unwrap();
+    let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
+    for _ in 0..20 {
+        solver.step(&mut world).unwrap();
+    }
+    // The checkpoint: the world alone, through serde, into a fresh solver.
+    let text = ron::to_string(&world).unwrap();
+    let mut resumed: World = ron::from_str(&text).unwrap();
+    assert_eq!(resumed, world, "World round-trips through RON exactly");
+    let mut fresh = CpuSolver::new(&p, &reg, &resumed).unwrap();
+    for _ in 0..15 {
+        solver.step(&mut world).unwrap();
+        fresh.step(&mut resumed).unwrap();
+    }
+    assert_eq!(world, resumed);
+    let _ = Vec3::ZERO;
+}

@@ -1,0 +1,55 @@
+//! The pipelines this crate owns parse, pass validation, name registered stages, and build.
+
+mod common;
+
+use spherode_core::pipeline::{validate_physics, validate_stages};
+use spherode_core::Phase;
+use spherode_sph::{build_world, CpuSolver};
+
+#[test]
+fn sph_pipelines_parse_validate_and_build() {
+    let reg = common::registry();
+    for name in ["dam_break", "hydrostatic", "drop", "bench_32k"] {
+        let p = common::pipeline(name);
+        validate_physics(&p).unwrap_or_else(|e| panic!("{name}: {e}"));
+        validate_stages(&p, &reg).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let world = build_world(&p, &[]).unwrap();
+        CpuSolver::new(&p, &reg, &world).unwrap();
+        if name == "bench_32k" {
+            assert_eq!(world.particles.count(Phase::Fluid), 32_768);
+            assert_eq!(p.sph.support_ratio * p.scene.spacing, 0.05);
+        }
+    }
+    let db = common::pipeline("dam_break");
+    let a = db.scene.fluid[0].max.x - db.scene.fluid[0].min.x;
+    assert!((a - 0.05715).abs() < 1e-6 && ((db.scene.fluid[0].max.y - 2.0 * a).abs() < 1e-6));
+    assert!(db.run.fps >= 30.0);
+    let t_end = db.run.duration * (2.0 * 9.81 / a as f64).sqrt();
+    assert!(t_end >= 3.0, "dam break reaches T = {t_end}");
+}
+
+#[test]
+fn surface_tension_rounds_the_drop() {
+    use spherode_core::Solver;
+    let p = common::pipeline("drop");
+    let reg = common::registry();
+    let mut world = build_world(&p, &[]).unwrap();
+    let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
+    // Spread of the distance from the centre among surface particles: a cube's corners stick
+    // out (√3 × the face distance); a sphere has one radius.
+    let roundness = |w: &spherode_core::World| {
+        let c = w.particles.position.iter().copied().sum::<glam::Vec3A>() / w.particles.len() as f32;
+        let r: Vec<f32> = w.particles.position.iter().map(|x| (*x - c).length()).collect();
+        let max = r.iter().copied().fold(0.0, f32::max);
+        let outer: Vec<f32> = r.iter().copied().filter(|&x| x > 0.8 * max).collect();
+        let mean = outer.iter().sum::<f32>() / outer.len() as f32;
+        max / mean
+    };
+    let before = roundness(&world);
+    while world.time < 0.1 {
+        solver.step(&mut world).unwrap();
+    }
+    let after = roundness(&world);
+    assert!(after < before, "corners pulled in: {before} → {after}");
+    assert!(world.particles.normal.iter().any(|n| n.length() > 0.0), "colour-field normals stored");
+}
