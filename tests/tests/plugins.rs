@@ -342,3 +342,28 @@ fn a_pipeline_names_its_plugins_and_their_stages() {
     assert_eq!(loaded[0].path, path);
     assert!(reg.check::<KernelKind>(&p.sph.kernels.density).is_ok());
 }
+
+#[test]
+fn a_pipeline_using_wendland_c2_runs_on_the_cpu_solver() {
+    use spherode_core::Solver;
+    let mut p = spherode_core::pipeline::load_pipeline(&spherode_tests::root_file("pipelines/hydrostatic.ron"))
+        .expect("hydrostatic pipeline");
+    p.plugins = vec![wendland()];
+    p.sph.kernels.density = "wendland.c2".into();
+    p.sph.kernels.pressure = "wendland.c2".into();
+    let mut reg = Registry::new();
+    spherode_sph::register_builtin(&mut reg);
+    load_plugins(&p.plugins, &mut reg).unwrap();
+    spherode_core::pipeline::validate_stages(&p, &reg).unwrap();
+    let mut world = spherode_sph::build_world(&p, &[]).unwrap();
+    let mut solver = spherode_sph::CpuSolver::new(&p, &reg, &world).expect("solver with a plugin kernel");
+    let mut last = None;
+    for _ in 0..150 {
+        last = Some(solver.step(&mut world).expect("step"));
+    }
+    let s = last.unwrap();
+    // A tank at rest stays at rest and near its rest density with the plugin's kernel.
+    assert!(s.max_speed < 0.5, "max speed {}", s.max_speed);
+    assert!(s.density_error < 0.05, "density error {}", s.density_error);
+    assert!(world.particles.len() > 500);
+}

@@ -24,7 +24,9 @@ pub fn apply_overrides(pipeline: &Pipeline, sets: &[String]) -> Result<Pipeline>
             Ok(v) => v,
             Err(_) => Value::String(raw.to_string()),
         };
-        let slot = find_slot(&mut root, path)
+        // `solids[0].scale` and `solids.0.scale` name the same key.
+        let path = path.replace('[', ".").replace(']', "");
+        let slot = find_slot(&mut root, &path)
             .map_err(|m| Error::Invalid(format!("--set {set}: {m}")))?;
         *slot = match (&*slot, value) {
             (Value::Option(_), v @ Value::Option(_)) => v,
@@ -101,7 +103,7 @@ mod tests {
                 "scene.spacing=0.05".into(),
                 "sph.neighbor_search.kind=hash_grid".into(),
                 "sph.backend=wgpu".into(),
-                "scene.fluid.0.max=(0.3, 0.2, 0.1)".into(),
+                "scene.fluid[0].max=(0.3, 0.2, 0.1)".into(),
                 "run.max_steps=10".into(),
                 "name=\"x y\"".into(),
             ],

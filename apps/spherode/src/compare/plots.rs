@@ -138,20 +138,17 @@ fn metric(buf: &mut [u8], w: u32, h: u32, rows: &[VariantResult]) -> Plot<()> {
         })
         .collect();
     let dam = series[0].2.starts_with("surge");
-    let reference = if dam { martin_moyce() } else { Vec::new() };
-    let pts = series.iter().flat_map(|s| s.1.iter()).chain(reference.iter());
-    let (mut x1, mut y0, mut y1) = (1e-9f64, f64::INFINITY, f64::NEG_INFINITY);
-    for &(x, y) in pts.clone() {
+    let simulated = series.iter().flat_map(|s| s.1.iter());
+    let x1 = simulated.clone().map(|p| p.0).fold(1e-9, f64::max) * if dam { 1.1 } else { 1.0 };
+    // The reference only over the simulated range.
+    let reference: Vec<(f64, f64)> =
+        if dam { martin_moyce().into_iter().filter(|p| p.0 <= x1).collect() } else { Vec::new() };
+    let (mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &(_, y) in simulated.chain(reference.iter()) {
         if y.is_finite() {
             y0 = y0.min(y);
             y1 = y1.max(y);
         }
-        x1 = x1.max(x);
-    }
-    if dam {
-        // Show the reference only over the simulated range (plus a little).
-        let sim_max = series.iter().flat_map(|s| s.1.iter()).map(|p| p.0).fold(1e-9, f64::max);
-        x1 = sim_max * 1.1;
     }
     if !(y0.is_finite() && y1 > y0) {
         y0 = 0.0;
@@ -174,7 +171,7 @@ fn metric(buf: &mut [u8], w: u32, h: u32, rows: &[VariantResult]) -> Plot<()> {
     if dam {
         chart
             .draw_series(
-                reference.iter().filter(|p| p.0 <= x1).map(|&p| Circle::new(p, 4, BLACK.filled())),
+                reference.iter().map(|&p| Circle::new(p, 4, BLACK.filled())),
             )?
             .label("Martin & Moyce 1952")
             .legend(|(x, y)| Circle::new((x + 8, y), 4, BLACK.filled()));

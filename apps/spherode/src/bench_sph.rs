@@ -1,0 +1,81 @@
+//! `spherode bench sph`: solver throughput on the benchmark scene for each neighbor search,
+//! with the split by phase, at one or more particle counts.
+
+use spherode_core::{Phase, PhaseTimes, Registry, Solver};
+use spherode_sph::{bench, build_world, CpuSolver};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Options of `spherode bench sph`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct BenchSphArgs {
+    /// Fluid particle counts to run (comma separated); the scene is bench_32k scaled.
+    #[arg(long, value_delimiter = ',', default_value = "32768")]
+    pub particles: Vec<usize>,
+    /// Timed steps per run (after the warm-up).
+    #[arg(long, default_value_t = 50)]
+    pub steps: u64,
+    /// Untimed steps first, so buffers are sized and caches warm.
+    #[arg(long, default_value_t = 5)]
+    pub warmup: u64,
+    /// Neighbor searches to compare (comma separated).
+    #[arg(long, value_delimiter = ',', default_value = "sorted_grid,hash_grid")]
+    pub neighbor_search: Vec<String>,
+    /// Pipeline to scale instead of the built-in bench_32k.
+    #[arg(long)]
+    pub pipeline: Option<PathBuf>,
+}
+
+/// Runs the benchmark and prints one line per (particle count, neighbor search).
+pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
+    let base = match &args.pipeline {
+        Some(path) => spherode_core::pipeline::load_pipeline(path)?,
+        None => bench::bench_32k()?,
+    };
+    println!(
+        "{} rayon threads; {} timed steps after {} warm-up steps",
+        rayon::current_num_threads(),
+        args.steps,
+        args.warmup
+    );
+    println!(
+        "{:>9} {:>9} {:>13} {:>9} {:>12} {:>10} | ms/step: {:>9} {:>8} {:>8} {:>9}",
+        "fluid", "total", "search", "steps/s", "Mpart-st/s", "ns/pt-st", "neighbors", "density", "forces", "integrate"
+    );
+    for &n in &args.particles {
+        let p0 = bench::scaled(&base, n);
+        for search in &args.neighbor_search {
+            let mut p = p0.clone();
+            p.sph.neighbor_search.kind = search.clone();
+            let mut world = build_world(&p, &[])?;
+            let fluid = world.particles.count(Phase::Fluid);
+            let mut solver = CpuSolver::new(&p, registry, &world)?;
+            for _ in 0..args.warmup {
+                solver.step(&mut world)?;
+            }
+            let mut times = PhaseTimes::default();
+            let start = Instant::now();
+            for _ in 0..args.steps {
+                times.accumulate(&solver.step(&mut world)?.times);
+            }
+            let secs = start.elapsed().as_secs_f64();
+            let steps_per_s = args.steps as f64 / secs;
+            let pps = steps_per_s * fluid as f64;
+            let per = |x: f64| x / args.steps as f64;
+            println!(
+                "{:>9} {:>9} {:>13} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>9.2}",
+                fluid,
+                world.particles.len(),
+                search,
+                steps_per_s,
+                pps / 1e6,
+                1e9 / pps,
+                per(times.neighbors),
+                per(times.density),
+                per(times.forces),
+                per(times.integrate + times.erosion),
+            );
+        }
+    }
+    Ok(())
+}
