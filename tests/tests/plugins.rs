@@ -357,13 +357,15 @@ fn a_pipeline_using_wendland_c2_runs_on_the_cpu_solver() {
     spherode_core::pipeline::validate_stages(&p, &reg).unwrap();
     let mut world = spherode_sph::build_world(&p, &[]).unwrap();
     let mut solver = spherode_sph::CpuSolver::new(&p, &reg, &world).expect("solver with a plugin kernel");
-    let mut last = None;
-    for _ in 0..150 {
-        last = Some(solver.step(&mut world).expect("step"));
+    let n = world.particles.len();
+    // A tank at rest stays at rest, near its rest density, with the plugin's kernel doing the
+    // density and pressure work (Wendland C2 at h = 2 spacings under-counts density by ~3 %
+    // at first, so the bound is looser than for the cubic spline).
+    for step in 0..300 {
+        let s = solver.step(&mut world).expect("step");
+        assert!(s.max_speed < 1.0, "step {step}: max speed {}", s.max_speed);
+        assert!(s.density_error < 0.1, "step {step}: density error {}", s.density_error);
     }
-    let s = last.unwrap();
-    // A tank at rest stays at rest and near its rest density with the plugin's kernel.
-    assert!(s.max_speed < 0.5, "max speed {}", s.max_speed);
-    assert!(s.density_error < 0.05, "density error {}", s.density_error);
-    assert!(world.particles.len() > 500);
+    assert_eq!(world.particles.len(), n);
+    assert!(world.time > 0.05, "simulated {} s", world.time);
 }

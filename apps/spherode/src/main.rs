@@ -65,6 +65,12 @@ enum BenchCommand {
 }
 
 fn main() -> ExitCode {
+    // A bug should still read as a message, not a backtrace (unless RUST_BACKTRACE asks).
+    if std::env::var_os("RUST_BACKTRACE").is_none() {
+        std::panic::set_hook(Box::new(|info| {
+            eprintln!("error: internal error in spherode: {info}; please report it");
+        }));
+    }
     let cli = Cli::parse();
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,

@@ -191,10 +191,14 @@ impl Renderer for CpuSplat {
         }
         let rays = Rays::new(camera);
         let lights = ViewLights::new(lighting, &camera.view());
+        let t0 = std::time::Instant::now();
         self.project(splats, camera, &rays);
+        let t1 = t0.elapsed();
         let tiles_x = w.div_ceil(TILE_W);
         let tiles_y = h.div_ceil(BAND);
         self.bin(tiles_x, tiles_y);
+        let t2 = t0.elapsed();
+        eprintln!("items {}", self.tile_items.len());
 
         let mut image = Image::filled(w, h, encode_pixel(lighting.background))?;
         let (projected, starts, items) = (&self.projected, &self.tile_start, &self.tile_items);
@@ -234,6 +238,7 @@ impl Renderer for CpuSplat {
                 }
             }
         });
+        eprintln!("project {:?} bin {:?} total {:?}", t1, t2, t0.elapsed());
         Ok(image)
     }
 }

@@ -1,0 +1,125 @@
+//! `spherode compare` end to end: one row per combination, errors that list valid choices,
+//! a report that says where the numbers come from.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const SCENE: &str = r#"(
+    name: "cmp",
+    seed: 3,
+    scene: (
+        domain: (min: (0.0, 0.0, 0.0), max: (0.2, 0.12, 0.03)),
+        spacing: 0.01,
+        fluid: [(min: (0.0, 0.0, 0.0), max: (0.05, 0.1, 0.03))],
+    ),
+    render: Some((renderer: (kind: "cpu_splat"), width: 64, height: 48, video: false)),
+)"#;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn spherode(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_spherode")).args(args).current_dir(root()).output().unwrap()
+}
+
+fn setup(name: &str) -> (PathBuf, String) {
+    let d = std::env::temp_dir().join(format!("spherode-compare-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let p = d.join("cmp.ron");
+    std::fs::write(&p, SCENE).unwrap();
+    (d, p.to_str().unwrap().to_string())
+}
+
+#[test]
+fn one_row_per_combination_with_sane_values() {
+    let (d, p) = setup("rows");
+    let out = d.join("out");
+    let o = spherode(&[
+        "-q", "compare", &p,
+        "--vary", "sph.neighbor_search.kind=hash_grid,sorted_grid",
+        "--vary", "sph.kernels.pressure=spiky,cubic_spline",
+        "--steps", "20", "--repeat", "2", "--out", out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 1 + 4, "{csv}");
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for (line, label) in lines[1..].iter().zip([
+        "hash_grid / spiky",
+        "hash_grid / cubic_spline",
+        "sorted_grid / spiky",
+        "sorted_grid / cubic_spline",
+    ]) {
+        assert!(line.starts_with(&format!("\"{label}\",")), "{line}");
+        let f: Vec<&str> = line.split(',').collect();
+        let ms: f64 = f[col("ms_total")].parse().unwrap();
+        let rate: f64 = f[col("particle_steps_per_s")].parse().unwrap();
+        let err: f64 = f[col("density_error")].parse().unwrap();
+        let steps: u64 = f[col("steps")].parse().unwrap();
+        assert!(ms > 0.0 && ms.is_finite() && rate > 0.0, "{line}");
+        assert!((0.0..0.5).contains(&err), "{line}");
+        assert_eq!(steps, 20);
+    }
+    // The same kernel with a different neighbor search gives the same physics.
+    let ke = col("ke_rel_diff_vs_first");
+    let same_physics: f64 = lines[3].split(',').nth(ke).unwrap().parse().unwrap();
+    assert!(same_physics.abs() < 1e-3, "sorted_grid/spiky vs hash_grid/spiky: {same_physics}");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("- machine: ") && report.contains("- build profile: "), "{report}");
+    for f in ["phases.png", "metric.png", "frames.png"] {
+        assert!(out.join(f).metadata().unwrap().len() > 1000, "{f}");
+    }
+}
+
+#[test]
+fn unknown_vary_key_lists_the_valid_ones() {
+    let (_, p) = setup("badkey");
+    let o = spherode(&["compare", &p, "--vary", "sph.neighbour_search.kind=a,b"]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("unknown key 'neighbour_search'") && err.contains("neighbor_search"), "{err}");
+}
+
+#[test]
+fn unknown_vary_value_lists_the_valid_ones() {
+    let (_, p) = setup("badvalue");
+    let o = spherode(&["compare", &p, "--vary", "sph.neighbor_search.kind=sorted_grid,octree"]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("'octree'") && err.contains("brute_force, hash_grid, sorted_grid"), "{err}");
+}
+
+#[test]
+fn samplers_compare_on_the_bunny() {
+    let (d, _) = setup("samplers");
+    let out = d.join("out");
+    let o = spherode(&[
+        "-q", "compare", "pipelines/compare_samplers.ron",
+        "--vary", "sample.sampler.kind=cdf,alias,poisson_disk",
+        "--set", "sample.count=5000", "--set", "render.width=64", "--set", "render.height=48",
+        "--repeat", "1", "--out", out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3);
+    for r in &rows {
+        assert_eq!(r[1], "5000");
+        let max_dist: f64 = r[5].parse().unwrap();
+        assert!(max_dist < 1e-4, "points lie on the mesh: {r:?}");
+    }
+    let min_spacing = |r: &Vec<&str>| r[6].parse::<f64>().unwrap();
+    assert!(min_spacing(&rows[2]) > 5.0 * min_spacing(&rows[1]), "blue noise spaces points out");
+}
+
+#[test]
+fn mixing_sample_and_solver_keys_is_refused() {
+    let (_, p) = setup("mixed");
+    let o = spherode(&["compare", &p, "--vary", "sample.count=1,2", "--vary", "sph.xsph=0,0.1"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("separate comparisons"));
+}
