@@ -48,7 +48,11 @@ impl LoadedPlugin {
     }
 
     /// Builds neighbor search `name` as its concrete adapter.
-    pub fn create_neighbor_search(&self, name: &str, params: &ron::Value) -> Result<ForeignNeighborSearch> {
+    pub fn create_neighbor_search(
+        &self,
+        name: &str,
+        params: &ron::Value,
+    ) -> Result<ForeignNeighborSearch> {
         let vt = self.find(&self.searches, NeighborSearchKind::KIND, name)?;
         ForeignNeighborSearch::create(&self.path, name, vt, params)
     }
@@ -60,10 +64,19 @@ impl LoadedPlugin {
     }
 
     fn find<T>(&self, list: &[(String, &'static T)], kind: &str, name: &str) -> Result<&'static T> {
-        list.iter().find(|(n, _)| n == name).map(|(_, vt)| *vt).ok_or_else(|| {
-            let known: Vec<&str> = list.iter().map(|(n, _)| n.as_str()).collect();
-            plugin_error(&self.path, format!("no {kind} '{name}' in this plugin; it has: {}", known.join(", ")))
-        })
+        list.iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, vt)| *vt)
+            .ok_or_else(|| {
+                let known: Vec<&str> = list.iter().map(|(n, _)| n.as_str()).collect();
+                plugin_error(
+                    &self.path,
+                    format!(
+                        "no {kind} '{name}' in this plugin; it has: {}",
+                        known.join(", ")
+                    ),
+                )
+            })
     }
 }
 
@@ -71,78 +84,114 @@ impl LoadedPlugin {
 ///
 /// Every failure is an [`crate::Error::Plugin`] naming the file: missing file, not a library,
 /// no entry symbol, ABI version or table size mismatch (both values stated), a malformed
-/// table, or a stage name already registered (nothing is registered then).
+/// table, or a stage name already registered. All names and summaries are read and checked
+/// before anything is registered, so a refused plugin leaves the registry as it was.
 pub fn load_plugin(path: &Path, registry: &mut Registry) -> Result<LoadedPlugin> {
     let checked = library::open(path)?;
     let prefix = &checked.name;
-    let mut plugin = LoadedPlugin {
+    // SAFETY (all three): names and summaries are static C strings of the checked plugin.
+    let kernels = unsafe { describe(path, prefix, checked.kernels, |t| (t.name, t.summary))? };
+    let searches = unsafe { describe(path, prefix, checked.searches, |t| (t.name, t.summary))? };
+    let samplers = unsafe { describe(path, prefix, checked.samplers, |t| (t.name, t.summary))? };
+    precheck::<KernelKind, _>(path, registry, &kernels)?;
+    precheck::<NeighborSearchKind, _>(path, registry, &searches)?;
+    precheck::<SamplerKind, _>(path, registry, &samplers)?;
+
+    let plugin = Arc::new(LoadedPlugin {
         name: prefix.clone(),
         path: path.to_path_buf(),
-        stages: Vec::new(),
-        kernels: Vec::new(),
-        searches: Vec::new(),
-        samplers: Vec::new(),
-    };
-    // SAFETY (all three): stage names and summaries are static C strings of the plugin.
-    for vt in checked.kernels {
-        let name = unsafe { stage_name(path, prefix, vt.name)? };
-        plugin.kernels.push((name, vt));
-    }
-    for vt in checked.searches {
-        let name = unsafe { stage_name(path, prefix, vt.name)? };
-        plugin.searches.push((name, vt));
-    }
-    for vt in checked.samplers {
-        let name = unsafe { stage_name(path, prefix, vt.name)? };
-        plugin.samplers.push((name, vt));
-    }
-    precheck::<KernelKind>(path, registry, &plugin.kernels)?;
-    precheck::<NeighborSearchKind>(path, registry, &plugin.searches)?;
-    precheck::<SamplerKind>(path, registry, &plugin.samplers)?;
-
-    let shared = Arc::new(plugin.clone());
-    for (name, vt) in &plugin.kernels {
-        let (p, n) = (shared.clone(), name.clone());
-        // SAFETY: static C string of the plugin.
-        let summary = unsafe { c_str(path, vt.summary, "summary")? };
+        stages: kernels
+            .iter()
+            .map(|d| (KernelKind::KIND, d.name.clone()))
+            .chain(
+                searches
+                    .iter()
+                    .map(|d| (NeighborSearchKind::KIND, d.name.clone())),
+            )
+            .chain(samplers.iter().map(|d| (SamplerKind::KIND, d.name.clone())))
+            .collect(),
+        kernels: strip(&kernels),
+        searches: strip(&searches),
+        samplers: strip(&samplers),
+    });
+    let origin = || Origin::Plugin(path.to_path_buf());
+    for d in &kernels {
+        let (p, n) = (plugin.clone(), d.name.clone());
         registry.register::<KernelKind>(
-            name,
-            &summary,
-            Origin::Plugin(path.to_path_buf()),
+            &d.name,
+            &d.summary,
+            origin(),
             Arc::new(move |params| Ok(Box::new(p.create_kernel(&n, params)?))),
         )?;
-        plugin.stages.push((KernelKind::KIND, name.clone()));
     }
-    for (name, vt) in &plugin.searches {
-        let (p, n) = (shared.clone(), name.clone());
-        // SAFETY: static C string of the plugin.
-        let summary = unsafe { c_str(path, vt.summary, "summary")? };
+    for d in &searches {
+        let (p, n) = (plugin.clone(), d.name.clone());
         registry.register::<NeighborSearchKind>(
-            name,
-            &summary,
-            Origin::Plugin(path.to_path_buf()),
+            &d.name,
+            &d.summary,
+            origin(),
             Arc::new(move |params| Ok(Box::new(p.create_neighbor_search(&n, params)?))),
         )?;
-        plugin.stages.push((NeighborSearchKind::KIND, name.clone()));
     }
-    for (name, vt) in &plugin.samplers {
-        let (p, n) = (shared.clone(), name.clone());
-        // SAFETY: static C string of the plugin.
-        let summary = unsafe { c_str(path, vt.summary, "summary")? };
+    for d in &samplers {
+        let (p, n) = (plugin.clone(), d.name.clone());
         registry.register::<SamplerKind>(
-            name,
-            &summary,
-            Origin::Plugin(path.to_path_buf()),
+            &d.name,
+            &d.summary,
+            origin(),
             Arc::new(move |params| Ok(Box::new(p.create_sampler(&n, params)?))),
         )?;
-        plugin.stages.push((SamplerKind::KIND, name.clone()));
     }
-    Ok(plugin)
+    Ok((*plugin).clone())
+}
+
+/// (name, table) pairs, as [`LoadedPlugin`] keeps them.
+fn strip<T>(v: &[Described<T>]) -> Vec<(String, &'static T)> {
+    v.iter().map(|d| (d.name.clone(), d.vt)).collect()
+}
+
+/// A stage table with its namespaced name and summary read.
+struct Described<T: 'static> {
+    name: String,
+    summary: String,
+    vt: &'static T,
+}
+
+/// Reads every table's name (as `<plugin>.<stage>`) and summary.
+///
+/// # Safety
+/// The pointers `strings` picks must be null or NUL-terminated static strings.
+unsafe fn describe<T>(
+    path: &Path,
+    prefix: &str,
+    tables: &'static [T],
+    strings: impl Fn(&T) -> (*const std::ffi::c_char, *const std::ffi::c_char),
+) -> Result<Vec<Described<T>>> {
+    tables
+        .iter()
+        .map(|vt| {
+            let (name, summary) = strings(vt);
+            // SAFETY: forwarded from the caller.
+            unsafe {
+                Ok(Described {
+                    name: stage_name(path, prefix, name)?,
+                    summary: c_str(path, summary, "summary")?,
+                    vt,
+                })
+            }
+        })
+        .collect()
 }
 
 /// Loads every plugin in `paths`, in order, stopping at the first failure.
-pub fn load_plugins<P: AsRef<Path>>(paths: &[P], registry: &mut Registry) -> Result<Vec<LoadedPlugin>> {
-    paths.iter().map(|p| load_plugin(p.as_ref(), registry)).collect()
+pub fn load_plugins<P: AsRef<Path>>(
+    paths: &[P],
+    registry: &mut Registry,
+) -> Result<Vec<LoadedPlugin>> {
+    paths
+        .iter()
+        .map(|p| load_plugin(p.as_ref(), registry))
+        .collect()
 }
 
 /// `<plugin>.<stage>` from the stage's C name, which must be non-empty and dot-free.
@@ -153,24 +202,38 @@ unsafe fn stage_name(path: &Path, prefix: &str, p: *const std::ffi::c_char) -> R
     // SAFETY: forwarded from the caller.
     let stage = unsafe { c_str(path, p, "stage name")? };
     if stage.is_empty() || stage.contains('.') || stage.chars().any(char::is_whitespace) {
-        return Err(plugin_error(path, format!("stage name '{stage}' must be non-empty, without '.' or spaces")));
+        return Err(plugin_error(
+            path,
+            format!("stage name '{stage}' must be non-empty, without '.' or spaces"),
+        ));
     }
     Ok(format!("{prefix}.{stage}"))
 }
 
 /// Refuses the whole plugin, before registering anything, if one of its names is taken
 /// (by a built-in, another plugin, or itself twice).
-fn precheck<K: StageKind>(path: &Path, registry: &Registry, names: &[(String, &'static impl Sized)]) -> Result<()> {
-    for (i, (name, _)) in names.iter().enumerate() {
-        if names[..i].iter().any(|(n, _)| n == name) {
-            return Err(plugin_error(path, format!("declares {} '{name}' twice", K::KIND)));
+fn precheck<K: StageKind, T>(
+    path: &Path,
+    registry: &Registry,
+    stages: &[Described<T>],
+) -> Result<()> {
+    for (i, d) in stages.iter().enumerate() {
+        let name = &d.name;
+        if stages[..i].iter().any(|e| &e.name == name) {
+            return Err(plugin_error(
+                path,
+                format!("declares {} '{name}' twice", K::KIND),
+            ));
         }
         if registry.contains::<K>(name) {
             let from = match registry.origin::<K>(name) {
                 Some(Origin::Plugin(p)) => format!("by plugin {}", p.display()),
                 _ => "as a built-in".to_string(),
             };
-            return Err(plugin_error(path, format!("{} '{name}' is already registered {from}", K::KIND)));
+            return Err(plugin_error(
+                path,
+                format!("{} '{name}' is already registered {from}", K::KIND),
+            ));
         }
     }
     Ok(())

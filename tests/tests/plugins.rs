@@ -4,9 +4,7 @@
 use glam::{Vec3, Vec3A};
 use spherode_core::plugin_host::{load_plugin, load_plugins};
 use spherode_core::registry::{KernelKind, NeighborSearchKind, SamplerKind};
-use spherode_core::{
-    Error, Mesh, Neighborhoods, NormalSource, Origin, Registry, SampleRequest,
-};
+use spherode_core::{Error, Mesh, Neighborhoods, NormalSource, Origin, Registry, SampleRequest};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
@@ -25,7 +23,10 @@ const CRATES: [&str; 6] = [
 /// cargo also puts the cdylibs of the same build settings.
 fn profile_dir() -> PathBuf {
     let exe = std::env::current_exe().expect("test binary path");
-    exe.parent().and_then(Path::parent).expect("<target>/<profile>/deps/<binary>").to_path_buf()
+    exe.parent()
+        .and_then(Path::parent)
+        .expect("<target>/<profile>/deps/<binary>")
+        .to_path_buf()
 }
 
 /// Builds the plugin crates once (per test binary) with the same target dir and profile as
@@ -38,7 +39,10 @@ fn built() -> &'static Path {
         let profile = dir.file_name().unwrap().to_str().unwrap().to_string();
         let cargo = option_env!("CARGO").unwrap_or("cargo");
         let mut cmd = Command::new(cargo);
-        cmd.current_dir(spherode_tests::workspace_root()).arg("build").arg("--target-dir").arg(target);
+        cmd.current_dir(spherode_tests::workspace_root())
+            .arg("build")
+            .arg("--target-dir")
+            .arg(target);
         match profile.as_str() {
             "debug" => {}
             "release" => {
@@ -63,7 +67,11 @@ fn built() -> &'static Path {
 
 /// The library file of crate `stem` (underscored), e.g. `spherode_plugin_wendland`.
 fn lib(stem: &str) -> PathBuf {
-    built().join(format!("{}{stem}{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX))
+    built().join(format!(
+        "{}{stem}{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    ))
 }
 
 fn wendland() -> PathBuf {
@@ -106,12 +114,20 @@ fn wendland_loads_registers_namespaced_and_matches_the_formula() {
     let loaded = load_plugin(&path, &mut reg).expect("load wendland");
     assert_eq!(loaded.name, "wendland");
     assert_eq!(loaded.stages, vec![("kernel", "wendland.c2".to_string())]);
-    assert_eq!(reg.origin::<KernelKind>("wendland.c2"), Some(&Origin::Plugin(path.clone())));
+    assert_eq!(
+        reg.origin::<KernelKind>("wendland.c2"),
+        Some(&Origin::Plugin(path.clone()))
+    );
     let listed = reg.list();
-    let info = listed.iter().find(|s| s.name == "wendland.c2").expect("listed");
+    let info = listed
+        .iter()
+        .find(|s| s.name == "wendland.c2")
+        .expect("listed");
     assert!(info.summary.contains("Wendland C2"), "{}", info.summary);
 
-    let k = reg.create::<KernelKind>("wendland.c2", &unit()).expect("create wendland.c2");
+    let k = reg
+        .create::<KernelKind>("wendland.c2", &unit())
+        .expect("create wendland.c2");
     assert_eq!(k.name(), "wendland.c2");
     assert_eq!(k.support(), 1.0);
     let h = 0.04f32;
@@ -129,7 +145,10 @@ fn wendland_loads_registers_namespaced_and_matches_the_formula() {
         let r = q * h;
         let want = wendland_w(r as f64, h as f64);
         let got = k.w(r, h) as f64;
-        assert!((got - want).abs() <= 1e-5 * wendland_w(0.0, h as f64), "q={q}: {got} vs {want}");
+        assert!(
+            (got - want).abs() <= 1e-5 * wendland_w(0.0, h as f64),
+            "q={q}: {got} vs {want}"
+        );
     }
     // The gradient points from j to i and has the radial derivative's magnitude.
     let r = Vec3A::new(0.3, -0.2, 0.1) * h;
@@ -142,7 +161,11 @@ fn wendland_loads_registers_namespaced_and_matches_the_formula() {
     assert!(k.laplacian_w(0.0, h) < 0.0 && k.laplacian_w(0.9 * h, h) > 0.0);
 
     let wgsl = k.wgsl().expect("wendland ships WGSL");
-    for f in ["fn kernel_w(", "fn kernel_grad_w(", "fn kernel_laplacian_w("] {
+    for f in [
+        "fn kernel_w(",
+        "fn kernel_grad_w(",
+        "fn kernel_laplacian_w(",
+    ] {
         assert!(wgsl.contains(f), "WGSL lacks {f}");
     }
 }
@@ -158,10 +181,16 @@ fn batch_calls_fill_caller_owned_slices() {
     k.try_w_batch(&r, h, &mut out).unwrap();
     for (ri, o) in r.iter().zip(&out) {
         let want = wendland_w(*ri as f64, h as f64);
-        assert!((*o as f64 - want).abs() < 1e-5 * wendland_w(0.0, h as f64), "{o} vs {want}");
+        assert!(
+            (*o as f64 - want).abs() < 1e-5 * wendland_w(0.0, h as f64),
+            "{o} vs {want}"
+        );
     }
     let mut short = vec![0.0; 3];
-    assert!(k.try_w_batch(&r, h, &mut short).is_err(), "length mismatch is refused");
+    assert!(
+        k.try_w_batch(&r, h, &mut short).is_err(),
+        "length mismatch is refused"
+    );
 }
 
 #[test]
@@ -174,7 +203,11 @@ fn missing_file_is_refused() {
 #[test]
 fn a_file_that_is_not_a_library_is_refused() {
     let path = spherode_tests::temp_dir("plugin-garbage").join("libgarbage.so");
-    std::fs::write(&path, b"this is not an ELF file, just text pretending\n".repeat(50)).unwrap();
+    std::fs::write(
+        &path,
+        b"this is not an ELF file, just text pretending\n".repeat(50),
+    )
+    .unwrap();
     let msg = plugin_message(load_plugin(&path, &mut Registry::new()).unwrap_err(), &path);
     assert!(msg.contains("not a loadable library"), "{msg}");
 }
@@ -183,7 +216,10 @@ fn a_file_that_is_not_a_library_is_refused() {
 fn a_library_without_the_entry_symbol_is_refused() {
     let path = lib("spherode_testplugin_no_entry");
     let msg = plugin_message(load_plugin(&path, &mut Registry::new()).unwrap_err(), &path);
-    assert!(msg.contains("no entry symbol `spherode_plugin_entry`"), "{msg}");
+    assert!(
+        msg.contains("no entry symbol `spherode_plugin_entry`"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -208,12 +244,28 @@ fn a_table_of_another_size_is_refused() {
 fn create_failing_on_bad_params_shows_the_plugins_message() {
     let mut reg = Registry::new();
     load_plugins(&[wendland(), lib("spherode_plugin_cell_list")], &mut reg).unwrap();
-    let e = reg.create::<KernelKind>("wendland.c2", &params("(h: 2.0)")).err().unwrap().to_string();
-    assert!(e.contains("wendland.c2: create failed: wendland.c2 takes no params"), "{e}");
-    let e = reg.create::<NeighborSearchKind>("cell_list.grid", &params("(cell_factor: 0.5)")).err().unwrap();
+    let e = reg
+        .create::<KernelKind>("wendland.c2", &params("(h: 2.0)"))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("wendland.c2: create failed: wendland.c2 takes no params"),
+        "{e}"
+    );
+    let e = reg
+        .create::<NeighborSearchKind>("cell_list.grid", &params("(cell_factor: 0.5)"))
+        .err()
+        .unwrap();
     let e = e.to_string();
-    assert!(e.contains("cell_factor must be at least 1") && e.contains("got 0.5"), "{e}");
-    let e = reg.create::<NeighborSearchKind>("cell_list.grid", &params("(cel_factor: 2.0)")).err().unwrap();
+    assert!(
+        e.contains("cell_factor must be at least 1") && e.contains("got 0.5"),
+        "{e}"
+    );
+    let e = reg
+        .create::<NeighborSearchKind>("cell_list.grid", &params("(cel_factor: 2.0)"))
+        .err()
+        .unwrap();
     assert!(e.to_string().contains("cel_factor"), "{e}");
 }
 
@@ -224,27 +276,50 @@ fn a_panic_inside_a_plugin_is_reported_and_the_host_survives() {
     let kit = load_plugin(&path, &mut reg).unwrap();
 
     // Kernel: the creation probe calls into the plugin, which panics.
-    let msg = plugin_message(kit.create_kernel("testkit.panics", &unit()).err().unwrap(), &path);
-    assert!(msg.contains("testkit.panics: w_batch panicked: testkit kernel refuses"), "{msg}");
+    let msg = plugin_message(
+        kit.create_kernel("testkit.panics", &unit()).err().unwrap(),
+        &path,
+    );
+    assert!(
+        msg.contains("testkit.panics: w_batch panicked: testkit kernel refuses"),
+        "{msg}"
+    );
 
     // Neighbor search: the fallible call reports, the trait call leaves a valid answer.
-    let mut search = kit.create_neighbor_search("testkit.panics", &unit()).unwrap();
+    let mut search = kit
+        .create_neighbor_search("testkit.panics", &unit())
+        .unwrap();
     let pos = [Vec3A::ZERO, Vec3A::X, Vec3A::Y];
     let mut out = Neighborhoods::default();
     let msg = plugin_message(search.try_find(&pos, 0.5, &mut out).unwrap_err(), &path);
-    assert!(msg.contains("find panicked: testkit search refuses 3 points"), "{msg}");
-    let mut boxed = reg.create::<NeighborSearchKind>("testkit.panics", &unit()).unwrap();
+    assert!(
+        msg.contains("find panicked: testkit search refuses 3 points"),
+        "{msg}"
+    );
+    let mut boxed = reg
+        .create::<NeighborSearchKind>("testkit.panics", &unit())
+        .unwrap();
     boxed.find(&pos, 0.5, &mut out);
     assert_eq!(out.len(), 3);
     assert_eq!((out.of(0), out.of(2)), (&[0u32][..], &[2u32][..]));
 
     // Sampler: the error comes back through the Result.
-    let sampler = reg.create::<SamplerKind>("testkit.panics", &unit()).unwrap();
-    let e = sampler.sample(&quad(), &request(4)).unwrap_err().to_string();
-    assert!(e.contains("sample panicked: testkit sampler refuses"), "{e}");
+    let sampler = reg
+        .create::<SamplerKind>("testkit.panics", &unit())
+        .unwrap();
+    let e = sampler
+        .sample(&quad(), &request(4))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("sample panicked: testkit sampler refuses"),
+        "{e}"
+    );
 
     // The host and the plugin go on working after all that.
-    let ok = reg.create::<SamplerKind>("testkit.round_robin", &unit()).unwrap();
+    let ok = reg
+        .create::<SamplerKind>("testkit.round_robin", &unit())
+        .unwrap();
     assert_eq!(ok.sample(&quad(), &request(10)).unwrap().cloud.len(), 10);
 }
 
@@ -256,14 +331,27 @@ fn two_plugins_registering_the_same_name_are_refused() {
     let copy = spherode_tests::temp_dir("plugin-dup").join("libwendland_again.so");
     std::fs::copy(&first, &copy).unwrap();
     let msg = plugin_message(load_plugin(&copy, &mut reg).unwrap_err(), &copy);
-    assert!(msg.contains("kernel 'wendland.c2' is already registered by plugin"), "{msg}");
-    assert!(msg.contains(&first.display().to_string()), "names the first library: {msg}");
-    assert_eq!(reg.origin::<KernelKind>("wendland.c2"), Some(&Origin::Plugin(first)));
+    assert!(
+        msg.contains("kernel 'wendland.c2' is already registered by plugin"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains(&first.display().to_string()),
+        "names the first library: {msg}"
+    );
+    assert_eq!(
+        reg.origin::<KernelKind>("wendland.c2"),
+        Some(&Origin::Plugin(first))
+    );
 }
 
 fn brute_force(pos: &[Vec3A], r: f32) -> Vec<Vec<u32>> {
     (0..pos.len())
-        .map(|i| (0..pos.len() as u32).filter(|&j| pos[i].distance_squared(pos[j as usize]) < r * r).collect())
+        .map(|i| {
+            (0..pos.len() as u32)
+                .filter(|&j| pos[i].distance_squared(pos[j as usize]) < r * r)
+                .collect()
+        })
         .collect()
 }
 
@@ -272,14 +360,23 @@ fn the_cell_list_plugin_finds_what_brute_force_finds() {
     let mut reg = Registry::new();
     let path = lib("spherode_plugin_cell_list");
     load_plugin(&path, &mut reg).unwrap();
-    assert_eq!(reg.origin::<NeighborSearchKind>("cell_list.grid"), Some(&Origin::Plugin(path)));
+    assert_eq!(
+        reg.origin::<NeighborSearchKind>("cell_list.grid"),
+        Some(&Origin::Plugin(path))
+    );
     let pos: Vec<Vec3A> = (0..1500)
         .map(|i| {
             let f = |a: f64| (i as f64 * a).fract() as f32;
-            Vec3A::new(f(0.754_877_666), 0.6 * f(0.569_840_29), 0.4 * f(0.362_994_7))
+            Vec3A::new(
+                f(0.754_877_666),
+                0.6 * f(0.569_840_29),
+                0.4 * f(0.362_994_7),
+            )
         })
         .collect();
-    let mut search = reg.create::<NeighborSearchKind>("cell_list.grid", &params("(cell_factor: 1.5)")).unwrap();
+    let mut search = reg
+        .create::<NeighborSearchKind>("cell_list.grid", &params("(cell_factor: 1.5)"))
+        .unwrap();
     let mut out = Neighborhoods::default();
     // Twice: the second call reuses the grown buffers (the first grows past the initial guess).
     for radius in [0.12, 0.05] {
@@ -302,26 +399,44 @@ fn quad() -> Mesh {
 }
 
 fn request(count: usize) -> SampleRequest {
-    SampleRequest { count, spacing: None, seed: 7, normals: NormalSource::Face }
+    SampleRequest {
+        count,
+        spacing: None,
+        seed: 7,
+        normals: NormalSource::Face,
+    }
 }
 
 #[test]
 fn a_plugin_sampler_fills_host_arrays_deterministically() {
     let mut reg = Registry::new();
     load_plugin(&lib("spherode_testplugin_kit"), &mut reg).unwrap();
-    let s = reg.create::<SamplerKind>("testkit.round_robin", &unit()).unwrap();
+    let s = reg
+        .create::<SamplerKind>("testkit.round_robin", &unit())
+        .unwrap();
     // More points than the host's first guess of room, so the retry protocol runs.
     let a = s.sample(&quad(), &request(3000)).unwrap();
     assert_eq!(a.cloud.len(), 3000);
     assert_eq!(a.report.triangles_used, 2);
     for (p, n) in a.cloud.positions.iter().zip(&a.cloud.normals) {
-        assert!(p.y.abs() < 1e-6 && (0.0..=1.0).contains(&p.x) && (0.0..=1.0).contains(&p.z), "{p}");
+        assert!(
+            p.y.abs() < 1e-6 && (0.0..=1.0).contains(&p.x) && (0.0..=1.0).contains(&p.z),
+            "{p}"
+        );
         assert!((*n - Vec3::Y).length() < 1e-6, "{n}");
     }
-    assert_eq!(s.sample(&quad(), &request(3000)).unwrap(), a, "same seed, same points");
+    assert_eq!(
+        s.sample(&quad(), &request(3000)).unwrap(),
+        a,
+        "same seed, same points"
+    );
     let mut bad = quad();
     bad.triangles.push([0, 1, 9]);
-    assert!(s.sample(&bad, &request(3)).unwrap_err().to_string().contains("indexes past"));
+    assert!(s
+        .sample(&bad, &request(3))
+        .unwrap_err()
+        .to_string()
+        .contains("indexes past"));
 }
 
 #[test]
@@ -346,8 +461,10 @@ fn a_pipeline_names_its_plugins_and_their_stages() {
 #[test]
 fn a_pipeline_using_wendland_c2_runs_on_the_cpu_solver() {
     use spherode_core::Solver;
-    let mut p = spherode_core::pipeline::load_pipeline(&spherode_tests::root_file("pipelines/hydrostatic.ron"))
-        .expect("hydrostatic pipeline");
+    let mut p = spherode_core::pipeline::load_pipeline(&spherode_tests::root_file(
+        "pipelines/hydrostatic.ron",
+    ))
+    .expect("hydrostatic pipeline");
     p.plugins = vec![wendland()];
     p.sph.kernels.density = "wendland.c2".into();
     p.sph.kernels.pressure = "wendland.c2".into();
@@ -356,16 +473,169 @@ fn a_pipeline_using_wendland_c2_runs_on_the_cpu_solver() {
     load_plugins(&p.plugins, &mut reg).unwrap();
     spherode_core::pipeline::validate_stages(&p, &reg).unwrap();
     let mut world = spherode_sph::build_world(&p, &[]).unwrap();
-    let mut solver = spherode_sph::CpuSolver::new(&p, &reg, &world).expect("solver with a plugin kernel");
+    let mut solver =
+        spherode_sph::CpuSolver::new(&p, &reg, &world).expect("solver with a plugin kernel");
     let n = world.particles.len();
-    // A tank at rest stays at rest, near its rest density, with the plugin's kernel doing the
-    // density and pressure work (Wendland C2 at h = 2 spacings under-counts density by ~3 %
-    // at first, so the bound is looser than for the cubic spline).
+    // A tank at rest settles without blowing up, with the plugin's kernel doing the density
+    // and pressure work. Wendland C2 at h = 2 spacings under-counts density by ~3 % on the
+    // initial lattice, so the tank first sags (speeds stay below the 1.4 m/s of a free fall
+    // over its 10 cm height) and then recovers its rest density.
+    let mut last = None;
     for step in 0..300 {
         let s = solver.step(&mut world).expect("step");
-        assert!(s.max_speed < 1.0, "step {step}: max speed {}", s.max_speed);
-        assert!(s.density_error < 0.1, "step {step}: density error {}", s.density_error);
+        assert!(s.max_speed < 1.4, "step {step}: max speed {}", s.max_speed);
+        assert!(
+            s.density_error < 0.1,
+            "step {step}: density error {}",
+            s.density_error
+        );
+        last = Some(s);
     }
+    let last = last.unwrap();
+    assert!(
+        last.density_error < 0.05,
+        "settled density error {}",
+        last.density_error
+    );
     assert_eq!(world.particles.len(), n);
     assert!(world.time > 0.05, "simulated {} s", world.time);
+}
+
+/// A small dam break both backends simulate (the wgpu loop has no surface tension, XSPH or
+/// artificial viscosity), with the plugin kernel for density and pressure.
+const WENDLAND_DAM: &str = r#"(
+    name: "wendland_gpu_vs_cpu",
+    seed: 5,
+    scene: (
+        domain: (min: (0.0, 0.0, 0.0), max: (0.3, 0.2, 0.04)),
+        spacing: 0.008,
+        fluid: [(min: (0.0, 0.0, 0.0), max: (0.08, 0.16, 0.04))],
+    ),
+    sph: (
+        kernels: (density: "wendland.c2", pressure: "wendland.c2"),
+        integrator: (kind: "symplectic_euler"),
+        time_step: (adaptive: false, dt: 0.0001),
+    ),
+)"#;
+
+/// Mean position and density of the fluid.
+fn fluid_summary(w: &spherode_core::World) -> (Vec3, f32) {
+    let p = &w.particles;
+    let fluid: Vec<usize> = (0..p.len())
+        .filter(|&i| p.phase[i] == spherode_core::Phase::Fluid)
+        .collect();
+    let com = fluid
+        .iter()
+        .map(|&i| Vec3::from(p.position[i]))
+        .sum::<Vec3>()
+        / fluid.len() as f32;
+    let rho = fluid.iter().map(|&i| p.density[i]).sum::<f32>() / fluid.len() as f32;
+    (com, rho)
+}
+
+/// The wgpu and CPU solvers for `p`, each on its own copy of the start world.
+type Backends = (
+    spherode_gpu::sph::WgpuSolver,
+    spherode_core::World,
+    spherode_sph::CpuSolver,
+    spherode_core::World,
+);
+
+fn backends(p: &spherode_core::Pipeline, reg: &Registry) -> Backends {
+    let start = spherode_sph::build_world(p, &[]).unwrap();
+    let gpu =
+        spherode_gpu::sph::WgpuSolver::new(p, reg, &start).expect("wgpu solver with wendland.c2");
+    let cpu = spherode_sph::CpuSolver::new(p, reg, &start).unwrap();
+    (gpu, start.clone(), cpu, start)
+}
+
+#[test]
+fn wendland_c2_runs_on_wgpu_through_its_wgsl_and_agrees_with_the_cpu() {
+    use spherode_core::Solver;
+    let mut p =
+        spherode_core::pipeline::parse_pipeline(WENDLAND_DAM, Path::new("wendland_dam.ron"))
+            .unwrap();
+    p.plugins = vec![wendland()];
+    let mut reg = Registry::new();
+    spherode_sph::register_builtin(&mut reg);
+    load_plugins(&p.plugins, &mut reg).unwrap();
+    let adapter = spherode_gpu::context().err().map(|e| e.to_string());
+    if !spherode_tests::gpu_available_or_skip("wendland_c2_runs_on_wgpu", adapter.as_deref()) {
+        return;
+    }
+
+    // Density role (kernel_w): on the initial lattice, a fluid particle farther than h from
+    // every wall and the free surface has ρ = m Σ W(|x_i − x_j|) over lattice offsets, computed
+    // here from the formula. The wgpu solver's first step (density at the start positions)
+    // and the CPU solver's evaluation must both give it.
+    p.sph.reorder_every = 0; // particle i stays particle i
+    let (mut gpu, mut gw, mut cpu, mut cw) = backends(&p, &reg);
+    gpu.step(&mut gw).unwrap();
+    gpu.sync(&mut gw).unwrap();
+    cpu.evaluate(&mut cw);
+    let (s, h) = (
+        p.scene.spacing as f64,
+        (p.sph.support_ratio * p.scene.spacing) as f64,
+    );
+    let m = p.sph.rest_density as f64 * s.powi(3);
+    let reach = (h / s).ceil() as i32;
+    let mut lattice = 0.0;
+    for (a, b, c) in (-reach..=reach)
+        .flat_map(|a| (-reach..=reach).flat_map(move |b| (-reach..=reach).map(move |c| (a, b, c))))
+    {
+        lattice += m * wendland_w(s * ((a * a + b * b + c * c) as f64).sqrt(), h);
+    }
+    let block = &p.scene.fluid[0];
+    let (lo, hi) = (
+        Vec3A::from(block.min) + 1.01 * h as f32,
+        Vec3A::from(block.max) - 1.01 * h as f32,
+    );
+    let mut compared = 0;
+    for i in 0..cw.particles.len() {
+        let x = cw.particles.position[i];
+        if cw.particles.phase[i] != spherode_core::Phase::Fluid
+            || x.cmplt(lo).any()
+            || x.cmpgt(hi).any()
+        {
+            continue;
+        }
+        for (backend, rho) in [
+            ("cpu", cw.particles.density[i]),
+            ("wgpu", gw.particles.density[i]),
+        ] {
+            let rel = (rho as f64 - lattice).abs() / lattice;
+            assert!(
+                rel < 1e-4,
+                "{backend}: particle {i} at {x}: ρ = {rho}, lattice sum {lattice:.3}"
+            );
+        }
+        compared += 1;
+    }
+    assert!(compared >= 10, "only {compared} interior particles");
+
+    // Pressure role (kernel_grad_w): the flows agree as closely as with built-in kernels.
+    p.sph.kernels.density = "poly6".into();
+    let (mut gpu, mut gw, mut cpu, mut cw) = backends(&p, &reg);
+    for _ in 0..300 {
+        gpu.step(&mut gw).expect("gpu step");
+        cpu.step(&mut cw).expect("cpu step");
+    }
+    gpu.sync(&mut gw).unwrap();
+    let ((gc, gr), (cc, cr)) = (fluid_summary(&gw), fluid_summary(&cw));
+    eprintln!("wendland.c2 pressure after 300 steps: com cpu {cc} gpu {gc}; density cpu {cr:.2} gpu {gr:.2}");
+    assert!(
+        (gc - cc).length() < 0.02 * 0.08,
+        "centres of mass differ: {cc} vs {gc}"
+    );
+    assert!(
+        (gr - cr).abs() < 0.01 * 1000.0,
+        "mean densities differ: {cr} vs {gr}"
+    );
+    let start_com = fluid_summary(&spherode_sph::build_world(&p, &[]).unwrap()).0;
+    assert!(
+        cc.y < start_com.y,
+        "the column falls: {} → {}",
+        start_com.y,
+        cc.y
+    );
 }

@@ -1,7 +1,8 @@
 //! `spherode bench sph`: solver throughput on the benchmark scene for each neighbor search,
 //! with the split by phase, at one or more particle counts.
 
-use spherode_core::{Phase, PhaseTimes, Registry, Solver};
+use spherode_core::registry::NeighborSearchKind;
+use spherode_core::{Neighborhoods, Phase, PhaseTimes, Registry, Solver};
 use spherode_sph::{bench, build_world, CpuSolver};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -39,8 +40,9 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
         args.warmup
     );
     println!(
-        "{:>9} {:>9} {:>13} {:>9} {:>12} {:>10} | ms/step: {:>9} {:>8} {:>8} {:>9}",
-        "fluid", "total", "search", "steps/s", "Mpart-st/s", "ns/pt-st", "neighbors", "density", "forces", "integrate"
+        "{:>9} {:>9} {:>13} {:>9} {:>12} {:>10} | ms/step: {:>9} {:>8} {:>8} {:>9} | {:>8} | {:>12}",
+        "fluid", "total", "search", "steps/s", "Mpart-st/s", "ns/pt-st", "neighbors", "density", "forces", "integrate",
+        "find ms", "cpu ms/step"
     );
     for &n in &args.particles {
         let p0 = bench::scaled(&base, n);
@@ -54,16 +56,21 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                 solver.step(&mut world)?;
             }
             let mut times = PhaseTimes::default();
+            let cpu0 = cpu_seconds();
             let start = Instant::now();
             for _ in 0..args.steps {
                 times.accumulate(&solver.step(&mut world)?.times);
             }
             let secs = start.elapsed().as_secs_f64();
+            let cpu_ms = cpu_seconds()
+                .zip(cpu0)
+                .map(|(b, a)| (b - a) * 1e3 / args.steps as f64);
             let steps_per_s = args.steps as f64 / secs;
             let pps = steps_per_s * fluid as f64;
             let per = |x: f64| x / args.steps as f64;
+            let find_ms = time_find(registry, search, &world, solver.h())?;
             println!(
-                "{:>9} {:>9} {:>13} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>9.2}",
+                "{:>9} {:>9} {:>13} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>9.2} | {:>8.2} | {:>12}",
                 fluid,
                 world.particles.len(),
                 search,
@@ -74,8 +81,45 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                 per(times.density),
                 per(times.forces),
                 per(times.integrate + times.erosion),
+                find_ms,
+                cpu_ms.map(|c| format!("{c:.2}")).unwrap_or_else(|| "n/a".into()),
             );
         }
     }
     Ok(())
+}
+
+/// Milliseconds per call of the search alone on the fluid positions (the figure
+/// CompactNSearch and friends report), through the registry's trait object.
+fn time_find(
+    registry: &Registry,
+    name: &str,
+    world: &spherode_core::World,
+    h: f32,
+) -> anyhow::Result<f64> {
+    let p = &world.particles;
+    let pos: Vec<_> = (0..p.len())
+        .filter(|&i| p.phase[i] == Phase::Fluid)
+        .map(|i| p.position[i])
+        .collect();
+    let mut s = registry.create::<NeighborSearchKind>(name, &ron::Value::Unit)?;
+    let mut out = Neighborhoods::default();
+    s.find(&pos, h, &mut out);
+    let reps = 10;
+    let t = Instant::now();
+    for _ in 0..reps {
+        s.find(&pos, h, &mut out);
+    }
+    Ok(t.elapsed().as_secs_f64() * 1e3 / reps as f64)
+}
+
+/// CPU time (user + system) this process has used, in seconds, where the OS tells it
+/// (Linux `/proc/self/stat`); on a shared machine it shows the cost that wall time hides.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are the 12th and 13th.
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
 }

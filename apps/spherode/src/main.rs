@@ -16,6 +16,7 @@ mod registry;
 mod run;
 mod sample_pipeline;
 mod simulation;
+mod view;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -47,6 +48,8 @@ enum Command {
     Sample(cmd_sample::SampleArgs),
     /// Render a PLY point cloud to PNG.
     Render(cmd_render::RenderArgs),
+    /// Look at a point cloud or a run's snapshots in a window (orbit, zoom, play).
+    View(view::ViewArgs),
     /// Run variants of a pipeline side by side and report speed and accuracy.
     Compare(compare::CompareArgs),
     /// Throughput benchmarks.
@@ -90,6 +93,7 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Run(args) => run::run(&args, &mut reg, quiet),
         Command::Sample(args) => cmd_sample::run(&args, &reg, quiet),
         Command::Render(args) => cmd_render::run(&args, &reg, quiet),
+        Command::View(args) => view::run(&args, &reg),
         Command::Compare(args) => compare::run(&args, &mut reg, quiet),
         Command::Bench(BenchCommand::Sample(args)) => bench_sample::run(&args, &reg),
         Command::Bench(BenchCommand::Sph(args)) => bench_sph::run(&args, &reg),

@@ -20,7 +20,10 @@ pub(crate) enum Done {
 
 /// A plugin-level error naming the library.
 pub(crate) fn plugin_error(path: &Path, message: impl Into<String>) -> Error {
-    Error::Plugin { path: path.to_path_buf(), message: message.into() }
+    Error::Plugin {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
 }
 
 /// Calls `f` with a fresh error buffer and turns its status into a `Result`; `stage` and
@@ -38,15 +41,27 @@ pub(crate) fn call(
     buf[ERR_LEN - 1] = 0;
     let msg = || {
         // SAFETY: NUL-terminated within the buffer (see above).
-        let s = unsafe { CStr::from_ptr(buf.as_ptr()) }.to_string_lossy().into_owned();
-        if s.is_empty() { "(no message)".to_string() } else { s }
+        let s = unsafe { CStr::from_ptr(buf.as_ptr()) }
+            .to_string_lossy()
+            .into_owned();
+        if s.is_empty() {
+            "(no message)".to_string()
+        } else {
+            s
+        }
     };
     match status {
         STATUS_OK => Ok(Done::Ok),
         STATUS_BUFFER_TOO_SMALL => Ok(Done::TooSmall),
-        STATUS_ERROR => Err(plugin_error(path, format!("{stage}: {what} failed: {}", msg()))),
+        STATUS_ERROR => Err(plugin_error(
+            path,
+            format!("{stage}: {what} failed: {}", msg()),
+        )),
         STATUS_PANIC => Err(plugin_error(path, format!("{stage}: {what} {}", msg()))),
-        other => Err(plugin_error(path, format!("{stage}: {what} returned unknown status {other}"))),
+        other => Err(plugin_error(
+            path,
+            format!("{stage}: {what} returned unknown status {other}"),
+        )),
     }
 }
 
@@ -60,7 +75,9 @@ pub(crate) unsafe fn c_str(path: &Path, p: *const c_char, field: &str) -> Result
     }
     // SAFETY: forwarded from the caller.
     let s = unsafe { CStr::from_ptr(p) };
-    s.to_str().map(str::to_owned).map_err(|_| plugin_error(path, format!("{field} is not UTF-8")))
+    s.to_str()
+        .map(str::to_owned)
+        .map_err(|_| plugin_error(path, format!("{field} is not UTF-8")))
 }
 
 /// A plugin stage instance: the handle `create` returned, destroyed on drop.
@@ -92,11 +109,21 @@ impl Handle {
             .map_err(|_| plugin_error(path, format!("{name}: params contain a NUL byte")))?;
         let mut out: *mut c_void = std::ptr::null_mut();
         // SAFETY: valid string, buffer and out pointer; the table came from a checked plugin.
-        call(path, name, "create", |e, n| unsafe { create(text.as_ptr(), e, n, &mut out) })?;
+        call(path, name, "create", |e, n| unsafe {
+            create(text.as_ptr(), e, n, &mut out)
+        })?;
         if out.is_null() {
-            return Err(plugin_error(path, format!("{name}: create returned a null handle")));
+            return Err(plugin_error(
+                path,
+                format!("{name}: create returned a null handle"),
+            ));
         }
-        Ok(Handle { ptr: out, destroy, path: path.to_path_buf(), name: name.to_string() })
+        Ok(Handle {
+            ptr: out,
+            destroy,
+            path: path.to_path_buf(),
+            name: name.to_string(),
+        })
     }
 }
 
@@ -117,7 +144,9 @@ pub(crate) fn params_text(params: &ron::Value) -> String {
 
 fn is_ident(s: &str) -> bool {
     let mut chars = s.chars();
-    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
@@ -178,7 +207,9 @@ mod tests {
 
     #[test]
     fn params_become_struct_syntax() {
-        let v: ron::Value = ron::from_str(r#"(cell_factor: 1.5, tag: "a b", list: [1, 2], o: Some(true))"#).unwrap();
+        let v: ron::Value =
+            ron::from_str(r#"(cell_factor: 1.5, tag: "a b", list: [1, 2], o: Some(true))"#)
+                .unwrap();
         let t = params_text(&v);
         let back: ron::Value = ron::from_str(&t).unwrap();
         assert_eq!(back, v, "{t}");
@@ -190,12 +221,18 @@ mod tests {
     fn statuses_map_to_results() {
         let p = Path::new("x.so");
         assert_eq!(call(p, "s", "f", |_, _| STATUS_OK).unwrap(), Done::Ok);
-        assert_eq!(call(p, "s", "f", |_, _| STATUS_BUFFER_TOO_SMALL).unwrap(), Done::TooSmall);
+        assert_eq!(
+            call(p, "s", "f", |_, _| STATUS_BUFFER_TOO_SMALL).unwrap(),
+            Done::TooSmall
+        );
         let e = call(p, "s", "f", |b, n| {
             unsafe { spherode_plugin_abi::write_error(b, n, "bad h") };
             STATUS_ERROR
         });
-        assert_eq!(e.unwrap_err().to_string(), "plugin x.so: s: f failed: bad h");
+        assert_eq!(
+            e.unwrap_err().to_string(),
+            "plugin x.so: s: f failed: bad h"
+        );
         let e = call(p, "s", "f", |_, _| 42).unwrap_err().to_string();
         assert!(e.contains("unknown status 42"), "{e}");
     }

@@ -40,7 +40,10 @@ impl ForeignKernel {
         // SAFETY: live handle from this vtable.
         let support = unsafe { (vt.support)(handle.ptr) };
         if !(support.is_finite() && support > 0.0) {
-            return Err(plugin_error(path, format!("{name}: support must be positive, got {support}")));
+            return Err(plugin_error(
+                path,
+                format!("{name}: support must be positive, got {support}"),
+            ));
         }
         // SAFETY: null or a C string living as long as the handle; copied at once.
         let wgsl = unsafe {
@@ -51,7 +54,13 @@ impl ForeignKernel {
                 Some(super::call::c_str(path, p, &format!("{name} wgsl"))?)
             }
         };
-        let k = ForeignKernel { handle, vt, support, wgsl, error: OnceLock::new() };
+        let k = ForeignKernel {
+            handle,
+            vt,
+            support,
+            wgsl,
+            error: OnceLock::new(),
+        };
         k.probe()?;
         Ok(k)
     }
@@ -65,7 +74,11 @@ impl ForeignKernel {
             for (i, (ri, vi)) in r.iter_mut().zip(&mut v).enumerate() {
                 *ri = self.support * h * 1.05 * i as f32 / (PROBE_POINTS - 1) as f32;
                 let d = *ri / 3f32.sqrt();
-                *vi = if i % 2 == 0 { [*ri, 0.0, 0.0] } else { [d, -d, d] };
+                *vi = if i % 2 == 0 {
+                    [*ri, 0.0, 0.0]
+                } else {
+                    [d, -d, d]
+                };
             }
             self.try_w_batch(&r, h, &mut out)?;
             self.finite("w", h, &r, out.iter().copied())?;
@@ -82,7 +95,10 @@ impl ForeignKernel {
             if !x.is_finite() {
                 return Err(plugin_error(
                     &self.handle.path,
-                    format!("{}: {what}(r = {ri}, h = {h}) is not finite ({x})", self.handle.name),
+                    format!(
+                        "{}: {what}(r = {ri}, h = {h}) is not finite ({x})",
+                        self.handle.name
+                    ),
                 ));
             }
         }
@@ -94,7 +110,17 @@ impl ForeignKernel {
         self.same_len(r.len(), out.len())?;
         let f = self.vt.w_batch;
         // SAFETY: live handle; both slices hold r.len() elements.
-        self.call("w_batch", |e, n| unsafe { f(self.handle.ptr, r.as_ptr(), r.len(), h, out.as_mut_ptr(), e, n) })
+        self.call("w_batch", |e, n| unsafe {
+            f(
+                self.handle.ptr,
+                r.as_ptr(),
+                r.len(),
+                h,
+                out.as_mut_ptr(),
+                e,
+                n,
+            )
+        })
     }
 
     /// ∇W(r[i], h) into `out[i]` in one call.
@@ -102,7 +128,17 @@ impl ForeignKernel {
         self.same_len(r.len(), out.len())?;
         let f = self.vt.grad_batch;
         // SAFETY: as in try_w_batch.
-        self.call("grad_batch", |e, n| unsafe { f(self.handle.ptr, r.as_ptr(), r.len(), h, out.as_mut_ptr(), e, n) })
+        self.call("grad_batch", |e, n| unsafe {
+            f(
+                self.handle.ptr,
+                r.as_ptr(),
+                r.len(),
+                h,
+                out.as_mut_ptr(),
+                e,
+                n,
+            )
+        })
     }
 
     /// ∇²W(r[i], h) into `out[i]` in one call.
@@ -111,7 +147,15 @@ impl ForeignKernel {
         let f = self.vt.laplacian_batch;
         // SAFETY: as in try_w_batch.
         self.call("laplacian_batch", |e, n| unsafe {
-            f(self.handle.ptr, r.as_ptr(), r.len(), h, out.as_mut_ptr(), e, n)
+            f(
+                self.handle.ptr,
+                r.as_ptr(),
+                r.len(),
+                h,
+                out.as_mut_ptr(),
+                e,
+                n,
+            )
         })
     }
 
@@ -124,7 +168,10 @@ impl ForeignKernel {
         if a == b {
             Ok(())
         } else {
-            Err(plugin_error(&self.handle.path, format!("{}: {a} inputs but room for {b} outputs", self.handle.name)))
+            Err(plugin_error(
+                &self.handle.path,
+                format!("{}: {a} inputs but room for {b} outputs", self.handle.name),
+            ))
         }
     }
 

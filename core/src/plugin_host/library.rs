@@ -20,7 +20,11 @@ pub(crate) struct Checked {
 /// Opens `path`, finds the entry point, checks version and size, and reads the table.
 pub(crate) fn open(path: &Path) -> Result<Checked> {
     if !path.is_file() {
-        let what = if path.exists() { "is not a file" } else { "no such file" };
+        let what = if path.exists() {
+            "is not a file"
+        } else {
+            "no such file"
+        };
         return Err(plugin_error(path, what));
     }
     // SAFETY: loading a library runs its initializers; that is the trust a user gives a
@@ -41,7 +45,10 @@ pub(crate) fn open(path: &Path) -> Result<Checked> {
     // SAFETY: the entry point takes nothing and returns a pointer to static data.
     let info = unsafe { entry() };
     if info.is_null() {
-        return Err(plugin_error(path, format!("`{ENTRY_SYMBOL}` returned null")));
+        return Err(plugin_error(
+            path,
+            format!("`{ENTRY_SYMBOL}` returned null"),
+        ));
     }
     // Only the two-field header is read until both fields are checked: a plugin with another
     // layout may have a shorter table.
@@ -73,26 +80,48 @@ pub(crate) fn open(path: &Path) -> Result<Checked> {
     if !is_plugin_name(&name) {
         return Err(plugin_error(
             path,
-            format!("plugin name '{name}' must be letters, digits and '_' (it prefixes stage names)"),
+            format!(
+                "plugin name '{name}' must be letters, digits and '_' (it prefixes stage names)"
+            ),
         ));
     }
     // SAFETY: the arrays are static and hold the stated number of tables.
     let (kernels, searches, samplers) = unsafe {
         (
             table(path, info.kernels, info.n_kernels, "kernel")?,
-            table(path, info.neighbor_searches, info.n_neighbor_searches, "neighbor_search")?,
+            table(
+                path,
+                info.neighbor_searches,
+                info.n_neighbor_searches,
+                "neighbor_search",
+            )?,
             table(path, info.samplers, info.n_samplers, "sampler")?,
         )
     };
-    check_sizes(path, kernels.iter().map(|t| t.struct_size), size_of::<KernelVTable>(), "KernelVTable")?;
+    check_sizes(
+        path,
+        kernels.iter().map(|t| t.struct_size),
+        size_of::<KernelVTable>(),
+        "KernelVTable",
+    )?;
     check_sizes(
         path,
         searches.iter().map(|t| t.struct_size),
         size_of::<NeighborSearchVTable>(),
         "NeighborSearchVTable",
     )?;
-    check_sizes(path, samplers.iter().map(|t| t.struct_size), size_of::<SamplerVTable>(), "SamplerVTable")?;
-    Ok(Checked { name, kernels, searches, samplers })
+    check_sizes(
+        path,
+        samplers.iter().map(|t| t.struct_size),
+        size_of::<SamplerVTable>(),
+        "SamplerVTable",
+    )?;
+    Ok(Checked {
+        name,
+        kernels,
+        searches,
+        samplers,
+    })
 }
 
 fn is_plugin_name(s: &str) -> bool {
@@ -106,13 +135,21 @@ unsafe fn table<T>(path: &Path, p: *const T, n: usize, kind: &str) -> Result<&'s
         return Ok(&[]);
     }
     if p.is_null() {
-        return Err(plugin_error(path, format!("{n} {kind} tables announced but the array is null")));
+        return Err(plugin_error(
+            path,
+            format!("{n} {kind} tables announced but the array is null"),
+        ));
     }
     // SAFETY: forwarded from the caller.
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
 
-fn check_sizes(path: &Path, sizes: impl Iterator<Item = u32>, want: usize, what: &str) -> Result<()> {
+fn check_sizes(
+    path: &Path,
+    sizes: impl Iterator<Item = u32>,
+    want: usize,
+    what: &str,
+) -> Result<()> {
     for (i, got) in sizes.enumerate() {
         if got as usize != want {
             return Err(plugin_error(

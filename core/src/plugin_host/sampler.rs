@@ -41,8 +41,15 @@ impl Sampler for ForeignSampler {
 
     fn sample(&self, mesh: &Mesh, request: &SampleRequest) -> Result<Sampled> {
         let nv = mesh.positions.len();
-        if let Some(t) = mesh.triangles.iter().position(|t| t.iter().any(|&i| i as usize >= nv)) {
-            return Err(Error::Input(format!("{}: triangle {t} indexes past the {nv} vertices", mesh.display_name())));
+        if let Some(t) = mesh
+            .triangles
+            .iter()
+            .position(|t| t.iter().any(|&i| i as usize >= nv))
+        {
+            return Err(Error::Input(format!(
+                "{}: triangle {t} indexes past the {nv} vertices",
+                mesh.display_name()
+            )));
         }
         let normals = match &mesh.normals {
             Some(n) if n.len() == nv => packed(n),
@@ -83,9 +90,12 @@ impl Sampler for ForeignSampler {
             let f = self.vt.sample;
             // SAFETY: live handle; the view points into `mesh` and the output into `pos`/`nrm`,
             // all alive for the call.
-            let done = call(&self.handle.path, &self.handle.name, "sample", |e, l| unsafe {
-                f(self.handle.ptr, &view, &req, &mut out, e, l)
-            })?;
+            let done = call(
+                &self.handle.path,
+                &self.handle.name,
+                "sample",
+                |e, l| unsafe { f(self.handle.ptr, &view, &req, &mut out, e, l) },
+            )?;
             match done {
                 Done::Ok if out.written <= capacity => {
                     pos.truncate(out.written);
@@ -108,7 +118,10 @@ impl Sampler for ForeignSampler {
         }
         Err(plugin_error(
             &self.handle.path,
-            format!("{}: sample does not settle on an output size (is it deterministic for a seed?)", self.handle.name),
+            format!(
+                "{}: sample does not settle on an output size (is it deterministic for a seed?)",
+                self.handle.name
+            ),
         ))
     }
 }

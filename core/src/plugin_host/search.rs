@@ -30,11 +30,21 @@ impl ForeignNeighborSearch {
         params: &ron::Value,
     ) -> Result<Self> {
         let handle = Handle::create(path, name, vt.create, vt.destroy, params)?;
-        Ok(ForeignNeighborSearch { handle, vt, packed: Vec::new(), error: None })
+        Ok(ForeignNeighborSearch {
+            handle,
+            vt,
+            packed: Vec::new(),
+            error: None,
+        })
     }
 
     /// Like [`NeighborSearch::find`], but says what went wrong.
-    pub fn try_find(&mut self, positions: &[Vec3A], radius: f32, out: &mut Neighborhoods) -> Result<()> {
+    pub fn try_find(
+        &mut self,
+        positions: &[Vec3A],
+        radius: f32,
+        out: &mut Neighborhoods,
+    ) -> Result<()> {
         let n = positions.len();
         self.packed.clear();
         self.packed.extend(positions.iter().map(|p| p.to_array()));
@@ -49,15 +59,35 @@ impl ForeignNeighborSearch {
             let (offsets, indices) = (out.offsets.as_mut_ptr(), out.indices.as_mut_ptr());
             // SAFETY: live handle used through &mut self; `packed` holds n points, `offsets`
             // n + 1 slots and `indices` `capacity` slots.
-            let done = call(&self.handle.path, &self.handle.name, "find", |e, l| unsafe {
-                f(h, packed.as_ptr(), n, radius, offsets, indices, capacity, &mut needed, e, l)
-            })?;
+            let done = call(
+                &self.handle.path,
+                &self.handle.name,
+                "find",
+                |e, l| unsafe {
+                    f(
+                        h,
+                        packed.as_ptr(),
+                        n,
+                        radius,
+                        offsets,
+                        indices,
+                        capacity,
+                        &mut needed,
+                        e,
+                        l,
+                    )
+                },
+            )?;
             match done {
                 Done::Ok if needed <= capacity => {
                     out.indices.truncate(needed);
                     return self.check(out, n);
                 }
-                Done::Ok => return Err(self.bad(format!("find wrote {needed} pairs into room for {capacity}"))),
+                Done::Ok => {
+                    return Err(self.bad(format!(
+                        "find wrote {needed} pairs into room for {capacity}"
+                    )))
+                }
                 Done::TooSmall => capacity = needed + needed / 8 + 1,
             }
         }
@@ -70,7 +100,10 @@ impl ForeignNeighborSearch {
     }
 
     fn bad(&self, message: String) -> Error {
-        plugin_error(&self.handle.path, format!("{}: {message}", self.handle.name))
+        plugin_error(
+            &self.handle.path,
+            format!("{}: {message}", self.handle.name),
+        )
     }
 
     fn check(&self, out: &Neighborhoods, n: usize) -> Result<()> {
@@ -84,7 +117,9 @@ impl ForeignNeighborSearch {
             }
             let list = out.of(i);
             if list.iter().any(|&j| j as usize >= n) || list.windows(2).any(|w| w[0] >= w[1]) {
-                return Err(self.bad(format!("find returned out-of-range or unsorted neighbors for point {i}")));
+                return Err(self.bad(format!(
+                    "find returned out-of-range or unsorted neighbors for point {i}"
+                )));
             }
             if list.binary_search(&(i as u32)).is_err() {
                 return Err(self.bad(format!("find left point {i} out of its own neighborhood")));

@@ -101,7 +101,9 @@ unsafe fn create_with<T>(
             if params.is_null() || out.is_null() {
                 return Err("create called with a null pointer".into());
             }
-            let text = CStr::from_ptr(params).to_str().map_err(|_| "params are not UTF-8")?;
+            let text = CStr::from_ptr(params)
+                .to_str()
+                .map_err(|_| "params are not UTF-8")?;
             let value = make(text)?;
             *out = Box::into_raw(Box::new(value)).cast::<c_void>();
             Ok(STATUS_OK)
@@ -113,7 +115,9 @@ unsafe extern "C" fn destroy<T>(handle: *mut c_void) {
     if !handle.is_null() {
         // SAFETY: the handle came from `create_with::<T>` and is destroyed once. A panic in
         // T's Drop must not unwind into the host.
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(handle.cast::<T>()) })));
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            drop(unsafe { Box::from_raw(handle.cast::<T>()) })
+        }));
     }
 }
 
@@ -247,7 +251,11 @@ struct SearchState<S> {
 
 impl<S: PluginNeighborSearch> SearchState<S> {
     fn new(params: &str) -> Result<Self, String> {
-        Ok(SearchState { search: S::new(params)?, offsets: Vec::new(), indices: Vec::new() })
+        Ok(SearchState {
+            search: S::new(params)?,
+            offsets: Vec::new(),
+            indices: Vec::new(),
+        })
     }
 }
 
@@ -272,7 +280,8 @@ unsafe extern "C" fn search_find<S: PluginNeighborSearch>(
         guarded(err, err_len, || {
             st.offsets.clear();
             st.indices.clear();
-            st.search.find(positions, radius, &mut st.offsets, &mut st.indices)?;
+            st.search
+                .find(positions, radius, &mut st.offsets, &mut st.indices)?;
             if st.offsets.len() != n + 1 {
                 return Err(format!(
                     "find produced {} offsets for {n} points (want n + 1)",
@@ -398,6 +407,9 @@ mod tests {
         assert_eq!(unsafe { CStr::from_ptr(p) }.to_str().unwrap(), "no");
         let status = unsafe { guarded(p, n, || panic!("boom {}", 7)) };
         assert_eq!(status, STATUS_PANIC);
-        assert_eq!(unsafe { CStr::from_ptr(p) }.to_str().unwrap(), "panicked: boom 7");
+        assert_eq!(
+            unsafe { CStr::from_ptr(p) }.to_str().unwrap(),
+            "panicked: boom 7"
+        );
     }
 }

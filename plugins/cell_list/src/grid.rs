@@ -70,7 +70,8 @@ impl Grid {
     }
 
     fn coords(&self, q: &[f32; 3]) -> [usize; 3] {
-        [0, 1, 2].map(|k| (((q[k] - self.origin[k]) * self.inv_cell) as usize).min(self.dims[k] - 1))
+        [0, 1, 2]
+            .map(|k| (((q[k] - self.origin[k]) * self.inv_cell) as usize).min(self.dims[k] - 1))
     }
 
     fn cell_index(&self, c: [usize; 3]) -> usize {
@@ -78,7 +79,13 @@ impl Grid {
     }
 
     /// Writes the CSR neighborhoods (self included, ascending) of every point.
-    pub fn neighbors(&self, p: &[[f32; 3]], radius: f32, offsets: &mut Vec<u32>, indices: &mut Vec<u32>) {
+    pub fn neighbors(
+        &self,
+        p: &[[f32; 3]],
+        radius: f32,
+        offsets: &mut Vec<u32>,
+        indices: &mut Vec<u32>,
+    ) {
         let r2 = radius * radius;
         offsets.push(0);
         for q in p {
@@ -88,10 +95,15 @@ impl Grid {
                 for y in c[1].saturating_sub(1)..=(c[1] + 1).min(self.dims[1] - 1) {
                     for x in c[0].saturating_sub(1)..=(c[0] + 1).min(self.dims[0] - 1) {
                         let cell = self.cell_index([x, y, z]);
-                        let (a, b) = (self.cell_start[cell] as usize, self.cell_start[cell + 1] as usize);
+                        let (a, b) = (
+                            self.cell_start[cell] as usize,
+                            self.cell_start[cell + 1] as usize,
+                        );
                         for &j in &self.sorted[a..b] {
                             let o = p[j as usize];
-                            let d2 = (q[0] - o[0]).powi(2) + (q[1] - o[1]).powi(2) + (q[2] - o[2]).powi(2);
+                            let d2 = (q[0] - o[0]).powi(2)
+                                + (q[1] - o[1]).powi(2)
+                                + (q[2] - o[2]).powi(2);
                             if d2 < r2 {
                                 indices.push(j);
                             }

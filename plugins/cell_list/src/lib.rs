@@ -35,15 +35,18 @@ pub struct CellList {
 impl CellList {
     /// Parses `params_ron` (`()` or `(cell_factor: 1.5)`) and checks it.
     pub fn from_params(params_ron: &str) -> Result<Self, String> {
-        let params: Params =
-            ron::from_str(params_ron).map_err(|e| format!("cell_list.grid: bad params `{params_ron}`: {e}"))?;
+        let params: Params = ron::from_str(params_ron)
+            .map_err(|e| format!("cell_list.grid: bad params `{params_ron}`: {e}"))?;
         if !(params.cell_factor.is_finite() && params.cell_factor >= 1.0) {
             return Err(format!(
                 "cell_list.grid: cell_factor must be at least 1 (cells narrower than the radius miss neighbors), got {}",
                 params.cell_factor
             ));
         }
-        Ok(CellList { params, grid: grid::Grid::default() })
+        Ok(CellList {
+            params,
+            grid: grid::Grid::default(),
+        })
     }
 }
 
@@ -65,8 +68,14 @@ impl PluginNeighborSearch for CellList {
         if !(radius.is_finite() && radius > 0.0) {
             return Err(format!("radius must be positive, got {radius}"));
         }
-        if let Some(i) = positions.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
-            return Err(format!("point {i} has a non-finite coordinate {:?}", positions[i]));
+        if let Some(i) = positions
+            .iter()
+            .position(|p| p.iter().any(|c| !c.is_finite()))
+        {
+            return Err(format!(
+                "point {i} has a non-finite coordinate {:?}",
+                positions[i]
+            ));
         }
         self.grid.build(positions, radius * self.params.cell_factor);
         self.grid.neighbors(positions, radius, offsets, indices);
@@ -86,7 +95,11 @@ mod tests {
     fn brute(p: &[[f32; 3]], r: f32) -> Vec<Vec<u32>> {
         let d2 = |a: [f32; 3], b: [f32; 3]| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f32>();
         (0..p.len())
-            .map(|i| (0..p.len() as u32).filter(|&j| d2(p[i], p[j as usize]) < r * r).collect())
+            .map(|i| {
+                (0..p.len() as u32)
+                    .filter(|&j| d2(p[i], p[j as usize]) < r * r)
+                    .collect()
+            })
             .collect()
     }
 
@@ -95,7 +108,11 @@ mod tests {
         (0..n)
             .map(|i| {
                 let f = |a: f64| ((i as f64 * a).fract()) as f32;
-                [f(0.754_877_666), 0.5 * f(0.569_840_29), 0.3 * f(0.362_994_7)]
+                [
+                    f(0.754_877_666),
+                    0.5 * f(0.569_840_29),
+                    0.3 * f(0.362_994_7),
+                ]
             })
             .collect()
     }
@@ -110,7 +127,11 @@ mod tests {
             let want = brute(&p, 0.06);
             assert_eq!(off.len(), p.len() + 1);
             for (i, w) in want.iter().enumerate() {
-                assert_eq!(&idx[off[i] as usize..off[i + 1] as usize], w.as_slice(), "point {i}");
+                assert_eq!(
+                    &idx[off[i] as usize..off[i + 1] as usize],
+                    w.as_slice(),
+                    "point {i}"
+                );
             }
         }
     }

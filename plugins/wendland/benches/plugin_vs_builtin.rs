@@ -25,18 +25,35 @@ fn root() -> PathBuf {
 fn plugin_library() -> PathBuf {
     let exe = std::env::current_exe().expect("bench path");
     let deps = exe.parent().expect("deps folder");
-    let name = format!("{}spherode_plugin_wendland{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX);
-    [deps.join(&name), deps.parent().expect("profile folder").join(&name)]
-        .into_iter()
-        .find(|p| p.is_file())
-        .expect("the wendland cdylib is built with this bench")
+    let name = format!(
+        "{}spherode_plugin_wendland{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    );
+    [
+        deps.join(&name),
+        deps.parent().expect("profile folder").join(&name),
+    ]
+    .into_iter()
+    .find(|p| p.is_file())
+    .expect("the wendland cdylib is built with this bench")
 }
 
-fn variant(base: &Pipeline, density: &str, pressure: &str, viscosity: &str, tension: &str) -> Pipeline {
+fn variant(
+    base: &Pipeline,
+    density: &str,
+    pressure: &str,
+    viscosity: &str,
+    tension: &str,
+) -> Pipeline {
     let mut p = base.clone();
     let k = &mut p.sph.kernels;
-    (k.density, k.pressure, k.viscosity, k.surface_tension) =
-        (density.into(), pressure.into(), viscosity.into(), tension.into());
+    (k.density, k.pressure, k.viscosity, k.surface_tension) = (
+        density.into(),
+        pressure.into(),
+        viscosity.into(),
+        tension.into(),
+    );
     p.sph.time_step.adaptive = false;
     p.sph.time_step.dt = 2e-4;
     p
@@ -49,13 +66,31 @@ fn bench(c: &mut Criterion) {
     load_plugin(&plugin_library(), &mut reg).expect("load the wendland plugin");
     let w = "wendland.c2";
     let variants = [
-        ("mueller_builtin", variant(&base, "poly6", "spiky", "viscosity", "poly6")),
-        ("mueller_roles_wendland_plugin", variant(&base, w, w, "viscosity", w)),
-        ("cubic_spline_builtin", variant(&base, "cubic_spline", "cubic_spline", "cubic_spline", "cubic_spline")),
+        (
+            "mueller_builtin",
+            variant(&base, "poly6", "spiky", "viscosity", "poly6"),
+        ),
+        (
+            "mueller_roles_wendland_plugin",
+            variant(&base, w, w, "viscosity", w),
+        ),
+        (
+            "cubic_spline_builtin",
+            variant(
+                &base,
+                "cubic_spline",
+                "cubic_spline",
+                "cubic_spline",
+                "cubic_spline",
+            ),
+        ),
         ("wendland_plugin", variant(&base, w, w, w, w)),
     ];
     let mut group = c.benchmark_group("sph_step_32k");
-    group.sample_size(10).warm_up_time(Duration::from_secs(2)).measurement_time(Duration::from_secs(8));
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(2))
+        .measurement_time(Duration::from_secs(8));
     for (name, p) in &variants {
         let mut world = build_world(p, &[]).expect("world");
         let mut solver = CpuSolver::new(p, &reg, &world).expect("solver");

@@ -6,8 +6,8 @@
 //! Built as a `cdylib`; `rlib` too so its maths can be unit-tested directly.
 
 use spherode_plugin_abi::{declare_plugin, params_are_default, PluginKernel};
-use std::ffi::CStr;
 use std::f32::consts::PI;
+use std::ffi::CStr;
 
 /// 21 / (2π): the 3D normalization constant for support radius 1.
 const SIGMA: f32 = 21.0 / (2.0 * PI);
@@ -24,7 +24,9 @@ impl PluginKernel for WendlandC2 {
         if params_are_default(params_ron) {
             Ok(WendlandC2)
         } else {
-            Err(format!("wendland.c2 takes no params (h comes from sph.h), got `{params_ron}`"))
+            Err(format!(
+                "wendland.c2 takes no params (h comes from sph.h), got `{params_ron}`"
+            ))
         }
     }
 
@@ -69,7 +71,8 @@ impl PluginKernel for WendlandC2 {
 
 /// The same three functions in WGSL, for the wgpu backend.
 pub const WGSL: &CStr = c"// Wendland C2 (3D), support radius h. From the spherode wendland plugin.
-const WENDLAND_SIGMA: f32 = 3.3422538; // 21 / (2 pi)
+// Every global is named kernel_* so the wgpu backend's per-kernel renaming covers it too.
+const kernel_sigma: f32 = 3.3422538; // 21 / (2 pi)
 
 fn kernel_w(r: f32, h: f32) -> f32 {
     let q = r / h;
@@ -78,7 +81,7 @@ fn kernel_w(r: f32, h: f32) -> f32 {
     }
     let t = 1.0 - q;
     let t2 = t * t;
-    return WENDLAND_SIGMA / (h * h * h) * t2 * t2 * (1.0 + 4.0 * q);
+    return kernel_sigma / (h * h * h) * t2 * t2 * (1.0 + 4.0 * q);
 }
 
 fn kernel_grad_w(r: vec3<f32>, h: f32) -> vec3<f32> {
@@ -88,7 +91,7 @@ fn kernel_grad_w(r: vec3<f32>, h: f32) -> vec3<f32> {
     }
     let t = 1.0 - q;
     let h2 = h * h;
-    return (-20.0 * WENDLAND_SIGMA / (h2 * h2 * h) * t * t * t) * r;
+    return (-20.0 * kernel_sigma / (h2 * h2 * h) * t * t * t) * r;
 }
 
 fn kernel_laplacian_w(r: f32, h: f32) -> f32 {
@@ -98,7 +101,7 @@ fn kernel_laplacian_w(r: f32, h: f32) -> f32 {
     }
     let t = 1.0 - q;
     let h2 = h * h;
-    return -60.0 * WENDLAND_SIGMA / (h2 * h2 * h) * t * t * (1.0 - 2.0 * q);
+    return -60.0 * kernel_sigma / (h2 * h2 * h) * t * t * (1.0 - 2.0 * q);
 }
 ";
 
@@ -144,7 +147,11 @@ mod tests {
             let e = 1e-4 * H;
             let fd = (k.w(r + e, H) - k.w(r - e, H)) / (2.0 * e);
             let g = k.grad_w([0.0, r, 0.0], H);
-            assert!((g[1] - fd).abs() < 1e-3 * fd.abs().max(1.0), "r={r}: {} vs {fd}", g[1]);
+            assert!(
+                (g[1] - fd).abs() < 1e-3 * fd.abs().max(1.0),
+                "r={r}: {} vs {fd}",
+                g[1]
+            );
             assert_eq!((g[0], g[2]), (0.0, 0.0));
             assert!(g[1] < 0.0, "gradient points inward along +r");
         }
@@ -181,11 +188,19 @@ mod tests {
     #[test]
     fn wgsl_parses_and_validates_with_the_three_functions() {
         let src = WGSL.to_str().unwrap();
-        let module = naga::front::wgsl::parse_str(src).unwrap_or_else(|e| panic!("{}", e.emit_to_string(src)));
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
-            .validate(&module)
+        let module = naga::front::wgsl::parse_str(src)
             .unwrap_or_else(|e| panic!("{}", e.emit_to_string(src)));
-        let names: Vec<_> = module.functions.iter().filter_map(|(_, f)| f.name.clone()).collect();
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::empty(),
+        )
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(src)));
+        let names: Vec<_> = module
+            .functions
+            .iter()
+            .filter_map(|(_, f)| f.name.clone())
+            .collect();
         assert_eq!(names, ["kernel_w", "kernel_grad_w", "kernel_laplacian_w"]);
     }
 

@@ -26,12 +26,19 @@ pub struct CpuSplat {
 }
 
 /// One splat in view space with its clamped pixel bounds.
+///
+/// With d = (a, b, −1) a pixel's ray, the hit with the splat's plane is d·t, t = n·c / n·d,
+/// so the inverse depth 1/t = (n·d)/(n·c) is affine in (a, b), and "hit within r of c",
+/// |t·d − c|² ≤ r², multiplied by (n·d)² is the quadratic form dᵀ M d ≤ 0 with
+/// M = AᵀA − r²·n nᵀ, A = (n·c)·I − c nᵀ: the disc's elliptical footprint as a conic. Per
+/// pixel the rasterizer then evaluates one quadratic and one affine function, no division.
 #[derive(Debug, Clone, Copy, Default)]
 struct Projected {
-    c: Vec3,
     n: Vec3,
-    nc: f32,
-    r2: f32,
+    /// 1/(n·c): turns n·d into inverse depth.
+    inv_nc: f32,
+    /// Conic coefficients: m00, m11, m22, m01, m02, m12.
+    m: [f32; 6],
     x0: u16,
     y0: u16,
     x1: u16,
@@ -131,11 +138,16 @@ impl CpuSplat {
             if xa > xb || ya > yb {
                 return;
             }
+            let nc = nv.dot(c);
+            if nc.abs() < 1e-12 {
+                return; // the plane passes through the eye: seen edge-on, no area
+            }
+            let a = glam::Mat3::from_diagonal(Vec3::splat(nc)) - outer(c, nv);
+            let m = a.transpose() * a - outer(nv, nv) * (r * r);
             *out = Projected {
-                c,
                 n: nv,
-                nc: nv.dot(c),
-                r2: r * r,
+                inv_nc: 1.0 / nc,
+                m: [m.x_axis.x, m.y_axis.y, m.z_axis.z, m.y_axis.x, m.z_axis.x, m.z_axis.y],
                 x0: xa as u16,
                 y0: ya as u16,
                 x1: xb as u16,
@@ -198,15 +210,16 @@ impl Renderer for CpuSplat {
         let tiles_y = h.div_ceil(BAND);
         self.bin(tiles_x, tiles_y);
         let t2 = t0.elapsed();
-        eprintln!("items {}", self.tile_items.len());
 
         let mut image = Image::filled(w, h, encode_pixel(lighting.background))?;
+        let t3 = t0.elapsed();
         let (projected, starts, items) = (&self.projected, &self.tile_start, &self.tile_items);
         let colors = &splats.colors;
         let band_bytes = (BAND * w * 4) as usize;
         image.rgba.par_chunks_mut(band_bytes).enumerate().for_each(|(ty, band)| {
             let rows = (band.len() / (w as usize * 4)) as u32;
-            let mut depth = vec![f32::INFINITY; (TILE_W * BAND) as usize];
+            // Inverse view depth of the nearest hit so far (0 = nothing).
+            let mut depth = vec![0.0f32; (TILE_W * BAND) as usize];
             let mut winner = vec![u32::MAX; (TILE_W * BAND) as usize];
             for tx in 0..tiles_x {
                 let t = ty * tiles_x as usize + tx as usize;
@@ -217,7 +230,7 @@ impl Renderer for CpuSplat {
                 let ox = tx * TILE_W;
                 let oy = ty as u32 * BAND;
                 let cols = TILE_W.min(w - ox);
-                depth.fill(f32::INFINITY);
+                depth.fill(0.0);
                 winner.fill(u32::MAX);
                 for &i in list {
                     raster(&projected[i as usize], i, &rays, ox, oy, cols, rows, &mut depth, &mut winner);
@@ -230,7 +243,7 @@ impl Renderer for CpuSplat {
                             continue;
                         }
                         let p = &projected[id as usize];
-                        let hit = rays.dir(ox + lx, oy + ly) * depth[k];
+                        let hit = rays.dir(ox + lx, oy + ly) / depth[k];
                         let px = encode_pixel(shade(colors[id as usize], p.n, hit, &lights));
                         let o = ((ly * w + ox + lx) * 4) as usize;
                         band[o..o + 4].copy_from_slice(&px);
@@ -238,7 +251,7 @@ impl Renderer for CpuSplat {
                 }
             }
         });
-        eprintln!("project {:?} bin {:?} total {:?}", t1, t2, t0.elapsed());
+        eprintln!("project {:?} bin {:?} fill {:?} total {:?}", t1, t2, t3, t0.elapsed());
         Ok(image)
     }
 }
@@ -264,33 +277,38 @@ fn raster(
     if x0 > x1 || y0 > y1 {
         return;
     }
-    let (n, c) = (p.n, p.c);
+    let [m00, m11, m22, m01, m02, m12] = p.m;
+    let (inv_far, inv_near) = (1.0 / rays.far, 1.0 / rays.near);
+    // Inverse depth w = (n·d)/(n·c) = wx·a + wy·b + w0.
+    let (wx, wy, w0) = (p.n.x * p.inv_nc, p.n.y * p.inv_nc, -p.n.z * p.inv_nc);
     for y in y0..=y1 {
         let b = rays.by + y as f32 * rays.dby;
+        // dᵀ M d with d = (a, b, −1) = (m00·a + q1)·a + q0
+        let q0 = m11 * b * b + m22 - 2.0 * m12 * b;
+        let q1 = 2.0 * (m01 * b - m02);
+        let wrow = wy * b + w0;
         let row = ((y - oy) * TILE_W) as usize;
         for x in x0..=x1 {
             let a = rays.ax + x as f32 * rays.dax;
-            let nd = n.x * a + n.y * b - n.z;
-            if nd.abs() < 1e-8 {
+            if (m00 * a + q1) * a + q0 > 0.0 {
                 continue;
             }
-            let t = p.nc / nd;
-            if !(t >= rays.near && t <= rays.far) {
-                continue;
-            }
-            let dx = t * a - c.x;
-            let dy = t * b - c.y;
-            let dz = -t - c.z;
-            if dx * dx + dy * dy + dz * dz > p.r2 {
+            let w = wx * a + wrow;
+            if !(w >= inv_far && w <= inv_near) {
                 continue;
             }
             let k = row + (x - ox) as usize;
-            if t < depth[k] {
-                depth[k] = t;
+            if w > depth[k] {
+                depth[k] = w;
                 winner[k] = id;
             }
         }
     }
+}
+
+/// The outer product u vᵀ.
+fn outer(u: Vec3, v: Vec3) -> glam::Mat3 {
+    glam::Mat3::from_cols(u * v.x, u * v.y, u * v.z)
 }
 
 #[cfg(test)]

@@ -47,9 +47,13 @@ fn searches(c: &mut Criterion) {
     g.sample_size(20);
     g.throughput(Throughput::Elements(pos.len() as u64));
     for name in ["sorted_grid", "hash_grid"] {
-        let mut s = reg.create::<NeighborSearchKind>(name, &ron::Value::Unit).unwrap();
+        let mut s = reg
+            .create::<NeighborSearchKind>(name, &ron::Value::Unit)
+            .unwrap();
         let mut out = Neighborhoods::default();
-        g.bench_function(BenchmarkId::from_parameter(name), |b| b.iter(|| s.find(&pos, h, &mut out)));
+        g.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| s.find(&pos, h, &mut out))
+        });
     }
     g.finish();
 }

@@ -10,14 +10,25 @@ use spherode_sph::{build_world, CpuSolver};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let path = args.get(1).ok_or("usage: sph_run PIPELINE.ron [max_steps]")?;
-    let max_steps: u64 = args.get(2).map(|s| s.parse()).transpose()?.unwrap_or(u64::MAX);
+    let path = args
+        .get(1)
+        .ok_or("usage: sph_run PIPELINE.ron [max_steps]")?;
+    let max_steps: u64 = args
+        .get(2)
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(u64::MAX);
     let p = load_pipeline(path.as_ref())?;
     let mut reg = Registry::new();
     spherode_sph::register_builtin(&mut reg);
     let mut world = build_world(&p, &[])?;
     let mut solver = CpuSolver::new(&p, &reg, &world)?;
-    println!("particles {}  c = {:.2} m/s  h = {}", world.particles.len(), solver.speed_of_sound(), solver.h());
+    println!(
+        "particles {}  c = {:.2} m/s  h = {}",
+        world.particles.len(),
+        solver.speed_of_sound(),
+        solver.h()
+    );
     let frame_dt = 1.0 / p.run.fps;
     let mut next = 0.0;
     let t0 = std::time::Instant::now();
@@ -41,16 +52,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             );
         }
     }
-    println!("{} steps in {:.2} s", world.step, t0.elapsed().as_secs_f64());
+    println!(
+        "{} steps in {:.2} s",
+        world.step,
+        t0.elapsed().as_secs_f64()
+    );
     // Pressure profile of the interior (two spacings away from the side walls).
     let (s_, d) = (p.scene.spacing, p.scene.domain);
     let pp = &world.particles;
     for layer in 0..((surface_height(&world) - d.min.y) / s_).ceil() as usize {
-        let (y0, y1) = (d.min.y + layer as f32 * s_, d.min.y + (layer + 1) as f32 * s_);
+        let (y0, y1) = (
+            d.min.y + layer as f32 * s_,
+            d.min.y + (layer + 1) as f32 * s_,
+        );
         let (mut sum, mut n, mut ys) = (0.0f64, 0, 0.0f64);
         for i in 0..pp.len() {
             let x = pp.position[i];
-            let inner = x.x > d.min.x + 2.0 * s_ && x.x < d.max.x - 2.0 * s_ && x.z > d.min.z + 2.0 * s_ && x.z < d.max.z - 2.0 * s_;
+            let inner = x.x > d.min.x + 2.0 * s_
+                && x.x < d.max.x - 2.0 * s_
+                && x.z > d.min.z + 2.0 * s_
+                && x.z < d.max.z - 2.0 * s_;
             if pp.phase[i] == spherode_core::Phase::Fluid && inner && x.y >= y0 && x.y < y1 {
                 sum += pp.pressure[i] as f64;
                 ys += x.y as f64;
@@ -58,7 +79,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
         if n > 0 {
-            println!("layer {layer}: y={:.4} p={:.1} (n={n})", ys / n as f64, sum / n as f64);
+            println!(
+                "layer {layer}: y={:.4} p={:.1} (n={n})",
+                ys / n as f64,
+                sum / n as f64
+            );
         }
     }
     Ok(())

@@ -20,7 +20,10 @@ pub struct LinearParams {
 
 impl Default for LinearParams {
     fn default() -> Self {
-        LinearParams { k: 400.0, clamp_negative: false }
+        LinearParams {
+            k: 400.0,
+            clamp_negative: false,
+        }
     }
 }
 
@@ -78,7 +81,11 @@ impl TaitParams {
 
 impl Default for TaitParams {
     fn default() -> Self {
-        TaitParams { speed_of_sound: None, gamma: 7.0, clamp_negative: true }
+        TaitParams {
+            speed_of_sound: None,
+            gamma: 7.0,
+            clamp_negative: true,
+        }
     }
 }
 
@@ -97,13 +104,24 @@ impl Tait {
     pub fn new(p: TaitParams) -> Result<Tait> {
         let c = p.speed_of_sound.unwrap_or(TaitParams::DEFAULT_SPEED);
         if !(c > 0.0 && c.is_finite()) {
-            return Err(bad("tait", format!("speed_of_sound must be positive, got {c}")));
+            return Err(bad(
+                "tait",
+                format!("speed_of_sound must be positive, got {c}"),
+            ));
         }
         if !(p.gamma >= 1.0 && p.gamma.is_finite()) {
-            return Err(bad("tait", format!("gamma must be at least 1, got {}", p.gamma)));
+            return Err(bad(
+                "tait",
+                format!("gamma must be at least 1, got {}", p.gamma),
+            ));
         }
         let int_gamma = (p.gamma.fract() == 0.0 && p.gamma <= 16.0).then_some(p.gamma as u32);
-        Ok(Tait { c, gamma: p.gamma, clamp: p.clamp_negative, int_gamma })
+        Ok(Tait {
+            c,
+            gamma: p.gamma,
+            clamp: p.clamp_negative,
+            int_gamma,
+        })
     }
 }
 
@@ -134,13 +152,19 @@ impl EquationOfState for Tait {
 }
 
 fn bad(name: &str, message: String) -> Error {
-    Error::StageParams { kind: "eos".into(), name: name.into(), message }
+    Error::StageParams {
+        kind: "eos".into(),
+        name: name.into(),
+        message,
+    }
 }
 
 /// Registers `linear` and `tait` (kind `eos`).
 pub fn register(reg: &mut Registry) {
     reg.builtin::<EosKind>("linear", "Müller eq. 12: p = k(ρ − ρ0)", |params| {
-        Ok(Box::new(Linear::new(parse_params("eos", "linear", params)?)?))
+        Ok(Box::new(Linear::new(parse_params(
+            "eos", "linear", params,
+        )?)?))
     });
     reg.builtin::<EosKind>(
         "tait",
@@ -155,24 +179,44 @@ mod tests {
 
     #[test]
     fn linear_is_linear_and_clamps() {
-        let e = Linear::new(LinearParams { k: 3.0, clamp_negative: false }).unwrap();
+        let e = Linear::new(LinearParams {
+            k: 3.0,
+            clamp_negative: false,
+        })
+        .unwrap();
         assert_eq!(e.pressure(1010.0, 1000.0), 30.0);
         assert_eq!(e.pressure(990.0, 1000.0), -30.0);
-        let c = Linear::new(LinearParams { k: 3.0, clamp_negative: true }).unwrap();
+        let c = Linear::new(LinearParams {
+            k: 3.0,
+            clamp_negative: true,
+        })
+        .unwrap();
         assert_eq!(c.pressure(990.0, 1000.0), 0.0);
-        assert!(Linear::new(LinearParams { k: -1.0, clamp_negative: false }).is_err());
+        assert!(Linear::new(LinearParams {
+            k: -1.0,
+            clamp_negative: false
+        })
+        .is_err());
     }
 
     #[test]
     fn tait_stiffness_follows_speed_of_sound() {
-        let e = Tait::new(TaitParams { speed_of_sound: Some(10.0), gamma: 7.0, clamp_negative: false })
-            .unwrap();
+        let e = Tait::new(TaitParams {
+            speed_of_sound: Some(10.0),
+            gamma: 7.0,
+            clamp_negative: false,
+        })
+        .unwrap();
         assert_eq!(e.pressure(1000.0, 1000.0), 0.0);
         // dp/dρ at rest = c².
         let dp = (e.pressure(1000.1, 1000.0) - e.pressure(999.9, 1000.0)) / 0.2;
         assert!((dp - 100.0).abs() < 1.0, "{dp}");
         assert_eq!(e.speed_of_sound(1000.0), 10.0);
-        let fractional = Tait::new(TaitParams { gamma: 7.5, ..Default::default() }).unwrap();
+        let fractional = Tait::new(TaitParams {
+            gamma: 7.5,
+            ..Default::default()
+        })
+        .unwrap();
         assert!(fractional.pressure(1010.0, 1000.0) > 0.0);
     }
 
@@ -180,7 +224,8 @@ mod tests {
     fn registry_builds_with_params() {
         let mut r = Registry::new();
         register(&mut r);
-        let v: ron::Value = ron::from_str("(speed_of_sound: Some(30.0), clamp_negative: false)").unwrap();
+        let v: ron::Value =
+            ron::from_str("(speed_of_sound: Some(30.0), clamp_negative: false)").unwrap();
         let e = r.create::<EosKind>("tait", &v).unwrap();
         assert_eq!(e.speed_of_sound(1000.0), 30.0);
         let bad: ron::Value = ron::from_str("(stiffness: 3.0)").unwrap();

@@ -23,14 +23,16 @@ impl Integrator for SymplecticEuler {
 
     fn step(&self, p: &mut Particles, dt: f32, forces: &mut dyn FnMut(&mut Particles)) {
         let phase = &p.phase;
-        (&mut p.position, &mut p.velocity, &p.acceleration).into_par_iter().with_min_len(GRAIN).enumerate().for_each(
-            |(i, (x, v, a))| {
+        (&mut p.position, &mut p.velocity, &p.acceleration)
+            .into_par_iter()
+            .with_min_len(GRAIN)
+            .enumerate()
+            .for_each(|(i, (x, v, a))| {
                 if phase[i].is_dynamic() {
                     *v += *a * dt;
                     *x += *v * dt;
                 }
-            },
-        );
+            });
         forces(p);
     }
 }
@@ -42,11 +44,15 @@ pub struct Leapfrog;
 fn half_kick(p: &mut Particles, dt: f32) {
     let phase = &p.phase;
     let h = 0.5 * dt;
-    (&mut p.velocity, &p.acceleration).into_par_iter().with_min_len(GRAIN).enumerate().for_each(|(i, (v, a))| {
-        if phase[i].is_dynamic() {
-            *v += *a * h;
-        }
-    });
+    (&mut p.velocity, &p.acceleration)
+        .into_par_iter()
+        .with_min_len(GRAIN)
+        .enumerate()
+        .for_each(|(i, (v, a))| {
+            if phase[i].is_dynamic() {
+                *v += *a * h;
+            }
+        });
 }
 
 impl Integrator for Leapfrog {
@@ -57,11 +63,15 @@ impl Integrator for Leapfrog {
     fn step(&self, p: &mut Particles, dt: f32, forces: &mut dyn FnMut(&mut Particles)) {
         half_kick(p, dt);
         let phase = &p.phase;
-        (&mut p.position, &p.velocity).into_par_iter().with_min_len(GRAIN).enumerate().for_each(|(i, (x, v))| {
-            if phase[i].is_dynamic() {
-                *x += *v * dt;
-            }
-        });
+        (&mut p.position, &p.velocity)
+            .into_par_iter()
+            .with_min_len(GRAIN)
+            .enumerate()
+            .for_each(|(i, (x, v))| {
+                if phase[i].is_dynamic() {
+                    *x += *v * dt;
+                }
+            });
         forces(p);
         half_kick(p, dt);
     }
@@ -88,21 +98,27 @@ impl Integrator for VelocityVerlet {
         a0.clear();
         a0.extend_from_slice(&p.acceleration);
         let phase = &p.phase;
-        (&mut p.position, &mut p.velocity, &p.acceleration).into_par_iter().with_min_len(GRAIN).enumerate().for_each(
-            |(i, (x, v, a))| {
+        (&mut p.position, &mut p.velocity, &p.acceleration)
+            .into_par_iter()
+            .with_min_len(GRAIN)
+            .enumerate()
+            .for_each(|(i, (x, v, a))| {
                 if phase[i].is_dynamic() {
                     *x += *v * dt + *a * (0.5 * dt * dt);
                     *v += *a * dt;
                 }
-            },
-        );
+            });
         forces(p);
         let phase = &p.phase;
-        (&mut p.velocity, &p.acceleration).into_par_iter().with_min_len(GRAIN).enumerate().for_each(|(i, (v, a))| {
-            if phase[i].is_dynamic() {
-                *v = v0[i] + (a0[i] + *a) * (0.5 * dt);
-            }
-        });
+        (&mut p.velocity, &p.acceleration)
+            .into_par_iter()
+            .with_min_len(GRAIN)
+            .enumerate()
+            .for_each(|(i, (v, a))| {
+                if phase[i].is_dynamic() {
+                    *v = v0[i] + (a0[i] + *a) * (0.5 * dt);
+                }
+            });
     }
 }
 
@@ -112,10 +128,14 @@ struct NoParams {}
 
 /// Registers `symplectic_euler`, `leapfrog` and `velocity_verlet` (kind `integrator`).
 pub fn register(reg: &mut Registry) {
-    reg.builtin::<IntegratorKind>("symplectic_euler", "semi-implicit Euler, first order", |p| {
-        parse_params::<NoParams>("integrator", "symplectic_euler", p)?;
-        Ok(Box::new(SymplecticEuler))
-    });
+    reg.builtin::<IntegratorKind>(
+        "symplectic_euler",
+        "semi-implicit Euler, first order",
+        |p| {
+            parse_params::<NoParams>("integrator", "symplectic_euler", p)?;
+            Ok(Box::new(SymplecticEuler))
+        },
+    );
     reg.builtin::<IntegratorKind>("leapfrog", "kick–drift–kick, second order", |p| {
         parse_params::<NoParams>("integrator", "leapfrog", p)?;
         Ok(Box::new(Leapfrog))
@@ -143,9 +163,15 @@ mod tests {
         p.acceleration[0] = -p.position[0];
         let dt = 2.0 * std::f32::consts::PI / steps as f32;
         for _ in 0..steps {
-            integ.step(&mut p, dt, &mut |p: &mut Particles| p.acceleration[0] = -p.position[0]);
+            integ.step(&mut p, dt, &mut |p: &mut Particles| {
+                p.acceleration[0] = -p.position[0]
+            });
         }
-        assert_eq!(p.position[1], Vec3A::new(5.0, 0.0, 0.0), "static particles stay");
+        assert_eq!(
+            p.position[1],
+            Vec3A::new(5.0, 0.0, 0.0),
+            "static particles stay"
+        );
         (p.position[0].x, p.velocity[0].x)
     }
 

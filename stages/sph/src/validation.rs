@@ -6,13 +6,19 @@ use spherode_core::{Phase, World};
 /// The dam-break surge front: the largest x of any fluid particle (m).
 pub fn front_position(world: &World) -> f32 {
     let p = &world.particles;
-    (0..p.len()).filter(|&i| p.phase[i] == Phase::Fluid).map(|i| p.position[i].x).fold(f32::NEG_INFINITY, f32::max)
+    (0..p.len())
+        .filter(|&i| p.phase[i] == Phase::Fluid)
+        .map(|i| p.position[i].x)
+        .fold(f32::NEG_INFINITY, f32::max)
 }
 
 /// The highest fluid particle (m): the free-surface height of a tank at rest.
 pub fn surface_height(world: &World) -> f32 {
     let p = &world.particles;
-    (0..p.len()).filter(|&i| p.phase[i] == Phase::Fluid).map(|i| p.position[i].y).fold(f32::NEG_INFINITY, f32::max)
+    (0..p.len())
+        .filter(|&i| p.phase[i] == Phase::Fluid)
+        .map(|i| p.position[i].y)
+        .fold(f32::NEG_INFINITY, f32::max)
 }
 
 /// Mean pressure of the fluid particles whose height lies in [y0, y1) (Pa); `None` if none.

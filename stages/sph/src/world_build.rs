@@ -45,7 +45,12 @@ pub fn build_world(p: &Pipeline, solids: &[PointCloud]) -> Result<World> {
                     if near_solid(&solid_cells, solids, x, s) {
                         continue;
                     }
-                    particles.push(x.into(), block.velocity.into(), rho0 * s * s * s, Phase::Fluid);
+                    particles.push(
+                        x.into(),
+                        block.velocity.into(),
+                        rho0 * s * s * s,
+                        Phase::Fluid,
+                    );
                 }
             }
         }
@@ -66,7 +71,14 @@ pub fn build_world(p: &Pipeline, solids: &[PointCloud]) -> Result<World> {
     if p.sph.boundary.kind == BoundaryKind::Particles {
         let layers = p.sph.boundary.layers;
         let gap = wall_gap(&k, s, layers);
-        push_walls(&mut particles, &p.scene.domain, s, gap, layers, p.sph.boundary.open_top);
+        push_walls(
+            &mut particles,
+            &p.scene.domain,
+            s,
+            gap,
+            layers,
+            p.sph.boundary.open_top,
+        );
     }
     crate::solver::compute_psi(&k, &mut particles, h, rho0);
     Ok(World {
@@ -109,7 +121,11 @@ fn push_walls(p: &mut Particles, d: &Aabb, s: f32, gap: f32, layers: u32, open_t
                 if !outside || (open_top && j >= n[1]) {
                     continue;
                 }
-                let x = Vec3::new(coord(i, n[0], d.min.x), coord(j, n[1], d.min.y), coord(k, n[2], d.min.z));
+                let x = Vec3::new(
+                    coord(i, n[0], d.min.x),
+                    coord(j, n[1], d.min.y),
+                    coord(k, n[2], d.min.z),
+                );
                 p.push(x.into(), Vec3A::ZERO, 0.0, Phase::Boundary);
             }
         }
@@ -148,9 +164,17 @@ fn wall_gap(k: &KernelImpl, s: f32, layers: u32) -> f32 {
     let half: f64 = vol * (0..=m).map(|l| plane(l as f32 * s)).sum::<f64>();
     let layers = layers.max(1) as usize;
     let psi: Vec<f64> = (0..layers)
-        .map(|a| 1.0 / (0..layers).map(|b| plane((a as f32 - b as f32).abs() * s)).sum::<f64>())
+        .map(|a| {
+            1.0 / (0..layers)
+                .map(|b| plane((a as f32 - b as f32).abs() * s))
+                .sum::<f64>()
+        })
         .collect();
-    let density = |gap: f32| half + (0..layers).map(|a| psi[a] * plane(gap + a as f32 * s)).sum::<f64>();
+    let density = |gap: f32| {
+        half + (0..layers)
+            .map(|a| psi[a] * plane(gap + a as f32 * s))
+            .sum::<f64>()
+    };
     let (mut lo, mut hi) = (0.5 * s, h);
     if !(density(lo) >= full && density(hi) <= full) {
         return s;
@@ -174,7 +198,11 @@ fn cell_of(x: Vec3, s: f32) -> Cell {
 }
 
 fn solid_cells(solids: &[PointCloud], s: f32) -> HashSet<Cell> {
-    solids.iter().flat_map(|c| c.positions.iter()).map(|&x| cell_of(x, s)).collect()
+    solids
+        .iter()
+        .flat_map(|c| c.positions.iter())
+        .map(|&x| cell_of(x, s))
+        .collect()
 }
 
 /// True when a solid point lies within one spacing of `x` (fluid there would overlap the
@@ -192,7 +220,10 @@ fn near_solid(cells: &HashSet<Cell>, solids: &[PointCloud], x: Vec3, s: f32) -> 
             }
         }
     }
-    any && solids.iter().flat_map(|c| c.positions.iter()).any(|&q| q.distance_squared(x) < s * s)
+    any && solids
+        .iter()
+        .flat_map(|c| c.positions.iter())
+        .any(|&q| q.distance_squared(x) < s * s)
 }
 
 #[cfg(test)]
@@ -205,13 +236,20 @@ mod tests {
         let mut p = Pipeline::default();
         p.scene.domain = Aabb::new(Vec3::ZERO, Vec3::splat(0.1));
         p.scene.spacing = 0.01;
-        p.scene.fluid = vec![FluidBlock { min: Vec3::ZERO, max: Vec3::new(0.05, 0.05, 0.1), ..Default::default() }];
+        p.scene.fluid = vec![FluidBlock {
+            min: Vec3::ZERO,
+            max: Vec3::new(0.05, 0.05, 0.1),
+            ..Default::default()
+        }];
         p.sph.boundary.layers = 2;
         p.sph.boundary.open_top = true;
         let w = build_world(&p, &[]).unwrap();
         assert_eq!(w.particles.count(Phase::Fluid), 5 * 5 * 10);
         // Open-top box: 14×14 footprint below y = 0.1, minus the 10×10 inside, over 12 rows.
-        assert_eq!(w.particles.count(Phase::Boundary), 14 * 14 * 12 - 10 * 10 * 10);
+        assert_eq!(
+            w.particles.count(Phase::Boundary),
+            14 * 14 * 12 - 10 * 10 * 10
+        );
         let m = w.particles.mass[0];
         assert!((m - 1000.0 * 1e-6).abs() < 1e-9);
         let psi = w.particles.psi[w.particles.len() - 1];
@@ -231,13 +269,29 @@ mod tests {
         let mut p = Pipeline::default();
         p.scene.domain = Aabb::new(Vec3::ZERO, Vec3::splat(0.1));
         p.scene.spacing = 0.01;
-        p.scene.fluid = vec![FluidBlock { min: Vec3::ZERO, max: Vec3::splat(0.1), ..Default::default() }];
-        p.scene.solids = vec![spherode_core::pipeline::SolidSpec { mesh: "x.obj".into(), ..Default::default() }];
-        let cloud = PointCloud { positions: vec![Vec3::splat(0.05)], normals: vec![Vec3::Y], colors: None };
+        p.scene.fluid = vec![FluidBlock {
+            min: Vec3::ZERO,
+            max: Vec3::splat(0.1),
+            ..Default::default()
+        }];
+        p.scene.solids = vec![spherode_core::pipeline::SolidSpec {
+            mesh: "x.obj".into(),
+            ..Default::default()
+        }];
+        let cloud = PointCloud {
+            positions: vec![Vec3::splat(0.05)],
+            normals: vec![Vec3::Y],
+            colors: None,
+        };
         let w = build_world(&p, &[cloud]).unwrap();
         assert_eq!(w.particles.count(Phase::Solid), 1);
         assert!(w.particles.count(Phase::Fluid) < 1000);
-        let i = w.particles.phase.iter().position(|&ph| ph == Phase::Solid).unwrap();
+        let i = w
+            .particles
+            .phase
+            .iter()
+            .position(|&ph| ph == Phase::Solid)
+            .unwrap();
         assert!((w.particles.mass[i] - 1600.0 * 1e-6).abs() < 1e-9);
         assert_eq!(w.particles.sediment[i], w.particles.mass[i]);
         assert!(build_world(&p, &[]).is_err());

@@ -29,12 +29,29 @@ fn guard_fires_on_an_unstable_setting() {
         }
     }
     match err {
-        Some(Error::BlowUp { step, time, particle, reason }) => {
+        Some(Error::BlowUp {
+            step,
+            time,
+            particle,
+            reason,
+        }) => {
             assert!(step >= 1 && time > 0.0);
             assert!(particle < world.particles.len());
-            assert!(reason.contains("speed") || reason.contains("finite"), "{reason}");
-            let msg = Error::BlowUp { step, time, particle, reason }.to_string();
-            assert!(msg.contains(&format!("step {step}")) && msg.contains(&format!("particle {particle}")));
+            assert!(
+                reason.contains("speed") || reason.contains("finite"),
+                "{reason}"
+            );
+            let msg = Error::BlowUp {
+                step,
+                time,
+                particle,
+                reason,
+            }
+            .to_string();
+            assert!(
+                msg.contains(&format!("step {step}"))
+                    && msg.contains(&format!("particle {particle}"))
+            );
         }
         other => panic!("expected a blow-up, got {other:?}"),
     }

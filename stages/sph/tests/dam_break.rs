@@ -6,7 +6,10 @@ mod common;
 use spherode_core::Solver;
 use spherode_sph::{build_world, front_position, CpuSolver};
 
-const DATA: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/martin_moyce_1952.csv"));
+const DATA: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../../shared/data/martin_moyce_1952.csv"
+));
 
 /// The (T, Z) points of the a = 2.25 in series up to `t_max`.
 fn measured(t_max: f64) -> Vec<(f64, f64)> {
@@ -14,7 +17,8 @@ fn measured(t_max: f64) -> Vec<(f64, f64)> {
         .filter(|l| !l.starts_with('#') && !l.starts_with("series"))
         .filter_map(|l| {
             let f: Vec<&str> = l.split(',').collect();
-            (f.len() == 3 && f[0] == "a_2.25in").then(|| (f[1].parse().unwrap(), f[2].parse().unwrap()))
+            (f.len() == 3 && f[0] == "a_2.25in")
+                .then(|| (f[1].parse().unwrap(), f[2].parse().unwrap()))
         })
         .filter(|&(t, _)| t <= t_max)
         .collect()
@@ -42,7 +46,9 @@ fn front_follows_martin_moyce_up_to_t3() {
         track.push((world.time * t_scale, front_position(&world) as f64 / a));
     }
     let z_at = |t: f64| {
-        let k = track.partition_point(|&(tt, _)| tt < t).clamp(1, track.len() - 1);
+        let k = track
+            .partition_point(|&(tt, _)| tt < t)
+            .clamp(1, track.len() - 1);
         let ((t0, z0), (t1, z1)) = (track[k - 1], track[k]);
         z0 + (z1 - z0) * (t - t0) / (t1 - t0)
     };
@@ -50,7 +56,10 @@ fn front_follows_martin_moyce_up_to_t3() {
     for &(t, z) in &data {
         let sim = z_at(t);
         let err = (sim - z) / z;
-        println!("T = {t:.3}: Z measured {z:.3}, simulated {sim:.3} ({:+.1} %)", 100.0 * err);
+        println!(
+            "T = {t:.3}: Z measured {z:.3}, simulated {sim:.3} ({:+.1} %)",
+            100.0 * err
+        );
         worst = worst.max(err.abs());
     }
     assert!(worst <= 0.10, "worst front error {:.1} %", 100.0 * worst);

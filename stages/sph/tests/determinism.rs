@@ -15,7 +15,10 @@ fn scene() -> Pipeline {
 }
 
 fn run(p: &Pipeline, threads: usize, steps: u64) -> World {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     pool.install(|| {
         let reg = common::registry();
         let mut world = build_world(p, &[]).unwrap();
@@ -45,14 +48,23 @@ fn all_searches_and_integrators_give_identical_or_sane_runs() {
         let mut q = scene();
         q.sph.reorder_every = 0;
         let (w, r) = (run(&p, 2, 15), run(&q, 2, 15));
-        assert_eq!(w, r, "{search} equals sorted_grid on the same particle order");
+        assert_eq!(
+            w, r,
+            "{search} equals sorted_grid on the same particle order"
+        );
     }
     for integ in ["symplectic_euler", "velocity_verlet"] {
         let mut q = scene();
         q.sph.integrator.kind = integ.into();
         let w = run(&q, 2, 15);
-        let (x, y) = (w.particles.kinetic_energy(), reference.particles.kinetic_energy());
-        assert!((x - y).abs() <= 0.2 * y, "{integ}: kinetic energy {x} vs {y}");
+        let (x, y) = (
+            w.particles.kinetic_energy(),
+            reference.particles.kinetic_energy(),
+        );
+        assert!(
+            (x - y).abs() <= 0.2 * y,
+            "{integ}: kinetic energy {x} vs {y}"
+        );
     }
 }
 

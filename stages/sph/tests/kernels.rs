@@ -14,7 +14,13 @@ fn integral(k: &dyn Kernel, h: f32) -> f64 {
     let mut s = 0.0;
     for i in 0..=n {
         let r = i as f64 * dr;
-        let wgt = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+        let wgt = if i == 0 || i == n {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
         s += wgt * 4.0 * std::f64::consts::PI * r * r * k.w(r as f32, h) as f64;
     }
     s * dr / 3.0
@@ -36,7 +42,10 @@ fn builtin_kernels_are_normalized_compact_and_antisymmetric() {
             for q in [0.1f32, 0.4, 0.7, 0.99] {
                 let d = Vec3A::new(0.6, 0.0, -0.8) * (q * h);
                 let (g, g2) = (k.grad_w(d, h), k.grad_w(-d, h));
-                assert!((g + g2).length() <= 1e-6 * g.length(), "{name}: ∇W(−r) = −∇W(r)");
+                assert!(
+                    (g + g2).length() <= 1e-6 * g.length(),
+                    "{name}: ∇W(−r) = −∇W(r)"
+                );
                 assert!(g.dot(d) < 0.0, "{name}: W decreases outward at q={q}");
             }
             assert!(k.wgsl().unwrap().contains("fn kernel_laplacian_w("));
@@ -47,7 +56,9 @@ fn builtin_kernels_are_normalized_compact_and_antisymmetric() {
 #[test]
 fn a_tabulated_kernel_matches_its_source() {
     let reg = common::registry();
-    let k = reg.create::<KernelKind>("spiky", &ron::Value::Unit).unwrap();
+    let k = reg
+        .create::<KernelKind>("spiky", &ron::Value::Unit)
+        .unwrap();
     let h = 0.05;
     let t = TabulatedKernel::from_kernel(k.as_ref(), h);
     for i in 1..50 {

@@ -4,7 +4,7 @@
 mod common;
 
 use glam::Vec3;
-use spherode_core::{Solver, Phase};
+use spherode_core::{Phase, Solver};
 use spherode_sph::validation::momentum;
 use spherode_sph::{build_world, CpuSolver};
 
@@ -28,9 +28,13 @@ fn momentum_is_conserved_over_100_steps() {
         solver.step(&mut world).unwrap();
     }
     let p1 = momentum(&world);
-    let drift = ((p1[0] - p0[0]).powi(2) + (p1[1] - p0[1]).powi(2) + (p1[2] - p0[2]).powi(2)).sqrt();
+    let drift =
+        ((p1[0] - p0[0]).powi(2) + (p1[1] - p0[1]).powi(2) + (p1[2] - p0[2]).powi(2)).sqrt();
     let norm = (p0[0].powi(2) + p0[1].powi(2) + p0[2].powi(2)).sqrt();
-    assert!(drift <= 1e-5 * norm, "momentum drifted by {drift:e} of {norm:e} (Σm|v| = {scale:e})");
+    assert!(
+        drift <= 1e-5 * norm,
+        "momentum drifted by {drift:e} of {norm:e} (Σm|v| = {scale:e})"
+    );
     // The fluid did work: velocities are no longer the initial ones.
     assert!(world.particles.kinetic_energy() > 0.0);
 }

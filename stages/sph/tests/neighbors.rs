@@ -9,7 +9,9 @@ use spherode_core::registry::NeighborSearchKind;
 use spherode_core::{NeighborSearch, Neighborhoods};
 
 fn search(name: &str) -> Box<dyn NeighborSearch> {
-    common::registry().create::<NeighborSearchKind>(name, &ron::Value::Unit).unwrap()
+    common::registry()
+        .create::<NeighborSearchKind>(name, &ron::Value::Unit)
+        .unwrap()
 }
 
 fn check_all(points: &[Vec3A], radius: f32) {
@@ -20,8 +22,14 @@ fn check_all(points: &[Vec3A], radius: f32) {
         assert!(oracle.of(i).contains(&(i as u32)), "self included");
         assert!(oracle.of(i).windows(2).all(|w| w[0] < w[1]), "sorted");
     }
-    for name in ["hash_grid", "sorted_grid"] {
-        let mut s = search(name);
+    let fine: ron::Value = ron::from_str("(cell_factor: 0.5)").unwrap();
+    let reg = common::registry();
+    for (name, params) in [
+        ("hash_grid", &ron::Value::Unit),
+        ("sorted_grid", &ron::Value::Unit),
+        ("sorted_grid", &fine),
+    ] {
+        let mut s = reg.create::<NeighborSearchKind>(name, params).unwrap();
         let mut out = Neighborhoods::default();
         // Twice, so reused buffers are exercised.
         s.find(points, radius, &mut out);

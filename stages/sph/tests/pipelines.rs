@@ -38,8 +38,14 @@ fn surface_tension_rounds_the_drop() {
     // Spread of the distance from the centre among surface particles: a cube's corners stick
     // out (√3 × the face distance); a sphere has one radius.
     let roundness = |w: &spherode_core::World| {
-        let c = w.particles.position.iter().copied().sum::<glam::Vec3A>() / w.particles.len() as f32;
-        let r: Vec<f32> = w.particles.position.iter().map(|x| (*x - c).length()).collect();
+        let c =
+            w.particles.position.iter().copied().sum::<glam::Vec3A>() / w.particles.len() as f32;
+        let r: Vec<f32> = w
+            .particles
+            .position
+            .iter()
+            .map(|x| (*x - c).length())
+            .collect();
         let max = r.iter().copied().fold(0.0, f32::max);
         let outer: Vec<f32> = r.iter().copied().filter(|&x| x > 0.8 * max).collect();
         let mean = outer.iter().sum::<f32>() / outer.len() as f32;
@@ -51,5 +57,8 @@ fn surface_tension_rounds_the_drop() {
     }
     let after = roundness(&world);
     assert!(after < before, "corners pulled in: {before} → {after}");
-    assert!(world.particles.normal.iter().any(|n| n.length() > 0.0), "colour-field normals stored");
+    assert!(
+        world.particles.normal.iter().any(|n| n.length() > 0.0),
+        "colour-field normals stored"
+    );
 }

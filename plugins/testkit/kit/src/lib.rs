@@ -33,7 +33,13 @@ impl PluginNeighborSearch for PanickySearch {
     fn new(_: &str) -> Result<Self, String> {
         Ok(PanickySearch)
     }
-    fn find(&mut self, p: &[[f32; 3]], _: f32, _: &mut Vec<u32>, _: &mut Vec<u32>) -> Result<(), String> {
+    fn find(
+        &mut self,
+        p: &[[f32; 3]],
+        _: f32,
+        _: &mut Vec<u32>,
+        _: &mut Vec<u32>,
+    ) -> Result<(), String> {
         panic!("testkit search refuses {} points", p.len())
     }
 }
@@ -64,7 +70,9 @@ impl PluginSampler for RoundRobin {
         if params_are_default(params) {
             Ok(RoundRobin)
         } else {
-            Err(format!("testkit.round_robin takes no params, got `{params}`"))
+            Err(format!(
+                "testkit.round_robin takes no params, got `{params}`"
+            ))
         }
     }
     fn sample(&self, mesh: &MeshRef<'_>, spec: &SampleSpec) -> Result<SampleResult, String> {
@@ -88,9 +96,18 @@ impl PluginSampler for RoundRobin {
                 (u, v) = (1.0 - u, 1.0 - v);
             }
             let p = [0, 1, 2].map(|i| a[i] + u * (b[i] - a[i]) + v * (c[i] - a[i]));
-            let (e1, e2) = ([0, 1, 2].map(|i| b[i] - a[i]), [0, 1, 2].map(|i| c[i] - a[i]));
-            let n = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]];
-            let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt().max(f32::MIN_POSITIVE);
+            let (e1, e2) = (
+                [0, 1, 2].map(|i| b[i] - a[i]),
+                [0, 1, 2].map(|i| c[i] - a[i]),
+            );
+            let n = [
+                e1[1] * e2[2] - e1[2] * e2[1],
+                e1[2] * e2[0] - e1[0] * e2[2],
+                e1[0] * e2[1] - e1[1] * e2[0],
+            ];
+            let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
+                .sqrt()
+                .max(f32::MIN_POSITIVE);
             out.positions.push(p);
             out.normals.push(n.map(|x| x / len));
         }

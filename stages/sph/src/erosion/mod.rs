@@ -24,6 +24,25 @@
 //!
 //! The parameters are in [`params`]; [`create_model`] builds the pipeline's model with the
 //! scene's solid material filled in.
+//!
+//! # Parameters (RON `erosion: Some((model: (kind: ..., params: (...))))`)
+//!
+//! | key | default | meaning |
+//! | --- | --- | --- |
+//! | `critical_stress` | material's (8–10 Pa) | τ_c (Pa): below it nothing erodes |
+//! | `erodibility` | material's | k (kg/(m²·s·Pa) = s/m): surfaces recede at k(τ − τ_c)/ρ_solid |
+//! | `stress` | `"velocity"` | `"velocity"`: τ = μ·ū_t/d̄ + ρ0·C_f·ū_t² from the near-wall flow (zero in still water); `"traction"`: tangential solver traction per spacing² (also sees pressure drag and wall buoyancy) |
+//! | `friction_coefficient` | `0.01` | C_f of the quadratic wall friction law |
+//! | `suspended_fraction` | `0.5` | (transport) share of eroded mass carried off in the water; the rest leaves with the detached grain |
+//! | `capacity` | `0.05` | (transport) K_c (s/m): water of mass m at speed v carries up to K_c·v·m of sediment |
+//! | `settling_speed` | `0.05` | (transport) m/s at which sediment above capacity sinks and deposits |
+//! | `deposition_speed` | `0.1` | (transport) grains slower than this (m/s) on the bed deposit |
+//! | `rest_time` | `0.05` | (transport) seconds a grain must rest before it deposits |
+//! | `contact_distance` | `1.5` | (transport) spacings within which a grain touches the bed |
+//! | `deposit_on_walls` | `true` | (transport) grains may deposit on the tank floor too |
+//!
+//! Sediment density is the solid's `material.density` (its grains keep the solid particles'
+//! mass, density·spacing³).
 
 mod erode;
 pub mod params;

@@ -13,17 +13,13 @@ use spherode_core::{Error, Result};
 
 spherode_core::string_enum! {
     /// How a solid particle's shear stress is measured.
+    #[derive(Default)]
     pub enum StressSource {
         /// From the near-wall flow: τ = μ|ū_t|/d̄ + ρ0·C_f·|ū_t|² (zero in still water).
+        #[default]
         Velocity => "velocity",
         /// From the solver's traction: its tangential part per particle area.
         Traction => "traction",
-    }
-}
-
-impl Default for StressSource {
-    fn default() -> Self {
-        StressSource::Velocity
     }
 }
 

@@ -44,7 +44,11 @@ fn kernel_laplacian_w(r: f32, h: f32) -> f32 {
 "#;
 
     fn new(h: f32) -> Self {
-        CubicSpline { h, inv_h: 1.0 / h, cw: 8.0 / (PI * h * h * h) }
+        CubicSpline {
+            h,
+            inv_h: 1.0 / h,
+            cw: 8.0 / (PI * h * h * h),
+        }
     }
 }
 

@@ -92,7 +92,13 @@ pub(crate) mod testing {
         let mut s = 0.0;
         for i in 0..=n {
             let r = i as f64 * dr;
-            let wgt = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+            let wgt = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             s += wgt * f(r);
         }
         s * dr / 3.0
@@ -113,7 +119,10 @@ pub(crate) mod testing {
             let r = d.length();
             let g = k.grad(d, r);
             let g2 = k.grad(-d, r);
-            assert!((g + g2).length() <= 1e-6 * g.length().max(1e-12), "antisymmetry at q={q}");
+            assert!(
+                (g + g2).length() <= 1e-6 * g.length().max(1e-12),
+                "antisymmetry at q={q}"
+            );
             // dW/dr by central differences (f64 around the f32 evaluations).
             let e = 5e-3 * h;
             let wr = |x: f32| k.w(x, x * x) as f64;
@@ -123,7 +132,10 @@ pub(crate) mod testing {
                 (radial - dwdr).abs() <= 5e-3 * dwdr.abs().max(1e-3 * wr(0.5 * h).abs() / h as f64),
                 "gradient at q={q}: {radial} vs {dwdr}"
             );
-            assert!(g.cross(d).length() <= 1e-4 * g.length() * r, "gradient is radial");
+            assert!(
+                g.cross(d).length() <= 1e-4 * g.length() * r,
+                "gradient is radial"
+            );
             if check_lap {
                 let e = 1e-2 * h;
                 let d2 = (wr(r + e) - 2.0 * wr(r) + wr(r - e)) / (e as f64 * e as f64);
@@ -131,7 +143,8 @@ pub(crate) mod testing {
                 let lap_fd = d2 + 2.0 / r as f64 * d1;
                 let lap = k.lap(r) as f64;
                 assert!(
-                    (lap - lap_fd).abs() <= 2e-2 * lap_fd.abs().max(0.05 * k.lap(0.5 * h).abs() as f64),
+                    (lap - lap_fd).abs()
+                        <= 2e-2 * lap_fd.abs().max(0.05 * k.lap(0.5 * h).abs() as f64),
                     "laplacian at q={q}: {lap} vs {lap_fd}"
                 );
             }

@@ -38,7 +38,12 @@ fn kernel_laplacian_w(r: f32, h: f32) -> f32 {
 
     fn new(h: f32) -> Self {
         let h9 = h.powi(9);
-        Poly6 { h, h2: h * h, cw: 315.0 / (64.0 * PI * h9), cg: -945.0 / (32.0 * PI * h9) }
+        Poly6 {
+            h,
+            h2: h * h,
+            cw: 315.0 / (64.0 * PI * h9),
+            cg: -945.0 / (32.0 * PI * h9),
+        }
     }
 }
 

@@ -35,7 +35,10 @@ fn kernel_laplacian_w(r: f32, h: f32) -> f32 {
 "#;
 
     fn new(h: f32) -> Self {
-        Spiky { h, cw: 15.0 / (PI * h.powi(6)) }
+        Spiky {
+            h,
+            cw: 15.0 / (PI * h.powi(6)),
+        }
     }
 }
 

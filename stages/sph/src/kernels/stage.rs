@@ -47,7 +47,11 @@ mod tests {
 
     fn wgsl_defines_all<K: FixedKernel>() {
         let src = BuiltinKernel::<K>::default().wgsl().unwrap();
-        for f in ["fn kernel_w(", "fn kernel_grad_w(", "fn kernel_laplacian_w("] {
+        for f in [
+            "fn kernel_w(",
+            "fn kernel_grad_w(",
+            "fn kernel_laplacian_w(",
+        ] {
             assert!(src.contains(f), "{} lacks {f}", K::NAME);
         }
     }

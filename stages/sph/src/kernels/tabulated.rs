@@ -139,7 +139,9 @@ mod tests {
             let r = i as f32 * h / 100.0;
             let d = Vec3A::new(r, 0.0, 0.0);
             assert!((SphKernel::w(&t, r, r * r) - k.w(r, r * r)).abs() <= 1e-5 * k.w(0.0, 0.0));
-            assert!((t.grad(d, r) - k.grad(d, r)).length() <= 1e-4 * k.grad(d, r).length().max(1.0));
+            assert!(
+                (t.grad(d, r) - k.grad(d, r)).length() <= 1e-4 * k.grad(d, r).length().max(1.0)
+            );
         }
         crate::kernels::testing::check(&t, 1e-3, false);
     }

@@ -36,7 +36,11 @@ fn kernel_laplacian_w(r: f32, h: f32) -> f32 {
 "#;
 
     fn new(h: f32) -> Self {
-        ViscosityKernel { h, cw: 15.0 / (2.0 * PI * h * h * h), cl: 45.0 / (PI * h.powi(6)) }
+        ViscosityKernel {
+            h,
+            cw: 15.0 / (2.0 * PI * h * h * h),
+            cl: 45.0 / (PI * h.powi(6)),
+        }
     }
 }
 

@@ -1,13 +1,15 @@
 //! All pairs: O(N²), obviously correct; the oracle the grids are tested against.
 
-use super::csr::{fill, Scan};
+use super::csr::{fill, Blocks, Scan};
 use super::within;
 use glam::Vec3A;
 use spherode_core::{NeighborSearch, Neighborhoods};
 
 /// Tests every pair (in parallel over query points).
-#[derive(Debug, Default, Clone)]
-pub struct BruteForce;
+#[derive(Debug, Default)]
+pub struct BruteForce {
+    blocks: Blocks,
+}
 
 struct Pairs<'a> {
     pos: &'a [Vec3A],
@@ -36,8 +38,11 @@ impl BruteForce {
         query: &(impl Fn(usize) -> bool + Sync),
         out: &mut Neighborhoods,
     ) {
-        let s = Pairs { pos: positions, r2: radius * radius };
-        fill(positions.len(), &s, query, out);
+        let s = Pairs {
+            pos: positions,
+            r2: radius * radius,
+        };
+        fill(positions.len(), &s, query, &mut self.blocks, out);
     }
 }
 

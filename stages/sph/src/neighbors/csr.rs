@@ -1,6 +1,6 @@
-//! The two-pass parallel CSR fill every search shares: count each point's neighbors, prefix
-//! sum into offsets, then fill each point's slice. No allocation per point; the buffers of
-//! `Neighborhoods` are reused from step to step.
+//! The two-pass parallel CSR fill every search shares: count each point's neighbors (keeping
+//! the lists per block of points), prefix sum into offsets, then fill `indices` block by block.
+//! No allocation per point; all buffers are reused from step to step.
 
 use rayon::prelude::*;
 use spherode_core::Neighborhoods;
@@ -29,22 +29,48 @@ impl<T> SyncPtr<T> {
     }
 }
 
+/// Per-block buffers the count pass writes neighbor lists into, kept between searches so a
+/// step allocates nothing once they have grown.
+#[derive(Debug, Default)]
+pub(crate) struct Blocks {
+    lists: Vec<Vec<u32>>,
+    starts: Vec<usize>,
+}
+
 /// Builds `out` for `n` points. Points where `query(i)` is false get an empty list.
+///
+/// Two passes: the count pass scans each block of [`GRAIN`] points once, storing each list
+/// (sorted) in the block's buffer and its length in `offsets`; after the prefix sum the fill
+/// pass copies every block to its place in `indices`. The distance tests run once.
 pub(crate) fn fill<S: Scan>(
     n: usize,
     scanner: &S,
     query: &(impl Fn(usize) -> bool + Sync),
+    blocks: &mut Blocks,
     out: &mut Neighborhoods,
 ) {
+    let nblocks = n.div_ceil(GRAIN);
+    if blocks.lists.len() < nblocks {
+        blocks.lists.resize_with(nblocks, Vec::new);
+    }
     out.offsets.resize(n + 1, 0);
     out.offsets[0] = 0;
-    out.offsets[1..].par_iter_mut().with_min_len(GRAIN).enumerate().for_each(|(i, c)| {
-        let mut count = 0u32;
-        if query(i) {
-            scanner.scan(i, |_| count += 1);
-        }
-        *c = count;
-    });
+    blocks.lists[..nblocks]
+        .par_iter_mut()
+        .zip(out.offsets[1..].par_chunks_mut(GRAIN))
+        .enumerate()
+        .for_each(|(b, (list, counts))| {
+            list.clear();
+            for (k, c) in counts.iter_mut().enumerate() {
+                let i = b * GRAIN + k;
+                let start = list.len();
+                if query(i) {
+                    scanner.scan(i, |j| list.push(j));
+                    insertion_sort(&mut list[start..]);
+                }
+                *c = (list.len() - start) as u32;
+            }
+        });
     let mut total = 0u32;
     for o in out.offsets.iter_mut().skip(1) {
         total += *o;
@@ -57,25 +83,22 @@ pub(crate) fn fill<S: Scan>(
     } else {
         out.indices.truncate(total);
     }
-    let offsets = &out.offsets;
+    blocks.starts.clear();
+    blocks
+        .starts
+        .extend((0..nblocks).map(|b| out.offsets[b * GRAIN] as usize));
     let base = SyncPtr(out.indices.as_mut_ptr());
-    (0..n).into_par_iter().with_min_len(GRAIN).for_each(|i| {
-        let start = offsets[i] as usize;
-        let len = offsets[i + 1] as usize - start;
-        if len == 0 {
-            return;
-        }
-        // SAFETY: [start, start + len) lies inside `indices` (len = total) and the ranges of
-        // different i are disjoint, so no two tasks alias.
-        let slice = unsafe { std::slice::from_raw_parts_mut(base.get().add(start), len) };
-        let mut k = 0;
-        scanner.scan(i, |j| {
-            slice[k] = j;
-            k += 1;
+    let starts = &blocks.starts;
+    blocks.lists[..nblocks]
+        .par_iter()
+        .enumerate()
+        .for_each(|(b, list)| {
+            // SAFETY: block b's lists occupy [starts[b], starts[b] + list.len()) of `indices`
+            // (the prefix sum of the counts), disjoint from every other block's range.
+            unsafe {
+                std::ptr::copy_nonoverlapping(list.as_ptr(), base.get().add(starts[b]), list.len())
+            };
         });
-        debug_assert_eq!(k, len);
-        insertion_sort(slice);
-    });
 }
 
 /// Sorts a short, usually nearly sorted list in place.

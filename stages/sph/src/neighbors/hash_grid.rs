@@ -3,7 +3,7 @@
 //! 2011). Unbounded domains cost nothing extra; hash collisions only add candidates that
 //! the distance test rejects.
 
-use super::csr::{fill, Scan, SyncPtr};
+use super::csr::{fill, Blocks, Scan, SyncPtr};
 use super::{check_params, within, GridParams, CELL_MARGIN};
 use glam::Vec3A;
 use rayon::prelude::*;
@@ -25,6 +25,7 @@ pub struct HashGrid {
     /// Point index per slot, and its position (read sequentially by the lookup).
     entries: Vec<u32>,
     entry_pos: Vec<Vec3A>,
+    blocks: Blocks,
 }
 
 /// Largest cell coordinate magnitude; far-away points share the outermost cells.
@@ -59,7 +60,11 @@ impl Scan for Lookup<'_> {
             for dy in -1..=1 {
                 for dx in -1..=1 {
                     let b = hash(
-                        [c[0].wrapping_add(dx), c[1].wrapping_add(dy), c[2].wrapping_add(dz)],
+                        [
+                            c[0].wrapping_add(dx),
+                            c[1].wrapping_add(dy),
+                            c[2].wrapping_add(dz),
+                        ],
                         self.mask,
                     );
                     // Two of the 27 cells may share a bucket: visit each bucket once.
@@ -68,7 +73,10 @@ impl Scan for Lookup<'_> {
                     }
                     seen[n_seen] = b;
                     n_seen += 1;
-                    let (s, e) = (self.starts[b as usize] as usize, self.starts[b as usize + 1] as usize);
+                    let (s, e) = (
+                        self.starts[b as usize] as usize,
+                        self.starts[b as usize + 1] as usize,
+                    );
                     for k in s..e {
                         if within(p, self.entry_pos[k], self.r2) {
                             emit(self.entries[k]);
@@ -84,7 +92,10 @@ impl HashGrid {
     /// A search with these parameters.
     pub fn new(params: GridParams) -> Result<HashGrid> {
         check_params("hash_grid", &params)?;
-        Ok(HashGrid { params, ..Default::default() })
+        Ok(HashGrid {
+            params,
+            ..Default::default()
+        })
     }
 
     /// Like [`NeighborSearch::find`], but leaves the lists of points where `query` is false
@@ -98,7 +109,7 @@ impl HashGrid {
     ) {
         let n = positions.len();
         assert!(n < u32::MAX as usize / 4, "too many points for u32 indices");
-        if n == 0 || !(radius > 0.0) {
+        if n == 0 || radius.is_nan() || radius <= 0.0 {
             out.reset(n);
             return;
         }
@@ -117,14 +128,21 @@ impl HashGrid {
             .zip(positions.par_iter())
             .with_min_len(1024)
             .for_each(|((c, b), &p)| {
-                let f = |x: f32| ((x as f64 * inv_cell).floor().clamp(-COORD_LIMIT, COORD_LIMIT)) as i32;
+                let f = |x: f32| {
+                    ((x as f64 * inv_cell)
+                        .floor()
+                        .clamp(-COORD_LIMIT, COORD_LIMIT)) as i32
+                };
                 *c = [f(p.x), f(p.y), f(p.z)];
                 *b = hash(*c, mask);
             });
         if self.counts.len() != table {
             self.counts = (0..table).map(|_| AtomicU32::new(0)).collect();
         } else {
-            self.counts.par_iter().with_min_len(4096).for_each(|c| c.store(0, Ordering::Relaxed));
+            self.counts
+                .par_iter()
+                .with_min_len(4096)
+                .for_each(|c| c.store(0, Ordering::Relaxed));
         }
         let counts = &self.counts;
         self.bucket_of.par_iter().with_min_len(1024).for_each(|&b| {
@@ -142,18 +160,25 @@ impl HashGrid {
         self.starts[table] = run;
         self.entries.resize(n, 0);
         self.entry_pos.resize(n, Vec3A::ZERO);
-        let (ent, ep) = (SyncPtr(self.entries.as_mut_ptr()), SyncPtr(self.entry_pos.as_mut_ptr()));
+        let (ent, ep) = (
+            SyncPtr(self.entries.as_mut_ptr()),
+            SyncPtr(self.entry_pos.as_mut_ptr()),
+        );
         let counts = &self.counts;
-        self.bucket_of.par_iter().enumerate().with_min_len(1024).for_each(|(i, &b)| {
-            let at = counts[b as usize].fetch_add(1, Ordering::Relaxed) as usize;
-            // SAFETY: each fetch_add hands out a distinct slot inside 0..n. The order inside
-            // a bucket varies between runs, but every list is sorted afterwards, so the
-            // output does not.
-            unsafe {
-                *ent.get().add(at) = i as u32;
-                *ep.get().add(at) = positions[i];
-            }
-        });
+        self.bucket_of
+            .par_iter()
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, &b)| {
+                let at = counts[b as usize].fetch_add(1, Ordering::Relaxed) as usize;
+                // SAFETY: each fetch_add hands out a distinct slot inside 0..n. The order inside
+                // a bucket varies between runs, but every list is sorted afterwards, so the
+                // output does not.
+                unsafe {
+                    *ent.get().add(at) = i as u32;
+                    *ep.get().add(at) = positions[i];
+                }
+            });
         let lookup = Lookup {
             pos: positions,
             cell: &self.cell,
@@ -163,7 +188,7 @@ impl HashGrid {
             mask,
             r2: radius * radius,
         };
-        fill(n, &lookup, query, out);
+        fill(n, &lookup, query, &mut self.blocks, out);
     }
 }
 

@@ -37,7 +37,8 @@ pub(crate) const CELL_MARGIN: f64 = 1.0 + 1e-4;
 #[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GridParams {
-    /// Cell edge as a multiple of the radius (≥ 1; 1 is the textbook choice).
+    /// Cell edge as a multiple of the radius: 1 is the textbook 27-cell choice; `sorted_grid`
+    /// also takes 0.25..1 (finer cells, a wider lookup, fewer distance tests).
     pub cell_factor: f32,
 }
 
@@ -81,11 +82,16 @@ pub fn register(reg: &mut Registry) {
 }
 
 pub(crate) fn check_params(name: &str, p: &GridParams) -> spherode_core::Result<()> {
-    if !(p.cell_factor >= 1.0 && p.cell_factor.is_finite()) {
+    check_factor(name, p, 1.0)
+}
+
+/// Refuses a cell factor below `min` (or not finite), naming the stage.
+pub(crate) fn check_factor(name: &str, p: &GridParams, min: f32) -> spherode_core::Result<()> {
+    if !(p.cell_factor >= min && p.cell_factor.is_finite()) {
         return Err(spherode_core::Error::StageParams {
             kind: "neighbor_search".into(),
             name: name.into(),
-            message: format!("cell_factor must be at least 1, got {}", p.cell_factor),
+            message: format!("cell_factor must be at least {min}, got {}", p.cell_factor),
         });
     }
     Ok(())

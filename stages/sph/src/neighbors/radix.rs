@@ -81,7 +81,9 @@ mod tests {
 
     #[test]
     fn sorts_stably() {
-        let mut keys: Vec<u32> = (0..100_000u32).map(|i| (i.wrapping_mul(2_654_435_761)) % 70_000).collect();
+        let mut keys: Vec<u32> = (0..100_000u32)
+            .map(|i| (i.wrapping_mul(2_654_435_761)) % 70_000)
+            .collect();
         let mut vals: Vec<u32> = (0..100_000).collect();
         let mut expect: Vec<(u32, u32)> = keys.iter().copied().zip(vals.iter().copied()).collect();
         expect.sort_by_key(|&(k, _)| k);

@@ -26,7 +26,7 @@ impl SearchImpl {
         Ok(match spec.kind.as_str() {
             "brute_force" => {
                 registry.check::<NeighborSearchKind>("brute_force")?;
-                SearchImpl::BruteForce(BruteForce)
+                SearchImpl::BruteForce(BruteForce::default())
             }
             "hash_grid" => SearchImpl::HashGrid(HashGrid::new(grid("hash_grid")?)?),
             "sorted_grid" => SearchImpl::SortedGrid(SortedGrid::new(grid("sorted_grid")?)?),

@@ -1,13 +1,14 @@
 //! `sorted_grid`: particles sorted by flattened cell index (x fastest) with a radix sort, a
-//! cell-start table, and a 27-cell lookup walked as 9 contiguous runs of 3 cells.
+//! cell-start table, and a 27-cell lookup walked as 9 contiguous runs of 3 cells (with
+//! `cell_factor` < 1, finer cells and a (2k+1)³ lookup that tests fewer candidates).
 //!
 //! After Bayraktar, Güdükbay & Özgüç ("GPU-based neighbor-search algorithm for particle
 //! simulations") and Green's CUDA particles. The sort order is also a spatial permutation:
 //! the solver reorders particles by it so neighbors sit close in memory.
 
-use super::csr::{fill, Scan, SyncPtr};
+use super::csr::{fill, Blocks, Scan, SyncPtr};
 use super::radix::RadixSorter;
-use super::{check_params, within, GridParams, CELL_MARGIN};
+use super::{within, GridParams, CELL_MARGIN};
 use glam::Vec3A;
 use rayon::prelude::*;
 use spherode_core::{NeighborSearch, Neighborhoods, Result};
@@ -27,6 +28,7 @@ pub struct SortedGrid {
     /// `starts[c]` = first sorted slot whose cell is ≥ c (length cells + 1).
     starts: Vec<u32>,
     radix: RadixSorter,
+    blocks: Blocks,
     has_hint: bool,
 }
 
@@ -54,15 +56,29 @@ impl Grid {
                 || (Vec3A::splat(f32::INFINITY), Vec3A::splat(f32::NEG_INFINITY)),
                 |a, b| (a.0.min(b.0), a.1.max(b.1)),
             );
-        let (lo, hi) = if lo.x.is_finite() { (lo, hi) } else { (Vec3A::ZERO, Vec3A::ZERO) };
+        let (lo, hi) = if lo.x.is_finite() {
+            (lo, hi)
+        } else {
+            (Vec3A::ZERO, Vec3A::ZERO)
+        };
         let mut cell = if radius.is_finite() {
             radius as f64 * factor as f64 * CELL_MARGIN
         } else {
             f64::INFINITY
         };
-        let ext = [(hi.x - lo.x) as f64, (hi.y - lo.y) as f64, (hi.z - lo.z) as f64];
+        let ext = [
+            (hi.x - lo.x) as f64,
+            (hi.y - lo.y) as f64,
+            (hi.z - lo.z) as f64,
+        ];
         loop {
-            let d = ext.map(|e| if cell.is_finite() { (e / cell).floor() as u64 + 1 } else { 1 });
+            let d = ext.map(|e| {
+                if cell.is_finite() {
+                    (e / cell).floor() as u64 + 1
+                } else {
+                    1
+                }
+            });
             if d[0].saturating_mul(d[1]).saturating_mul(d[2]) <= limit {
                 return Grid {
                     origin: [lo.x as f64, lo.y as f64, lo.z as f64],
@@ -82,7 +98,11 @@ impl Grid {
             // `as` saturates (NaN → 0), then clamp into range.
             (v as i64).clamp(0, d as i64 - 1) as u32
         };
-        [c(p.x, self.origin[0], self.dims[0]), c(p.y, self.origin[1], self.dims[1]), c(p.z, self.origin[2], self.dims[2])]
+        [
+            c(p.x, self.origin[0], self.dims[0]),
+            c(p.y, self.origin[1], self.dims[1]),
+            c(p.z, self.origin[2], self.dims[2]),
+        ]
     }
 
     /// Total cells.
@@ -98,6 +118,8 @@ struct Lookup<'a> {
     order: &'a [u32],
     starts: &'a [u32],
     dims: [u32; 3],
+    /// Cells to search on each side: 1 for cells ≥ radius, ⌈1/factor⌉ for finer ones.
+    reach: u32,
     r2: f32,
 }
 
@@ -110,10 +132,11 @@ impl Scan for Lookup<'_> {
         let x = key % dx;
         let y = (key / dx) % dy;
         let z = key / (dx * dy);
-        let x0 = x.saturating_sub(1);
-        let x1 = (x + 1).min(dx - 1);
-        for zz in z.saturating_sub(1)..=(z + 1).min(dz - 1) {
-            for yy in y.saturating_sub(1)..=(y + 1).min(dy - 1) {
+        let k = self.reach;
+        let x0 = x.saturating_sub(k);
+        let x1 = (x + k).min(dx - 1);
+        for zz in z.saturating_sub(k)..=(z + k).min(dz - 1) {
+            for yy in y.saturating_sub(k)..=(y + k).min(dy - 1) {
                 let row = dx * (yy + dy * zz);
                 let s = self.starts[(row + x0) as usize] as usize;
                 let e = self.starts[(row + x1 + 1) as usize] as usize;
@@ -130,8 +153,11 @@ impl Scan for Lookup<'_> {
 impl SortedGrid {
     /// A search with these parameters.
     pub fn new(params: GridParams) -> Result<SortedGrid> {
-        check_params("sorted_grid", &params)?;
-        Ok(SortedGrid { params, ..Default::default() })
+        super::check_factor("sorted_grid", &params, 0.25)?;
+        Ok(SortedGrid {
+            params,
+            ..Default::default()
+        })
     }
 
     /// Like [`NeighborSearch::find`], but leaves the lists of points where `query` is false
@@ -145,20 +171,34 @@ impl SortedGrid {
     ) {
         let n = positions.len();
         assert!(n < u32::MAX as usize / 2, "too many points for u32 indices");
-        if n == 0 || !(radius > 0.0) {
+        if n == 0 || radius.is_nan() || radius <= 0.0 {
             out.reset(n);
             self.has_hint = false;
             return;
         }
-        let grid = Grid::fit(positions, radius, self.params.cell_factor, (4 * n as u64).max(4096));
+        let grid = Grid::fit(
+            positions,
+            radius,
+            self.params.cell_factor,
+            (4 * n as u64).max(4096),
+        );
+        // Cells at least one radius wide need one neighbor cell each way; finer cells more.
+        let cell_over_radius = 1.0 / (grid.inv_cell * radius as f64);
+        let reach = if cell_over_radius >= 1.0 {
+            1
+        } else {
+            (1.0 / cell_over_radius).ceil() as u32
+        };
         let [dx, dy, _] = grid.dims;
         self.cell_of.resize(n, 0);
-        self.cell_of.par_iter_mut().with_min_len(1024).zip(positions.par_iter()).for_each(
-            |(c, &p)| {
+        self.cell_of
+            .par_iter_mut()
+            .with_min_len(1024)
+            .zip(positions.par_iter())
+            .for_each(|(c, &p)| {
                 let [x, y, z] = grid.coords(p);
                 *c = x + dx * (y + dy * z);
-            },
-        );
+            });
         self.keys.clear();
         self.keys.extend_from_slice(&self.cell_of);
         self.order.clear();
@@ -166,9 +206,11 @@ impl SortedGrid {
         let cells = grid.cells();
         self.radix.sort(&mut self.keys, &mut self.order, cells - 1);
         self.sorted_pos.resize(n, Vec3A::ZERO);
-        self.sorted_pos.par_iter_mut().with_min_len(1024).zip(self.order.par_iter()).for_each(
-            |(s, &o)| *s = positions[o as usize],
-        );
+        self.sorted_pos
+            .par_iter_mut()
+            .with_min_len(1024)
+            .zip(self.order.par_iter())
+            .for_each(|(s, &o)| *s = positions[o as usize]);
         self.build_starts(cells as usize);
         let lookup = Lookup {
             pos: positions,
@@ -177,9 +219,10 @@ impl SortedGrid {
             order: &self.order,
             starts: &self.starts,
             dims: grid.dims,
+            reach,
             r2: radius * radius,
         };
-        fill(n, &lookup, query, out);
+        fill(n, &lookup, query, &mut self.blocks, out);
         self.has_hint = true;
     }
 

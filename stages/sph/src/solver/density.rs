@@ -13,21 +13,38 @@ use crate::kernels::SphKernel;
 use rayon::prelude::*;
 use spherode_core::{EquationOfState, Neighborhoods, Particles};
 
-/// Fills `density` and `pressure` of every dynamic particle; static ones get ρ0 and 0.
+/// Per-particle quantities the force loop reads for every neighbor, computed once here so
+/// the pair loop does no divisions for them.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Aux {
+    /// Volume m/ρ.
+    pub vol: f32,
+    /// (m/ρ)² p.
+    pub vol2p: f32,
+}
+
+/// Fills `density` and `pressure` of every dynamic particle (static ones get ρ0 and 0), and
+/// `aux`.
 pub(crate) fn density_pass<D: SphKernel>(
     k: &D,
     nb: &Neighborhoods,
     p: &mut Particles,
     cfg: &Config,
     eos: &dyn EquationOfState,
+    aux: &mut Vec<Aux>,
 ) {
+    aux.resize(p.len(), Aux::default());
     let (pos, mass, phase, psi) = (&p.position, &p.mass, &p.phase, &p.psi);
-    (&mut p.density, &mut p.pressure).into_par_iter().with_min_len(256).enumerate().for_each(
-        |(i, (rho, pr))| {
+    (&mut p.density, &mut p.pressure, &mut aux[..])
+        .into_par_iter()
+        .with_min_len(256)
+        .enumerate()
+        .for_each(|(i, (rho, pr, ax))| {
             let ph = phase[i];
             if !ph.is_dynamic() {
                 *rho = cfg.rho0;
                 *pr = 0.0;
+                *ax = Aux::default();
                 return;
             }
             let xi = pos[i];
@@ -47,8 +64,12 @@ pub(crate) fn density_pass<D: SphKernel>(
             // The EOS sees the fluid density at the same compression, so pressure is continuous
             // across a fluid–sediment interface (one stiffness for all phases).
             *pr = eos.pressure(*rho * (cfg.rho0 / rest), cfg.rho0);
-        },
-    );
+            let vol = mass[i] / *rho;
+            *ax = Aux {
+                vol,
+                vol2p: vol * vol * *pr,
+            };
+        });
 }
 
 /// ψ_b = ρ0 / Σ_k W(x_b − x_k) over static neighbors k (Akinci et al. 2012): the fluid mass a
@@ -56,20 +77,24 @@ pub(crate) fn density_pass<D: SphKernel>(
 /// static particles.
 pub(crate) fn psi_pass<D: SphKernel>(k: &D, nb: &Neighborhoods, p: &mut Particles, rho0: f32) {
     let (pos, phase) = (&p.position, &p.phase);
-    p.psi.par_iter_mut().with_min_len(256).enumerate().for_each(|(b, psi)| {
-        if phase[b].is_dynamic() {
-            *psi = 0.0;
-            return;
-        }
-        let xb = pos[b];
-        let mut sum = 0.0f32;
-        for &j in nb.of(b) {
-            let j = j as usize;
-            if !phase[j].is_dynamic() {
-                let r2 = (xb - pos[j]).length_squared();
-                sum += k.w(r2.sqrt(), r2);
+    p.psi
+        .par_iter_mut()
+        .with_min_len(256)
+        .enumerate()
+        .for_each(|(b, psi)| {
+            if phase[b].is_dynamic() {
+                *psi = 0.0;
+                return;
             }
-        }
-        *psi = if sum > 0.0 { rho0 / sum } else { 0.0 };
-    });
+            let xb = pos[b];
+            let mut sum = 0.0f32;
+            for &j in nb.of(b) {
+                let j = j as usize;
+                if !phase[j].is_dynamic() {
+                    let r2 = (xb - pos[j]).length_squared();
+                    sum += k.w(r2.sqrt(), r2);
+                }
+            }
+            *psi = if sum > 0.0 { rho0 / sum } else { 0.0 };
+        });
 }

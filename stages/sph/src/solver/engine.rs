@@ -3,7 +3,7 @@
 
 use super::boundary::clamp;
 use super::config::Config;
-use super::density::{density_pass, psi_pass};
+use super::density::{density_pass, psi_pass, Aux};
 use super::forces::{forces_pass, traction_pass};
 use crate::kernels::KernelImpl;
 use crate::neighbors::{SearchImpl, SortedGrid};
@@ -24,6 +24,7 @@ pub(crate) struct Engine {
     pub tension_k: KernelImpl,
     pub eos: Box<dyn EquationOfState>,
     pub touches: Vec<bool>,
+    pub aux: Vec<Aux>,
     pub times: PhaseTimes,
 }
 
@@ -45,21 +46,39 @@ impl Engine {
         let phase = &p.phase;
         // Wall particles need no lists of their own: their traction is scattered from the
         // fluid side. Solid particles keep theirs (erosion reads them).
-        self.search.find_where(&p.position, self.cfg.radius, &|i| phase[i] != Phase::Boundary, &mut self.nbrs);
+        self.search.find_where(
+            &p.position,
+            self.cfg.radius,
+            &|i| phase[i] != Phase::Boundary,
+            &mut self.nbrs,
+        );
         self.times.neighbors += ms(t);
 
         let t = Instant::now();
-        let (nb, cfg, eos) = (&self.nbrs, &self.cfg, self.eos.as_ref());
-        with_kernel!(&self.density_k, |k| density_pass(k, nb, p, cfg, eos));
+        let (nb, cfg, eos, aux) = (&self.nbrs, &self.cfg, self.eos.as_ref(), &mut self.aux);
+        with_kernel!(&self.density_k, |k| density_pass(k, nb, p, cfg, eos, aux));
         self.times.density += ms(t);
 
         let t = Instant::now();
         self.touches.resize(p.len(), false);
-        let (kv, ks, touches) = (&self.viscosity_k, &self.tension_k, &mut self.touches);
-        with_kernel!(&self.pressure_k, |k| {
-            forces_pass(k, kv, ks, nb, p, cfg, touches);
-            traction_pass(k, kv, nb, p, cfg, touches);
-        });
+        let (kv, ks, touches, aux) = (
+            &self.viscosity_k,
+            &self.tension_k,
+            &mut self.touches,
+            &self.aux,
+        );
+        match (&self.pressure_k, kv, ks) {
+            // Müller's own choice of kernels, fully monomorphized: no match per pair at all.
+            (KernelImpl::Spiky(kp), KernelImpl::Viscosity(kv), KernelImpl::Poly6(ks)) => {
+                forces_pass(kp, kv, ks, nb, p, cfg, aux, touches);
+                traction_pass(kp, kv, nb, p, cfg, touches);
+            }
+            // Any other combination: the pressure kernel monomorphized, the others matched.
+            _ => with_kernel!(&self.pressure_k, |k| {
+                forces_pass(k, kv, ks, nb, p, cfg, aux, touches);
+                traction_pass(k, kv, nb, p, cfg, touches);
+            }),
+        }
         self.times.forces += ms(t);
     }
 

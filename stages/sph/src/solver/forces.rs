@@ -6,7 +6,8 @@
 //! particles (`traction`), which erosion wears solids with.
 
 use super::config::Config;
-use crate::kernels::{KernelImpl, SphKernel};
+use super::density::Aux;
+use crate::kernels::SphKernel;
 use glam::Vec3A;
 use rayon::prelude::*;
 use spherode_core::pipeline::PressureForm;
@@ -18,9 +19,9 @@ use spherode_core::{Neighborhoods, Particles};
 /// gives the reaction on b, so the two cancel exactly.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn wall_accel<P: SphKernel>(
+pub(crate) fn wall_accel<P: SphKernel, V: SphKernel>(
     kp: &P,
-    kv: &KernelImpl,
+    kv: &V,
     cfg: &Config,
     d: Vec3A,
     r: f32,
@@ -37,20 +38,32 @@ pub(crate) fn wall_accel<P: SphKernel>(
 
 /// Fills `acceleration` and `normal` of dynamic particles, and marks in `touches` those
 /// with a static neighbor (whose reactions [`traction_pass`] then collects).
-pub(crate) fn forces_pass<P: SphKernel>(
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
     kp: &P,
-    kv: &KernelImpl,
-    ks: &KernelImpl,
+    kv: &V,
+    ks: &S,
     nb: &Neighborhoods,
     p: &mut Particles,
     cfg: &Config,
+    aux: &[Aux],
     touches: &mut [bool],
 ) {
-    let (pos, vel, mass, phase, psi, rho, pres) =
-        (&p.position, &p.velocity, &p.mass, &p.phase, &p.psi, &p.density, &p.pressure);
+    let (pos, vel, mass, phase, psi, rho, pres) = (
+        &p.position,
+        &p.velocity,
+        &p.mass,
+        &p.phase,
+        &p.psi,
+        &p.density,
+        &p.pressure,
+    );
     let ls = 0.5 * cfg.h;
-    (&mut p.acceleration, &mut p.normal, touches).into_par_iter().with_min_len(128).enumerate().for_each(
-        |(i, (acc, nrm, touch))| {
+    (&mut p.acceleration, &mut p.normal, touches)
+        .into_par_iter()
+        .with_min_len(128)
+        .enumerate()
+        .for_each(|(i, (acc, nrm, touch))| {
             let ph = phase[i];
             if !ph.is_dynamic() {
                 *acc = Vec3A::ZERO;
@@ -62,8 +75,8 @@ pub(crate) fn forces_pass<P: SphKernel>(
             let mi = mass[i];
             // (m_i/ρ_i)² p_i: Solenthaler & Pajarola's multiphase form of the momentum
             // pressure force, identical to m_j(p_i/ρ_i² + p_j/ρ_j²) for equal masses.
-            let vol_i = mi / ri;
-            let vi2p = vol_i * vol_i * pi;
+            let vi2p = aux[i].vol2p;
+            let inv_mi = 1.0 / mi;
             let mut a_p = Vec3A::ZERO;
             let mut a_v = Vec3A::ZERO;
             let mut a_art = Vec3A::ZERO;
@@ -80,23 +93,20 @@ pub(crate) fn forces_pass<P: SphKernel>(
                     a_w += wall_accel(kp, kv, cfg, d, r, psi[j], pi, ri, rest_i, vi);
                     continue;
                 }
-                let (mj, rj, pj) = (mass[j], rho[j], pres[j]);
+                let (mj, aj) = (mass[j], aux[j]);
                 let g = kp.grad(d, r);
                 match cfg.form {
-                    PressureForm::Momentum => {
-                        let vj = mj / rj;
-                        a_p -= g * ((vi2p + vj * vj * pj) / mi)
-                    }
-                    PressureForm::Symmetric => a_p -= g * (mj * (pi + pj) / (2.0 * rj * ri)),
+                    PressureForm::Momentum => a_p -= g * ((vi2p + aj.vol2p) * inv_mi),
+                    PressureForm::Symmetric => a_p -= g * (aj.vol * (pi + pres[j]) / (2.0 * ri)),
                 }
-                let vol_j = mj / rj;
+                let vol_j = aj.vol;
                 let dv = vel[j] - vi;
                 a_v += dv * (vol_j * kv.lap(r));
                 if cfg.alpha > 0.0 {
                     let vr = -dv.dot(d);
                     if vr < 0.0 {
                         let mu_ij = ls * vr / (r * r + 0.01 * ls * ls);
-                        let pi_ij = -cfg.alpha * cfg.c * mu_ij / (0.5 * (ri + rj));
+                        let pi_ij = -cfg.alpha * cfg.c * mu_ij / (0.5 * (ri + rho[j]));
                         a_art -= g * (mj * pi_ij);
                     }
                 }
@@ -111,16 +121,15 @@ pub(crate) fn forces_pass<P: SphKernel>(
             *acc = a;
             *nrm = n;
             *touch = wall;
-        },
-    );
+        });
 }
 
 /// traction_b = −Σ_i m_i a_{i←b} over the dynamic particles i touching static b. Serial, in
 /// particle order, over the few particles that touch a wall: deterministic, and walls need no
 /// neighbor lists of their own.
-pub(crate) fn traction_pass<P: SphKernel>(
+pub(crate) fn traction_pass<P: SphKernel, V: SphKernel>(
     kp: &P,
-    kv: &KernelImpl,
+    kv: &V,
     nb: &Neighborhoods,
     p: &mut Particles,
     cfg: &Config,
@@ -131,12 +140,14 @@ pub(crate) fn traction_pass<P: SphKernel>(
             *t = Vec3A::ZERO;
         }
     }
-    for i in 0..p.len() {
-        if !touches[i] {
-            continue;
-        }
-        let (xi, vi, ri, pi, mi) =
-            (p.position[i], p.velocity[i], p.density[i], p.pressure[i], p.mass[i]);
+    for (i, _) in touches.iter().enumerate().filter(|(_, &t)| t) {
+        let (xi, vi, ri, pi, mi) = (
+            p.position[i],
+            p.velocity[i],
+            p.density[i],
+            p.pressure[i],
+            p.mass[i],
+        );
         let rest_i = cfg.rest_density(p.phase[i], mi);
         for &b in nb.of(i) {
             let b = b as usize;
@@ -161,21 +172,27 @@ pub(crate) fn xsph_pass<D: SphKernel>(
 ) {
     out.resize(p.len(), Vec3A::ZERO);
     let (pos, vel, mass, phase, rho) = (&p.position, &p.velocity, &p.mass, &p.phase, &p.density);
-    out.par_iter_mut().with_min_len(256).enumerate().for_each(|(i, o)| {
-        *o = Vec3A::ZERO;
-        if !phase[i].is_dynamic() {
-            return;
-        }
-        let (xi, vi, ri) = (pos[i], vel[i], rho[i]);
-        for &j in nb.of(i) {
-            let j = j as usize;
-            if j == i || !phase[j].is_dynamic() {
-                continue;
+    out.par_iter_mut()
+        .with_min_len(256)
+        .enumerate()
+        .for_each(|(i, o)| {
+            *o = Vec3A::ZERO;
+            if !phase[i].is_dynamic() {
+                return;
             }
-            let r2 = (xi - pos[j]).length_squared();
-            *o += (vel[j] - vi) * (mass[j] / (0.5 * (ri + rho[j])) * k.w(r2.sqrt(), r2));
-        }
-        *o *= eps;
-    });
-    p.velocity.par_iter_mut().zip(out.par_iter()).for_each(|(v, o)| *v += *o);
+            let (xi, vi, ri) = (pos[i], vel[i], rho[i]);
+            for &j in nb.of(i) {
+                let j = j as usize;
+                if j == i || !phase[j].is_dynamic() {
+                    continue;
+                }
+                let r2 = (xi - pos[j]).length_squared();
+                *o += (vel[j] - vi) * (mass[j] / (0.5 * (ri + rho[j])) * k.w(r2.sqrt(), r2));
+            }
+            *o *= eps;
+        });
+    p.velocity
+        .par_iter_mut()
+        .zip(out.par_iter())
+        .for_each(|(v, o)| *v += *o);
 }

@@ -52,7 +52,11 @@ impl CpuSolver {
     /// others tabulated), the neighbor search, EOS, integrator and erosion model.
     pub fn new(p: &Pipeline, registry: &Registry, world: &World) -> Result<CpuSolver> {
         let sph: &SphSettings = &p.sph;
-        let spacing = if world.spacing > 0.0 { world.spacing } else { p.scene.spacing };
+        let spacing = if world.spacing > 0.0 {
+            world.spacing
+        } else {
+            p.scene.spacing
+        };
         let h = sph.support_ratio * spacing;
         let k = &sph.kernels;
         let density_k = KernelImpl::resolve(&k.density, h, registry)?;
@@ -70,7 +74,8 @@ impl CpuSolver {
         // Monaghan's artificial viscosity acts like a kinematic viscosity α ℓ c / 10 in 3D
         // (ℓ = h/2); wall friction scales the fluid's whole effective viscosity, so
         // friction = 1 is a no-slip wall as viscous as the bulk.
-        let effective_mu = sph.viscosity + sph.rest_density * sph.artificial_viscosity * 0.5 * h * c / 10.0;
+        let effective_mu =
+            sph.viscosity + sph.rest_density * sph.artificial_viscosity * 0.5 * h * c / 10.0;
         let cfg = Config {
             h,
             radius,
@@ -90,7 +95,8 @@ impl CpuSolver {
             open_top: b.open_top,
             restitution: b.restitution,
         };
-        let integrator = registry.create::<IntegratorKind>(&sph.integrator.kind, &sph.integrator.params)?;
+        let integrator =
+            registry.create::<IntegratorKind>(&sph.integrator.kind, &sph.integrator.params)?;
         let erosion = match &p.erosion {
             Some(e) => Some(registry.create::<ErosionKind>(&e.model.kind, &e.model.params)?),
             None => None,
@@ -105,6 +111,7 @@ impl CpuSolver {
             tension_k,
             eos,
             touches: Vec::new(),
+            aux: Vec::new(),
             times: Default::default(),
         };
         Ok(CpuSolver {
@@ -153,7 +160,12 @@ impl CpuSolver {
         let t = Instant::now();
         let p = &mut world.particles;
         // Only the sort is wanted: ask for no lists.
-        self.engine.search.find_where(&p.position, self.engine.cfg.radius, &|_| false, &mut self.engine.nbrs);
+        self.engine.search.find_where(
+            &p.position,
+            self.engine.cfg.radius,
+            &|_| false,
+            &mut self.engine.nbrs,
+        );
         if let Some(hint) = self.engine.search.reorder_hint() {
             if hint.len() == p.len() {
                 p.permute(hint, &mut self.permute);
@@ -174,7 +186,7 @@ impl Solver for CpuSolver {
         if world.particles.is_empty() {
             return Err(Error::Input("the world has no particles".into()));
         }
-        if self.reorder_every > 0 && world.step % self.reorder_every as u64 == 0 {
+        if world.step.checked_rem(self.reorder_every as u64) == Some(0) {
             self.reorder(world);
         }
         if !self.primed {
@@ -185,12 +197,17 @@ impl Solver for CpuSolver {
             }
             self.primed = true;
         }
-        let dt = if self.time_step.adaptive { world.dt } else { self.time_step.dt };
+        let dt = if self.time_step.adaptive {
+            world.dt
+        } else {
+            self.time_step.dt
+        };
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(Error::Invalid(format!("time step {dt} is not positive")));
         }
         let engine = &mut self.engine;
-        self.integrator.step(&mut world.particles, dt, &mut |p| engine.evaluate(p));
+        self.integrator
+            .step(&mut world.particles, dt, &mut |p| engine.evaluate(p));
         if engine.cfg.xsph > 0.0 {
             let t = Instant::now();
             let (nb, eps) = (&engine.nbrs, engine.cfg.xsph);
@@ -202,7 +219,10 @@ impl Solver for CpuSolver {
         world.step += 1;
         timestep::guard(&world.particles, self.max_speed, world.step, world.time)?;
 
-        let mut stats = StepStats { dt, ..Default::default() };
+        let mut stats = StepStats {
+            dt,
+            ..Default::default()
+        };
         if let Some(model) = &self.erosion {
             let t = Instant::now();
             let e = model.update(world, &self.engine.nbrs, &self.erosion_ctx, dt);
@@ -211,12 +231,21 @@ impl Solver for CpuSolver {
             self.engine.times.erosion += t.elapsed().as_secs_f64() * 1e3;
         }
         let (v_max, a_max) = timestep::extremes(&world.particles);
-        world.dt = timestep::next_dt(&self.time_step, &self.engine.cfg, v_max, a_max, world.step, world.time)?;
+        world.dt = timestep::next_dt(
+            &self.time_step,
+            &self.engine.cfg,
+            v_max,
+            a_max,
+            world.step,
+            world.time,
+        )?;
         stats.max_speed = v_max;
-        stats.density_error = timestep::density_error(&world.particles, &self.engine.cfg, &mut self.stats_buf);
+        stats.density_error =
+            timestep::density_error(&world.particles, &self.engine.cfg, &mut self.stats_buf);
         let mut times = self.engine.times;
         let total = start.elapsed().as_secs_f64() * 1e3;
-        times.integrate = (total - times.neighbors - times.density - times.forces - times.erosion).max(0.0);
+        times.integrate =
+            (total - times.neighbors - times.density - times.forces - times.erosion).max(0.0);
         stats.times = times;
         Ok(stats)
     }

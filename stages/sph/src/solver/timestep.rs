@@ -8,12 +8,15 @@ use spherode_core::{Error, Particles, Phase, Result};
 /// Fails with [`Error::BlowUp`] naming the first dynamic particle whose position or velocity
 /// is not finite or whose speed exceeds `max_speed`.
 pub(crate) fn guard(p: &Particles, max_speed: f32, step: u64, time: f64) -> Result<()> {
-    let bad = (0..p.len()).into_par_iter().with_min_len(2048).find_first(|&i| {
-        p.phase[i].is_dynamic()
-            && !(p.position[i].is_finite()
-                && p.velocity[i].is_finite()
-                && p.velocity[i].length_squared() <= max_speed * max_speed)
-    });
+    let bad = (0..p.len())
+        .into_par_iter()
+        .with_min_len(2048)
+        .find_first(|&i| {
+            p.phase[i].is_dynamic()
+                && !(p.position[i].is_finite()
+                    && p.velocity[i].is_finite()
+                    && p.velocity[i].length_squared() <= max_speed * max_speed)
+        });
     match bad {
         None => Ok(()),
         Some(i) => {
@@ -23,9 +26,17 @@ pub(crate) fn guard(p: &Particles, max_speed: f32, step: u64, time: f64) -> Resu
             } else if !v.is_finite() {
                 format!("velocity is not finite ({v})")
             } else {
-                format!("speed {:.3} m/s exceeds sph.max_speed = {max_speed} m/s", v.length())
+                format!(
+                    "speed {:.3} m/s exceeds sph.max_speed = {max_speed} m/s",
+                    v.length()
+                )
             };
-            Err(Error::BlowUp { step, time, particle: i, reason })
+            Err(Error::BlowUp {
+                step,
+                time,
+                particle: i,
+                reason,
+            })
         }
     }
 }
@@ -36,7 +47,12 @@ pub(crate) fn extremes(p: &Particles) -> (f32, f32) {
         .into_par_iter()
         .with_min_len(2048)
         .filter(|&i| p.phase[i].is_dynamic())
-        .map(|i| (p.velocity[i].length_squared(), p.acceleration[i].length_squared()))
+        .map(|i| {
+            (
+                p.velocity[i].length_squared(),
+                p.acceleration[i].length_squared(),
+            )
+        })
         .reduce(|| (0.0f32, 0.0f32), |a, b| (a.0.max(b.0), a.1.max(b.1)));
     (v2.sqrt(), a2.sqrt())
 }
@@ -92,12 +108,15 @@ pub(crate) fn next_dt(
     if nu > 0.0 {
         dt = dt.min(0.125 * l * l / nu);
     }
-    if !(dt >= ts.min_dt) {
+    if dt.is_nan() || dt < ts.min_dt {
         return Err(Error::BlowUp {
             step,
             time,
             particle: 0,
-            reason: format!("adaptive time step {dt:e} s fell below min_dt = {:e} s", ts.min_dt),
+            reason: format!(
+                "adaptive time step {dt:e} s fell below min_dt = {:e} s",
+                ts.min_dt
+            ),
         });
     }
     Ok(dt.min(ts.max_dt))

@@ -17,7 +17,9 @@ pub fn registry() -> Registry {
 
 /// `pipelines/<name>.ron` from the repository root.
 pub fn pipeline(name: &str) -> Pipeline {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../pipelines").join(format!("{name}.ron"));
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../pipelines")
+        .join(format!("{name}.ron"));
     load_pipeline(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -28,7 +30,12 @@ pub fn free_blob(n_side: u32, velocity: Vec3) -> Pipeline {
     let l = n_side as f32 * s;
     p.scene.spacing = s;
     p.scene.domain = Aabb::new(Vec3::splat(-1.0), Vec3::splat(1.0));
-    p.scene.fluid = vec![FluidBlock { min: Vec3::ZERO, max: Vec3::splat(l), velocity, jitter: 0.3 }];
+    p.scene.fluid = vec![FluidBlock {
+        min: Vec3::ZERO,
+        max: Vec3::splat(l),
+        velocity,
+        jitter: 0.3,
+    }];
     p.sph.gravity = Vec3::ZERO;
     p.sph.boundary.kind = spherode_core::pipeline::BoundaryKind::Clamp;
     p.sph.time_step.adaptive = false;

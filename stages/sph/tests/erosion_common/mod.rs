@@ -163,8 +163,7 @@ pub fn spent(initial: &Particles, now: &Particles) -> f64 {
 pub fn channel(kind: &str, params: &str, speed: f32, water_height: f32) -> spherode_core::Pipeline {
     use spherode_core::pipeline::{ErosionSettings, FluidBlock, SolidSpec, StageSpec};
     let s = SPACING;
-    let mut p = spherode_core::Pipeline::default();
-    p.seed = 7;
+    let mut p = spherode_core::Pipeline { seed: 7, ..Default::default() };
     p.scene.domain = spherode_core::Aabb::new(Vec3::ZERO, Vec3::new(0.4, 0.2, 0.08));
     p.scene.spacing = s;
     p.scene.fluid = vec![FluidBlock {
