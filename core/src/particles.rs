@@ -69,7 +69,8 @@ pub struct Particles {
     pub psi: Vec<f32>,
     /// Force the fluid exerts on each static particle in the last step (N); what erodes it.
     pub traction: Vec<Vec3A>,
-    /// Erodible mass left on a solid particle, or sediment mass carried by a fluid particle (kg).
+    /// Per phase: erodible mass left on a solid particle (kg); sediment mass carried by a fluid
+    /// particle (kg); on a sediment grain, how long it has rested on the bed (s).
     pub sediment: Vec<f32>,
 }
 

@@ -27,9 +27,11 @@ fn chunked_gpu_rendering_matches_single_upload() {
         let a = small.render(&splats, &cam, &l).unwrap();
         let b = whole.render(&splats, &cam, &l).unwrap();
         dump(&format!("chunked_{name}"), &a);
-        let differing = a.rgba.chunks(4).zip(b.rgba.chunks(4)).filter(|(p, q)| {
-            (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 2)
-        });
+        let differing = a
+            .rgba
+            .chunks(4)
+            .zip(b.rgba.chunks(4))
+            .filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 2));
         assert_eq!(differing.count(), 0, "{name}: chunked image differs");
     }
 }
@@ -39,7 +41,9 @@ fn bad_gpu_params_are_refused() {
     let reg = spherode_tests::render::registry();
     let typo: ron::Value = ron::from_str("(chunk_splat: 10)").unwrap();
     match reg.create::<RendererKind>("splat", &typo) {
-        Err(Error::StageParams { message, .. }) => assert!(message.contains("chunk_splat"), "{message}"),
+        Err(Error::StageParams { message, .. }) => {
+            assert!(message.contains("chunk_splat"), "{message}")
+        }
         Err(e) => panic!("expected a params error, got {e}"),
         Ok(_) => panic!("a misspelt key must be refused"),
     }

@@ -22,14 +22,25 @@ fn nearer_cloud_wins_in_every_renderer() {
     let cam = front_camera(4.0, 1.0, 40.0, 96, 96);
     let l = Lighting::default();
     for name in ALL {
-        let Some(mut rend) = renderer(&reg, name) else { continue };
-        for (order, cloud) in [("near_first", concat(&near, &far)), ("far_first", concat(&far, &near))] {
+        let Some(mut rend) = renderer(&reg, name) else {
+            continue;
+        };
+        for (order, cloud) in [
+            ("near_first", concat(&near, &far)),
+            ("far_first", concat(&far, &near)),
+        ] {
             let img = rend.render(&cloud, &cam, &l).unwrap();
             dump(&format!("depth_{name}_{order}"), &img);
             let centre = img.pixel(48, 48);
-            assert!(centre[1] > 2 * centre[0], "{name} {order}: centre {centre:?} should be the near green sheet");
+            assert!(
+                centre[1] > 2 * centre[0],
+                "{name} {order}: centre {centre:?} should be the near green sheet"
+            );
             let edge = img.pixel(48, 24); // inside the far sheet, outside the near one
-            assert!(edge[0] > 2 * edge[1], "{name} {order}: {edge:?} should be the far red sheet");
+            assert!(
+                edge[0] > 2 * edge[1],
+                "{name} {order}: {edge:?} should be the far red sheet"
+            );
         }
     }
 }

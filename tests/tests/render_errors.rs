@@ -14,14 +14,22 @@ fn empty_nan_and_zero_size_are_refused() {
     let cam = front_camera(4.0, 1.0, 40.0, 32, 32);
     let l = Lighting::default();
     for name in ALL {
-        let Some(mut r) = renderer(&reg, name) else { continue };
-        let e = r.render(&SplatCloud::default(), &cam, &l).unwrap_err().to_string();
+        let Some(mut r) = renderer(&reg, name) else {
+            continue;
+        };
+        let e = r
+            .render(&SplatCloud::default(), &cam, &l)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(name) && e.contains("empty"), "{name}: {e}");
 
         let mut nan = good.clone();
         nan.positions[7] = Vec3::new(f32::NAN, 0.0, 0.0);
         let e = r.render(&nan, &cam, &l).unwrap_err().to_string();
-        assert!(e.contains("splat 7") && e.contains("non-finite"), "{name}: {e}");
+        assert!(
+            e.contains("splat 7") && e.contains("non-finite"),
+            "{name}: {e}"
+        );
 
         let zero = Camera { width: 0, ..cam };
         let e = r.render(&good, &zero, &l).unwrap_err().to_string();
@@ -29,7 +37,11 @@ fn empty_nan_and_zero_size_are_refused() {
 
         let mut short = good.clone();
         short.radii.pop();
-        assert!(r.render(&short, &cam, &l).unwrap_err().to_string().contains("differ in length"));
+        assert!(r
+            .render(&short, &cam, &l)
+            .unwrap_err()
+            .to_string()
+            .contains("differ in length"));
 
         // Still renders afterwards.
         assert_eq!(r.render(&good, &cam, &l).unwrap().rgba.len(), 32 * 32 * 4);
@@ -46,8 +58,20 @@ fn fallback_gives_a_working_renderer() {
     } else {
         assert_eq!(r.name(), "hq_splat");
     }
-    let img = r.render(&fibonacci_sphere(200, Vec3::ZERO, 1.0, [1.0; 3]), &front_camera(4.0, 1.0, 40.0, 16, 16), &Lighting::default()).unwrap();
+    let img = r
+        .render(
+            &fibonacci_sphere(200, Vec3::ZERO, 1.0, [1.0; 3]),
+            &front_camera(4.0, 1.0, 40.0, 16, 16),
+            &Lighting::default(),
+        )
+        .unwrap();
     assert_eq!((img.width, img.height), (16, 16));
-    let unknown = renderer_with_fallback(&reg, &StageSpec::named("splatt")).err().unwrap().to_string();
-    assert!(unknown.contains("known: cpu_splat, hq_splat, sphere_impostor, splat"), "{unknown}");
+    let unknown = renderer_with_fallback(&reg, &StageSpec::named("splatt"))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        unknown.contains("known: cpu_splat, hq_splat, sphere_impostor, splat"),
+        "{unknown}"
+    );
 }

@@ -48,7 +48,9 @@ fn camera() -> Camera {
 #[test]
 fn hq_splat_shows_no_disc_edges_on_a_flat_plane() {
     let reg = registry();
-    let Some(mut hq) = renderer(&reg, "hq_splat") else { return };
+    let Some(mut hq) = renderer(&reg, "hq_splat") else {
+        return;
+    };
     let mut plain = renderer(&reg, "splat").expect("splat exists where hq_splat does");
     let l = Lighting::default();
     let cam = camera();
@@ -59,11 +61,16 @@ fn hq_splat_shows_no_disc_edges_on_a_flat_plane() {
     let img = hq.render(&uniform, &cam, &l).unwrap();
     dump("hq_uniform", &img);
     let smooth = roughness(&img);
-    assert!(smooth < 1.0, "hq_splat on a uniform plane: roughness {smooth:.3}");
+    assert!(
+        smooth < 1.0,
+        "hq_splat on a uniform plane: roughness {smooth:.3}"
+    );
 
     // Per-splat shades: opaque discs show their edges as steps; blending smooths them.
     // Splats several pixels wide, overlapping their neighbours as hq_splat expects.
-    let mut speckled = square_sheet(24, 1.5, 0.0, |x, y| [0.6; 3].map(|c| c * (0.7 + 0.6 * noise(x, y))));
+    let mut speckled = square_sheet(24, 1.5, 0.0, |x, y| {
+        [0.6; 3].map(|c| c * (0.7 + 0.6 * noise(x, y)))
+    });
     speckled.radii.iter_mut().for_each(|r| *r *= 1.5);
     let a = hq.render(&speckled, &cam, &l).unwrap();
     let b = plain.render(&speckled, &cam, &l).unwrap();
@@ -71,5 +78,8 @@ fn hq_splat_shows_no_disc_edges_on_a_flat_plane() {
     dump("splat_speckled", &b);
     let (rh, rs) = (roughness(&a), roughness(&b));
     eprintln!("roughness: uniform hq {smooth:.3}; speckled hq {rh:.3}, splat {rs:.3}");
-    assert!(rh < 0.5 * rs, "hq_splat roughness {rh:.3} should be well below splat's {rs:.3}");
+    assert!(
+        rh < 0.5 * rs,
+        "hq_splat roughness {rh:.3} should be well below splat's {rs:.3}"
+    );
 }

@@ -19,7 +19,8 @@ fn camera() -> Camera {
 /// and the ray itself (origin, unit direction) in world space.
 fn ray(cam: &Camera, x: u32, y: u32) -> (f32, Vec3, Vec3) {
     let th = (cam.fov_y_deg.to_radians() * 0.5).tan();
-    let a = ((x as f32 + 0.5) / cam.width as f32 * 2.0 - 1.0) * th * cam.width as f32 / cam.height as f32;
+    let a = ((x as f32 + 0.5) / cam.width as f32 * 2.0 - 1.0) * th * cam.width as f32
+        / cam.height as f32;
     let b = (1.0 - (y as f32 + 0.5) / cam.height as f32 * 2.0) * th;
     let dir = Vec3::new(a, b, -1.0).normalize(); // camera looks down −z with y up
     let to_c = -cam.eye;
@@ -37,7 +38,9 @@ fn sphere_renders_as_a_filled_disc_in_every_renderer() {
     let bg = encode_pixel(l.background);
     let pixel = 2.0 * (cam.fov_y_deg.to_radians() * 0.5).tan() * 4.0 / SIZE as f32;
     for name in ALL {
-        let Some(mut rend) = renderer(&reg, name) else { continue };
+        let Some(mut rend) = renderer(&reg, name) else {
+            continue;
+        };
         let img = rend.render(&splats, &cam, &l).unwrap();
         dump(&format!("sphere_{name}"), &img);
         let (mut inside, mut hit, mut outside_hits) = (0, 0, 0);
@@ -55,10 +58,20 @@ fn sphere_renders_as_a_filled_disc_in_every_renderer() {
             }
         }
         let coverage = hit as f64 / inside as f64;
-        eprintln!("{name}: coverage {:.3}% of {inside} px, {outside_hits} outside", coverage * 100.0);
+        eprintln!(
+            "{name}: coverage {:.3}% of {inside} px, {outside_hits} outside",
+            coverage * 100.0
+        );
         assert!(inside > 3000, "{name}: silhouette too small ({inside} px)");
-        assert!(coverage >= 0.99, "{name}: covered {:.2}% of the silhouette", coverage * 100.0);
-        assert_eq!(outside_hits, 0, "{name}: {outside_hits} pixels drawn outside the silhouette");
+        assert!(
+            coverage >= 0.99,
+            "{name}: covered {:.2}% of the silhouette",
+            coverage * 100.0
+        );
+        assert_eq!(
+            outside_hits, 0,
+            "{name}: {outside_hits} pixels drawn outside the silhouette"
+        );
     }
 }
 
@@ -82,7 +95,9 @@ fn brightness_follows_n_dot_l() {
         shininess: 1.0,
     };
     for name in ALL {
-        let Some(mut rend) = renderer(&reg, name) else { continue };
+        let Some(mut rend) = renderer(&reg, name) else {
+            continue;
+        };
         if name == "sphere_impostor" {
             continue;
         }
@@ -113,7 +128,10 @@ fn brightness_follows_n_dot_l() {
         }
         let mean = err / count as f64;
         eprintln!("{name}: n·l error mean {mean:.4}, worst {worst:.4} over {count} px");
-        assert!(dark > 50 && lit > 50, "{name}: the scene must span dark and lit parts");
+        assert!(
+            dark > 50 && lit > 50,
+            "{name}: the scene must span dark and lit parts"
+        );
         assert!(mean < 0.02, "{name}: mean |I − albedo·n·l| = {mean:.4}");
         assert!(worst < 0.12, "{name}: worst |I − albedo·n·l| = {worst:.4}");
     }
@@ -123,7 +141,9 @@ fn mean_abs_diff(a: &Image, b: &Image) -> (f64, f64) {
     let mut sum = 0u64;
     let mut big = 0usize;
     for (pa, pb) in a.rgba.chunks(4).zip(b.rgba.chunks(4)) {
-        let d: u32 = (0..3).map(|c| (pa[c] as i32 - pb[c] as i32).unsigned_abs()).sum();
+        let d: u32 = (0..3)
+            .map(|c| (pa[c] as i32 - pb[c] as i32).unsigned_abs())
+            .sum();
         sum += d as u64;
         big += (d > 30) as usize;
     }
@@ -134,7 +154,9 @@ fn mean_abs_diff(a: &Image, b: &Image) -> (f64, f64) {
 #[test]
 fn cpu_splat_and_splat_agree() {
     let reg = registry();
-    let Some(mut gpu) = renderer(&reg, "splat") else { return };
+    let Some(mut gpu) = renderer(&reg, "splat") else {
+        return;
+    };
     let mut cpu = renderer(&reg, "cpu_splat").unwrap();
     let splats = fibonacci_sphere(N, Vec3::ZERO, R, [0.2, 0.6, 0.9]);
     let cam = camera();
@@ -142,7 +164,10 @@ fn cpu_splat_and_splat_agree() {
     let a = cpu.render(&splats, &cam, &l).unwrap();
     let b = gpu.render(&splats, &cam, &l).unwrap();
     let (mean, big) = mean_abs_diff(&a, &b);
-    eprintln!("cpu_splat vs splat: mean {mean:.3}/255, {:.3}% pixels differ > 30", big * 100.0);
+    eprintln!(
+        "cpu_splat vs splat: mean {mean:.3}/255, {:.3}% pixels differ > 30",
+        big * 100.0
+    );
     assert!(mean < 1.0, "mean difference {mean:.3} of 255");
     assert!(big < 0.01, "{:.2}% of pixels differ clearly", big * 100.0);
 }

@@ -48,7 +48,10 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
         let p0 = bench::scaled(&base, n);
         for search in &args.neighbor_search {
             let mut p = p0.clone();
-            p.sph.neighbor_search.kind = search.clone();
+            if &p.sph.neighbor_search.kind != search {
+                // Another search: its own default params, not the pipeline's.
+                p.sph.neighbor_search = spherode_core::pipeline::StageSpec::named(search);
+            }
             let mut world = build_world(&p, &[])?;
             let fluid = world.particles.count(Phase::Fluid);
             let mut solver = CpuSolver::new(&p, registry, &world)?;
@@ -68,7 +71,7 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
             let steps_per_s = args.steps as f64 / secs;
             let pps = steps_per_s * fluid as f64;
             let per = |x: f64| x / args.steps as f64;
-            let find_ms = time_find(registry, search, &world, solver.h())?;
+            let find_ms = time_find(registry, &p.sph.neighbor_search, &world, solver.h())?;
             println!(
                 "{:>9} {:>9} {:>13} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>9.2} | {:>8.2} | {:>12}",
                 fluid,
@@ -93,7 +96,7 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
 /// CompactNSearch and friends report), through the registry's trait object.
 fn time_find(
     registry: &Registry,
-    name: &str,
+    spec: &spherode_core::pipeline::StageSpec,
     world: &spherode_core::World,
     h: f32,
 ) -> anyhow::Result<f64> {
@@ -102,7 +105,7 @@ fn time_find(
         .filter(|&i| p.phase[i] == Phase::Fluid)
         .map(|i| p.position[i])
         .collect();
-    let mut s = registry.create::<NeighborSearchKind>(name, &ron::Value::Unit)?;
+    let mut s = registry.create::<NeighborSearchKind>(&spec.kind, &spec.params)?;
     let mut out = Neighborhoods::default();
     s.find(&pos, h, &mut out);
     let reps = 10;

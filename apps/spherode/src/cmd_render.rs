@@ -47,7 +47,9 @@ fn parse_vec3(s: &str) -> Result<Vec3, String> {
     }
     let mut v = [0.0f32; 3];
     for (o, p) in v.iter_mut().zip(&parts) {
-        *o = p.parse().map_err(|_| format!("'{p}' in '{s}' is not a number"))?;
+        *o = p
+            .parse()
+            .map_err(|_| format!("'{p}' in '{s}' is not a number"))?;
         if !o.is_finite() {
             return Err(format!("'{p}' in '{s}' is not finite"));
         }
@@ -68,8 +70,17 @@ pub fn run(args: &RenderArgs, registry: &Registry, quiet: bool) -> anyhow::Resul
     let camera = args.eye.map(|eye| {
         let target = args.target.unwrap_or_else(|| bounds.center());
         let dir = (target - eye).normalize_or_zero();
-        let up = if dir.cross(Vec3::Y).length_squared() < 1e-6 { Vec3::Z } else { Vec3::Y };
-        CameraSpec { eye, target, up, fov: args.fov }
+        let up = if dir.cross(Vec3::Y).length_squared() < 1e-6 {
+            Vec3::Z
+        } else {
+            Vec3::Y
+        };
+        CameraSpec {
+            eye,
+            target,
+            up,
+            fov: args.fov,
+        }
     });
     if args.target.is_some() && args.eye.is_none() {
         anyhow::bail!("--target needs --eye");
@@ -83,15 +94,20 @@ pub fn run(args: &RenderArgs, registry: &Registry, quiet: bool) -> anyhow::Resul
         ..Default::default()
     };
     let camera = spherode_render::camera_for(&settings, &bounds);
-    let (mut renderer, warning) = spherode_render::renderer_with_fallback(registry, &settings.renderer)?;
+    let (mut renderer, warning) =
+        spherode_render::renderer_with_fallback(registry, &settings.renderer)?;
     if let Some(w) = warning {
         eprintln!("{w}");
     }
     let start = Instant::now();
     let image = renderer.render(&splats, &camera, &settings.lighting)?;
     let took = start.elapsed();
-    let out = args.output.clone().unwrap_or_else(|| args.cloud.with_extension("png"));
-    spherode_render::write_png(&out, &image).with_context(|| format!("writing {}", out.display()))?;
+    let out = args
+        .output
+        .clone()
+        .unwrap_or_else(|| args.cloud.with_extension("png"));
+    spherode_render::write_png(&out, &image)
+        .with_context(|| format!("writing {}", out.display()))?;
     if !quiet {
         println!(
             "{}: {} splats{} with {} at {}x{} in {:.1} ms",

@@ -34,11 +34,39 @@ macro_rules! plugin_info {
 /// Exports a plugin: `extern "C" fn spherode_plugin_entry() -> *const PluginInfo` returning
 /// a static table built from safe trait impls, with shims that catch every panic.
 ///
-/// ```ignore
-/// spherode_plugin_abi::declare_plugin! {
-///     name: "wendland",
-///     kernels: [WendlandC2],
+/// ```
+/// use spherode_plugin_abi::{declare_plugin, params_are_default, PluginKernel};
+/// use std::ffi::CStr;
+///
+/// /// A (badly normalized) cone kernel, just to show the shape of a plugin.
+/// struct Cone;
+///
+/// impl PluginKernel for Cone {
+///     const NAME: &'static CStr = c"cone";
+///     const SUMMARY: &'static CStr = c"W = (1 - r/h) / h^3";
+///     fn new(params: &str) -> Result<Self, String> {
+///         params_are_default(params).then_some(Cone).ok_or_else(|| "no params".to_string())
+///     }
+///     fn w(&self, r: f32, h: f32) -> f32 {
+///         (1.0 - r / h).max(0.0) / (h * h * h)
+///     }
+///     fn grad_w(&self, r: [f32; 3], h: f32) -> [f32; 3] {
+///         let len = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+///         let s = if len > 0.0 && len < h { -1.0 / (h * h * h * h * len) } else { 0.0 };
+///         r.map(|x| s * x)
+///     }
+///     fn laplacian_w(&self, r: f32, h: f32) -> f32 {
+///         if r > 0.0 && r < h { -2.0 / (h * h * h * h * r) } else { 0.0 }
+///     }
 /// }
+///
+/// declare_plugin! {
+///     name: "shapes",
+///     kernels: [Cone],
+/// }
+///
+/// let info = unsafe { &*spherode_plugin_entry() };
+/// assert_eq!((info.abi_version, info.n_kernels), (spherode_plugin_abi::ABI_VERSION, 1));
 /// ```
 ///
 /// Each list (`kernels`, `neighbor_searches`, `samplers`) is optional but they must appear in

@@ -44,14 +44,21 @@ impl std::fmt::Debug for GpuContext {
 impl GpuContext {
     /// One line for logs and `--version`-style reports: "llvmpipe (Vulkan, software)".
     pub fn describe(&self) -> String {
-        let kind = if self.is_software { "software" } else { "hardware" };
+        let kind = if self.is_software {
+            "software"
+        } else {
+            "hardware"
+        };
         format!("{} ({}, {kind})", self.adapter_name, self.backend)
     }
 
     /// Fails if the device was lost or an error escaped every error scope since the last call.
     pub fn health(&self) -> Result<()> {
         if self.lost.load(Ordering::Acquire) {
-            return Err(Error::Gpu(format!("device '{}' was lost", self.adapter_name)));
+            return Err(Error::Gpu(format!(
+                "device '{}' was lost",
+                self.adapter_name
+            )));
         }
         if let Some(msg) = self.uncaptured.lock().map(|mut m| m.take()).unwrap_or(None) {
             return Err(Error::Gpu(msg));
@@ -78,7 +85,9 @@ pub fn context() -> Result<&'static GpuContext> {
 fn create() -> Result<GpuContext> {
     let enabled = wgpu::Instance::enabled_backend_features();
     if enabled.is_empty() {
-        return Err(Error::Gpu(format!("wgpu was built without any backend; {NO_ADAPTER_HINT}")));
+        return Err(Error::Gpu(format!(
+            "wgpu was built without any backend; {NO_ADAPTER_HINT}"
+        )));
     }
     let desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
     // Instance::new panics only when no backend is compiled in, which is checked above.
@@ -91,7 +100,12 @@ fn create() -> Result<GpuContext> {
         required_limits: adapter.limits(),
         ..Default::default()
     }))
-    .map_err(|e| Error::Gpu(format!("requesting a device from '{}' failed: {e}", info.name)))?;
+    .map_err(|e| {
+        Error::Gpu(format!(
+            "requesting a device from '{}' failed: {e}",
+            info.name
+        ))
+    })?;
 
     let lost = Arc::new(AtomicBool::new(false));
     let lost_flag = lost.clone();
@@ -127,7 +141,10 @@ fn request_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter> {
     if let Ok(a) = pollster::block_on(instance.request_adapter(&preferred)) {
         return Ok(a);
     }
-    let fallback = wgpu::RequestAdapterOptions { force_fallback_adapter: true, ..Default::default() };
+    let fallback = wgpu::RequestAdapterOptions {
+        force_fallback_adapter: true,
+        ..Default::default()
+    };
     pollster::block_on(instance.request_adapter(&fallback))
         .map_err(|e| Error::Gpu(format!("{NO_ADAPTER_HINT} ({e})")))
 }

@@ -11,7 +11,11 @@ pub fn block_on<F: std::future::Future>(f: F) -> F::Output {
 /// Runs `work` inside out-of-memory and validation error scopes and turns whatever they
 /// caught into [`Error::Gpu`] prefixed with `what`, so a too-large buffer or a bad pipeline is
 /// reported rather than sent to wgpu's panicking default handler.
-pub fn checked<T>(ctx: &GpuContext, what: &str, work: impl FnOnce(&wgpu::Device) -> T) -> Result<T> {
+pub fn checked<T>(
+    ctx: &GpuContext,
+    what: &str,
+    work: impl FnOnce(&wgpu::Device) -> T,
+) -> Result<T> {
     ctx.health()?;
     let oom = ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
     let validation = ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);

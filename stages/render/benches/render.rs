@@ -7,7 +7,10 @@ use spherode_core::{Error, Lighting, Registry};
 use std::time::Duration;
 
 fn renderers(c: &mut Criterion) {
-    let n = std::env::var("SPHERODE_BENCH_SPLATS").ok().and_then(|s| s.parse().ok()).unwrap_or(1_000_000);
+    let n = std::env::var("SPHERODE_BENCH_SPLATS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1_000_000);
     let (splats, camera) = spherode_render::scenes::bench_scene(n, 1280, 720);
     let lighting = Lighting::default();
     let mut reg = Registry::new();

@@ -18,7 +18,16 @@ pub fn camera_for(settings: &RenderSettings, bounds: &Aabb) -> Camera {
         None => Camera::fit(&bounds, w, h, settings.fov),
         Some(spec) => {
             let (near, far) = clip_planes(spec.eye, &bounds);
-            Camera { eye: spec.eye, target: spec.target, up: spec.up, fov_y_deg: spec.fov, width: w, height: h, near, far }
+            Camera {
+                eye: spec.eye,
+                target: spec.target,
+                up: spec.up,
+                fov_y_deg: spec.fov,
+                width: w,
+                height: h,
+                near,
+                far,
+            }
         }
     }
 }
@@ -40,10 +49,23 @@ mod tests {
     #[test]
     fn fixed_camera_keeps_its_pose_and_encloses_the_scene() {
         let bounds = Aabb::new(Vec3::ZERO, Vec3::ONE);
-        let spec = CameraSpec { eye: Vec3::new(0.5, 0.5, 5.0), target: Vec3::splat(0.5), up: Vec3::Y, fov: 30.0 };
-        let s = RenderSettings { camera: Some(spec), width: 64, height: 32, ..Default::default() };
+        let spec = CameraSpec {
+            eye: Vec3::new(0.5, 0.5, 5.0),
+            target: Vec3::splat(0.5),
+            up: Vec3::Y,
+            fov: 30.0,
+        };
+        let s = RenderSettings {
+            camera: Some(spec),
+            width: 64,
+            height: 32,
+            ..Default::default()
+        };
         let c = camera_for(&s, &bounds);
-        assert_eq!((c.eye, c.fov_y_deg, c.width, c.height), (spec.eye, 30.0, 64, 32));
+        assert_eq!(
+            (c.eye, c.fov_y_deg, c.width, c.height),
+            (spec.eye, 30.0, 64, 32)
+        );
         assert!(c.near > 0.0 && c.near < 4.0 && c.far > 5.5);
         let fitted = camera_for(&RenderSettings::default(), &bounds);
         assert!((fitted.target - Vec3::splat(0.5)).length() < 1e-6);

@@ -28,7 +28,11 @@ pub fn mean_spacing(points: &[spherode_core::Vec3]) -> f32 {
         })
         .sum();
     let mean = (sum / points.len() as f64) as f32;
-    if mean > 0.0 { mean } else { 1.0 }
+    if mean > 0.0 {
+        mean
+    } else {
+        1.0
+    }
 }
 
 /// Splats for a point cloud: its own normals when it has them, else PCA normals; its own
@@ -48,7 +52,12 @@ pub fn splats_from_cloud(cloud: &PointCloud, radius: Option<f32>) -> SplatCloud 
         _ => vec![PhaseColors::default().solid; cloud.len()],
     };
     let r = radius.unwrap_or_else(|| mean_spacing(&cloud.positions));
-    SplatCloud { positions: cloud.positions.clone(), normals, colors, radii: vec![r; cloud.len()] }
+    SplatCloud {
+        positions: cloud.positions.clone(),
+        normals,
+        colors,
+        radii: vec![r; cloud.len()],
+    }
 }
 
 #[cfg(test)]
@@ -58,12 +67,22 @@ mod tests {
 
     #[test]
     fn grid_cloud_gets_radius_from_spacing_and_estimated_normals() {
-        let positions: Vec<Vec3> = (0..900).map(|i| Vec3::new((i % 30) as f32, 0.0, (i / 30) as f32) * 0.05).collect();
-        let cloud = PointCloud { positions, normals: Vec::new(), colors: Some(vec![[255, 0, 0]; 900]) };
+        let positions: Vec<Vec3> = (0..900)
+            .map(|i| Vec3::new((i % 30) as f32, 0.0, (i / 30) as f32) * 0.05)
+            .collect();
+        let cloud = PointCloud {
+            positions,
+            normals: Vec::new(),
+            colors: Some(vec![[255, 0, 0]; 900]),
+        };
         let s = splats_from_cloud(&cloud, None);
         assert!(s.validate().is_ok());
         // 4th neighbour on a square lattice is at the diagonal, √2·spacing (edges a bit more).
-        assert!((s.radii[0] - 0.05 * 2f32.sqrt()).abs() < 0.02, "{}", s.radii[0]);
+        assert!(
+            (s.radii[0] - 0.05 * 2f32.sqrt()).abs() < 0.02,
+            "{}",
+            s.radii[0]
+        );
         assert!(s.normals.iter().all(|n| n.y.abs() > 0.999));
         assert_eq!(s.colors[0], [1.0, 0.0, 0.0]);
         assert_eq!(splats_from_cloud(&cloud, Some(0.2)).radii[5], 0.2);

@@ -15,7 +15,15 @@ pub const SURFACE_THRESHOLD: f32 = 0.3;
 /// Splats for a frame, seen from the camera [`camera_for`] gives for the particles' bounds
 /// (splats without a meaningful normal face that camera's eye).
 pub fn splats_from_frame(frame: &Frame, settings: &RenderSettings) -> SplatCloud {
-    let bounds = Aabb::from_points(frame.particles.position.iter().map(|p| Vec3::from(*p)).collect::<Vec<_>>().iter());
+    let bounds = Aabb::from_points(
+        frame
+            .particles
+            .position
+            .iter()
+            .map(|p| Vec3::from(*p))
+            .collect::<Vec<_>>()
+            .iter(),
+    );
     let eye = camera_for(settings, &bounds).eye;
     splats_from_frame_facing(frame, settings, eye)
 }
@@ -46,7 +54,9 @@ pub fn splats_from_frame_facing(frame: &Frame, settings: &RenderSettings, eye: V
         Phase::Fluid => !settings.surface_only || strong(i),
         Phase::Solid | Phase::Sediment => true,
     };
-    let drawn: Vec<usize> = (0..n).filter(|&i| keep(i) && p.position[i].is_finite()).collect();
+    let drawn: Vec<usize> = (0..n)
+        .filter(|&i| keep(i) && p.position[i].is_finite())
+        .collect();
 
     let field = |i: usize| -> Option<f32> {
         match settings.color_by {
@@ -60,7 +70,10 @@ pub fn splats_from_frame_facing(frame: &Frame, settings: &RenderSettings, eye: V
     let (lo, hi) = match settings.color_range {
         Some([a, b]) => (a, b),
         None => {
-            let values = drawn.iter().filter(|&&i| colored(i)).filter_map(|&i| field(i));
+            let values = drawn
+                .iter()
+                .filter(|&&i| colored(i))
+                .filter_map(|&i| field(i));
             let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
             for v in values.filter(|v| v.is_finite()) {
                 lo = lo.min(v);
@@ -119,7 +132,13 @@ mod tests {
     }
 
     fn frame(p: &Particles) -> Frame<'_> {
-        Frame { index: 0, time: 0.0, steps: 0, particles: p, spacing: 0.1 }
+        Frame {
+            index: 0,
+            time: 0.0,
+            steps: 0,
+            particles: p,
+            spacing: 0.1,
+        }
     }
 
     #[test]
@@ -132,9 +151,20 @@ mod tests {
         assert_eq!(all.colors[0], s.colors.fluid);
         assert_eq!(all.colors[2], s.colors.solid);
         assert!((all.radii[0] - 0.1 * s.radius_scale).abs() < 1e-7);
-        assert!((all.normals[0] - Vec3::Z).length() < 1e-6, "interior faces the eye");
-        assert_eq!(all.normals[1], Vec3::Y, "surface follows its colour-field normal");
-        let surf = RenderSettings { surface_only: true, show_boundary: true, ..Default::default() };
+        assert!(
+            (all.normals[0] - Vec3::Z).length() < 1e-6,
+            "interior faces the eye"
+        );
+        assert_eq!(
+            all.normals[1],
+            Vec3::Y,
+            "surface follows its colour-field normal"
+        );
+        let surf = RenderSettings {
+            surface_only: true,
+            show_boundary: true,
+            ..Default::default()
+        };
         let only = splats_from_frame_facing(&frame(&p), &surf, eye);
         assert_eq!(only.positions, vec![Vec3::X, Vec3::Y, Vec3::Z]);
         assert_eq!(only.colors[2], s.colors.boundary);
@@ -143,12 +173,21 @@ mod tests {
     #[test]
     fn speed_goes_through_the_colormap_from_zero() {
         let p = particles();
-        let s = RenderSettings { color_by: ColorBy::Speed, ..Default::default() };
+        let s = RenderSettings {
+            color_by: ColorBy::Speed,
+            ..Default::default()
+        };
         let out = splats_from_frame(&frame(&p), &s);
         assert_eq!(out.colors[0], viridis(0.0));
         assert_eq!(out.colors[1], viridis(1.0));
         assert_eq!(out.colors[2], s.colors.solid);
-        let fixed = RenderSettings { color_range: Some([0.0, 4.0]), ..s };
-        assert_eq!(splats_from_frame(&frame(&p), &fixed).colors[1], viridis(0.5));
+        let fixed = RenderSettings {
+            color_range: Some([0.0, 4.0]),
+            ..s
+        };
+        assert_eq!(
+            splats_from_frame(&frame(&p), &fixed).colors[1],
+            viridis(0.5)
+        );
     }
 }

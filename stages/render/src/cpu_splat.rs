@@ -75,13 +75,20 @@ impl Rays {
     }
 
     fn dir(&self, x: u32, y: u32) -> Vec3 {
-        Vec3::new(self.ax + x as f32 * self.dax, self.by + y as f32 * self.dby, -1.0)
+        Vec3::new(
+            self.ax + x as f32 * self.dax,
+            self.by + y as f32 * self.dby,
+            -1.0,
+        )
     }
 
     /// Pixel coordinates of a view-space point in front of the eye.
-    fn to_pixel(&self, p: Vec3) -> (f32, f32) {
+    fn pixel_of(&self, p: Vec3) -> (f32, f32) {
         let z = -p.z;
-        ((p.x / z - self.ax) / self.dax, (p.y / z - self.by) / self.dby)
+        (
+            (p.x / z - self.ax) / self.dax,
+            (p.y / z - self.by) / self.dby,
+        )
     }
 }
 
@@ -96,65 +103,73 @@ impl CpuSplat {
         let (w, h) = (camera.width as f32, camera.height as f32);
         let n = splats.len();
         self.projected.resize(n, Projected::default());
-        self.projected.par_iter_mut().enumerate().with_min_len(4096).for_each(|(i, out)| {
-            let c = view.transform_point3(splats.positions[i]);
-            let nv = view.transform_vector3(splats.normals[i]).normalize_or(Vec3::Z);
-            let r = splats.radii[i];
-            *out = Projected::default();
-            let depth = -c.z;
-            if depth + r < rays.near || depth - r > rays.far {
-                return;
-            }
-            let d = c.length();
-            if d <= r * 1.001 {
-                return; // the eye is inside the splat's bounding sphere
-            }
-            // Bound the disc by its bounding sphere's silhouette, a cone around the ray to c,
-            // cut by the plane through c perpendicular to that ray (what the shaders draw).
-            let axis = c / d;
-            let helper = if axis.y.abs() > 0.9 { Vec3::X } else { Vec3::Y };
-            let u = helper.cross(axis).normalize();
-            let v = axis.cross(u);
-            let s = r * d / (d * d - r * r).sqrt() * 1.01;
-            let (mut x0, mut y0, mut x1, mut y1) = (f32::MAX, f32::MAX, f32::MIN, f32::MIN);
-            for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
-                let q = c + (u * a + v * b) * s;
-                if -q.z <= 1e-6 {
-                    // Straddles the eye plane: bound by the whole image.
-                    (x0, y0, x1, y1) = (0.0, 0.0, w, h);
-                    break;
+        self.projected
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(4096)
+            .for_each(|(i, out)| {
+                let c = view.transform_point3(splats.positions[i]);
+                let nv = view
+                    .transform_vector3(splats.normals[i])
+                    .normalize_or(Vec3::Z);
+                let r = splats.radii[i];
+                *out = Projected::default();
+                let depth = -c.z;
+                if depth + r < rays.near || depth - r > rays.far {
+                    return;
                 }
-                let (px, py) = rays.to_pixel(q);
-                x0 = x0.min(px);
-                x1 = x1.max(px);
-                y0 = y0.min(py);
-                y1 = y1.max(py);
-            }
-            // `to_pixel` puts pixel k's centre at k, so the covered pixels are ceil..=floor.
-            let xa = x0.ceil().max(0.0);
-            let ya = y0.ceil().max(0.0);
-            let xb = x1.floor().min(w - 1.0);
-            let yb = y1.floor().min(h - 1.0);
-            if xa > xb || ya > yb {
-                return;
-            }
-            let nc = nv.dot(c);
-            if nc.abs() < 1e-12 {
-                return; // the plane passes through the eye: seen edge-on, no area
-            }
-            let a = glam::Mat3::from_diagonal(Vec3::splat(nc)) - outer(c, nv);
-            let m = a.transpose() * a - outer(nv, nv) * (r * r);
-            *out = Projected {
-                n: nv,
-                inv_nc: 1.0 / nc,
-                m: [m.x_axis.x, m.y_axis.y, m.z_axis.z, m.y_axis.x, m.z_axis.x, m.z_axis.y],
-                x0: xa as u16,
-                y0: ya as u16,
-                x1: xb as u16,
-                y1: yb as u16,
-                visible: true,
-            };
-        });
+                let d = c.length();
+                if d <= r * 1.001 {
+                    return; // the eye is inside the splat's bounding sphere
+                }
+                // Bound the disc by its bounding sphere's silhouette, a cone around the ray to c,
+                // cut by the plane through c perpendicular to that ray (what the shaders draw).
+                let axis = c / d;
+                let helper = if axis.y.abs() > 0.9 { Vec3::X } else { Vec3::Y };
+                let u = helper.cross(axis).normalize();
+                let v = axis.cross(u);
+                let s = r * d / (d * d - r * r).sqrt() * 1.01;
+                let (mut x0, mut y0, mut x1, mut y1) = (f32::MAX, f32::MAX, f32::MIN, f32::MIN);
+                for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
+                    let q = c + (u * a + v * b) * s;
+                    if -q.z <= 1e-6 {
+                        // Straddles the eye plane: bound by the whole image.
+                        (x0, y0, x1, y1) = (0.0, 0.0, w, h);
+                        break;
+                    }
+                    let (px, py) = rays.pixel_of(q);
+                    x0 = x0.min(px);
+                    x1 = x1.max(px);
+                    y0 = y0.min(py);
+                    y1 = y1.max(py);
+                }
+                // `pixel_of` puts pixel k's centre at k, so the covered pixels are ceil..=floor.
+                let xa = x0.ceil().max(0.0);
+                let ya = y0.ceil().max(0.0);
+                let xb = x1.floor().min(w - 1.0);
+                let yb = y1.floor().min(h - 1.0);
+                if xa > xb || ya > yb {
+                    return;
+                }
+                let nc = nv.dot(c);
+                if nc.abs() < 1e-12 {
+                    return; // the plane passes through the eye: seen edge-on, no area
+                }
+                let a = glam::Mat3::from_diagonal(Vec3::splat(nc)) - outer(c, nv);
+                let m = a.transpose() * a - outer(nv, nv) * (r * r);
+                *out = Projected {
+                    n: nv,
+                    inv_nc: 1.0 / nc,
+                    m: [
+                        m.x_axis.x, m.y_axis.y, m.z_axis.z, m.y_axis.x, m.z_axis.x, m.z_axis.y,
+                    ],
+                    x0: xa as u16,
+                    y0: ya as u16,
+                    x1: xb as u16,
+                    y1: yb as u16,
+                    visible: true,
+                };
+            });
     }
 
     /// Counting sort of splat indices into tiles, in splat order (so ties resolve as on the
@@ -193,7 +208,12 @@ impl Renderer for CpuSplat {
         "cpu_splat"
     }
 
-    fn render(&mut self, splats: &SplatCloud, camera: &Camera, lighting: &Lighting) -> Result<Image> {
+    fn render(
+        &mut self,
+        splats: &SplatCloud,
+        camera: &Camera,
+        lighting: &Lighting,
+    ) -> Result<Image> {
         check_inputs("cpu_splat", splats, camera)?;
         let (w, h) = (camera.width, camera.height);
         if w > u16::MAX as u32 || h > u16::MAX as u32 {
@@ -203,55 +223,64 @@ impl Renderer for CpuSplat {
         }
         let rays = Rays::new(camera);
         let lights = ViewLights::new(lighting, &camera.view());
-        let t0 = std::time::Instant::now();
         self.project(splats, camera, &rays);
-        let t1 = t0.elapsed();
         let tiles_x = w.div_ceil(TILE_W);
         let tiles_y = h.div_ceil(BAND);
         self.bin(tiles_x, tiles_y);
-        let t2 = t0.elapsed();
 
         let mut image = Image::filled(w, h, encode_pixel(lighting.background))?;
-        let t3 = t0.elapsed();
         let (projected, starts, items) = (&self.projected, &self.tile_start, &self.tile_items);
         let colors = &splats.colors;
         let band_bytes = (BAND * w * 4) as usize;
-        image.rgba.par_chunks_mut(band_bytes).enumerate().for_each(|(ty, band)| {
-            let rows = (band.len() / (w as usize * 4)) as u32;
-            // Inverse view depth of the nearest hit so far (0 = nothing).
-            let mut depth = vec![0.0f32; (TILE_W * BAND) as usize];
-            let mut winner = vec![u32::MAX; (TILE_W * BAND) as usize];
-            for tx in 0..tiles_x {
-                let t = ty * tiles_x as usize + tx as usize;
-                let list = &items[starts[t] as usize..starts[t + 1] as usize];
-                if list.is_empty() {
-                    continue;
-                }
-                let ox = tx * TILE_W;
-                let oy = ty as u32 * BAND;
-                let cols = TILE_W.min(w - ox);
-                depth.fill(0.0);
-                winner.fill(u32::MAX);
-                for &i in list {
-                    raster(&projected[i as usize], i, &rays, ox, oy, cols, rows, &mut depth, &mut winner);
-                }
-                for ly in 0..rows {
-                    for lx in 0..cols {
-                        let k = (ly * TILE_W + lx) as usize;
-                        let id = winner[k];
-                        if id == u32::MAX {
-                            continue;
+        image
+            .rgba
+            .par_chunks_mut(band_bytes)
+            .enumerate()
+            .for_each(|(ty, band)| {
+                let rows = (band.len() / (w as usize * 4)) as u32;
+                // Inverse view depth of the nearest hit so far (0 = nothing).
+                let mut depth = vec![0.0f32; (TILE_W * BAND) as usize];
+                let mut winner = vec![u32::MAX; (TILE_W * BAND) as usize];
+                for tx in 0..tiles_x {
+                    let t = ty * tiles_x as usize + tx as usize;
+                    let list = &items[starts[t] as usize..starts[t + 1] as usize];
+                    if list.is_empty() {
+                        continue;
+                    }
+                    let ox = tx * TILE_W;
+                    let oy = ty as u32 * BAND;
+                    let cols = TILE_W.min(w - ox);
+                    depth.fill(0.0);
+                    winner.fill(u32::MAX);
+                    for &i in list {
+                        raster(
+                            &projected[i as usize],
+                            i,
+                            &rays,
+                            ox,
+                            oy,
+                            cols,
+                            rows,
+                            &mut depth,
+                            &mut winner,
+                        );
+                    }
+                    for ly in 0..rows {
+                        for lx in 0..cols {
+                            let k = (ly * TILE_W + lx) as usize;
+                            let id = winner[k];
+                            if id == u32::MAX {
+                                continue;
+                            }
+                            let p = &projected[id as usize];
+                            let hit = rays.dir(ox + lx, oy + ly) / depth[k];
+                            let px = encode_pixel(shade(colors[id as usize], p.n, hit, &lights));
+                            let o = ((ly * w + ox + lx) * 4) as usize;
+                            band[o..o + 4].copy_from_slice(&px);
                         }
-                        let p = &projected[id as usize];
-                        let hit = rays.dir(ox + lx, oy + ly) / depth[k];
-                        let px = encode_pixel(shade(colors[id as usize], p.n, hit, &lights));
-                        let o = ((ly * w + ox + lx) * 4) as usize;
-                        band[o..o + 4].copy_from_slice(&px);
                     }
                 }
-            }
-        });
-        eprintln!("project {:?} bin {:?} fill {:?} total {:?}", t1, t2, t3, t0.elapsed());
+            });
         Ok(image)
     }
 }
@@ -343,20 +372,29 @@ mod tests {
 
     #[test]
     fn facing_disc_covers_its_projected_area() {
-        let img = CpuSplat::new().render(&one_disc(Vec3::Z), &camera(), &Lighting::default()).unwrap();
+        let img = CpuSplat::new()
+            .render(&one_disc(Vec3::Z), &camera(), &Lighting::default())
+            .unwrap();
         let bg = encode_pixel(Lighting::default().background);
         // Disc of radius 0.5 at distance 3 with fov 40°: radius in px = 0.5/3 / tan(20°) · 32.
         let r_px = 0.5 / 3.0 / 20f32.to_radians().tan() * 32.0;
         let expect = std::f32::consts::PI * r_px * r_px;
         let got = covered(&img, bg) as f32;
-        assert!((got - expect).abs() / expect < 0.05, "covered {got}, expected {expect}");
+        assert!(
+            (got - expect).abs() / expect < 0.05,
+            "covered {got}, expected {expect}"
+        );
     }
 
     #[test]
     fn tilted_disc_is_an_ellipse() {
         let tilt = Vec3::new(0.0, 0.866, 0.5); // 60° away from the view axis: area halves
-        let img = CpuSplat::new().render(&one_disc(tilt), &camera(), &Lighting::default()).unwrap();
-        let img0 = CpuSplat::new().render(&one_disc(Vec3::Z), &camera(), &Lighting::default()).unwrap();
+        let img = CpuSplat::new()
+            .render(&one_disc(tilt), &camera(), &Lighting::default())
+            .unwrap();
+        let img0 = CpuSplat::new()
+            .render(&one_disc(Vec3::Z), &camera(), &Lighting::default())
+            .unwrap();
         let bg = encode_pixel(Lighting::default().background);
         let ratio = covered(&img, bg) as f32 / covered(&img0, bg) as f32;
         assert!((ratio - 0.5).abs() < 0.06, "area ratio {ratio}");
@@ -367,12 +405,23 @@ mod tests {
         let mut r = CpuSplat::new();
         let cam = camera();
         let l = Lighting::default();
-        let e = r.render(&SplatCloud::default(), &cam, &l).unwrap_err().to_string();
+        let e = r
+            .render(&SplatCloud::default(), &cam, &l)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("empty"), "{e}");
         let mut bad = one_disc(Vec3::Z);
         bad.positions[0].x = f32::NAN;
-        assert!(r.render(&bad, &cam, &l).unwrap_err().to_string().contains("non-finite"));
+        assert!(r
+            .render(&bad, &cam, &l)
+            .unwrap_err()
+            .to_string()
+            .contains("non-finite"));
         let zero = Camera { width: 0, ..cam };
-        assert!(r.render(&one_disc(Vec3::Z), &zero, &l).unwrap_err().to_string().contains("no pixels"));
+        assert!(r
+            .render(&one_disc(Vec3::Z), &zero, &l)
+            .unwrap_err()
+            .to_string()
+            .contains("no pixels"));
     }
 }

@@ -28,7 +28,11 @@ impl<'a> Grid<'a> {
         let spacing = (area / points.len().max(1) as f32).sqrt();
         let cell = (2.0 * spacing).max(s.max_element() * 1e-4).max(1e-6);
         let key = |p: Vec3| ((p - b.min) / cell).floor().as_ivec3();
-        let mut keyed: Vec<(IVec3, u32)> = points.iter().enumerate().map(|(i, p)| (key(*p), i as u32)).collect();
+        let mut keyed: Vec<(IVec3, u32)> = points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (key(*p), i as u32))
+            .collect();
         keyed.sort_unstable_by_key(|(k, i)| (k.x, k.y, k.z, *i));
         let mut cells = HashMap::new();
         let mut start = 0;
@@ -38,7 +42,13 @@ impl<'a> Grid<'a> {
                 start = j;
             }
         }
-        Grid { points, origin: b.min, cell, cells, order: keyed.into_iter().map(|(_, i)| i).collect() }
+        Grid {
+            points,
+            origin: b.min,
+            cell,
+            cells,
+            order: keyed.into_iter().map(|(_, i)| i).collect(),
+        }
     }
 
     /// The `k` nearest points to point `i` (itself included), nearest first, into `out`.
@@ -54,7 +64,9 @@ impl<'a> Grid<'a> {
                         if dx.abs().max(dy.abs()).max(dz.abs()) != ring {
                             continue;
                         }
-                        let Some(&(s, e)) = self.cells.get(&(c + IVec3::new(dx, dy, dz))) else { continue };
+                        let Some(&(s, e)) = self.cells.get(&(c + IVec3::new(dx, dy, dz))) else {
+                            continue;
+                        };
                         for &j in &self.order[s as usize..e as usize] {
                             let d = (self.points[j as usize] - p).length_squared();
                             if out.len() < k || d < out[k - 1].0 {
@@ -93,7 +105,11 @@ pub fn estimate_normals(points: &[Vec3], k: usize) -> Vec<Vec3> {
                 cov += Mat3::from_cols(d * d.x, d * d.y, d * d.z);
             }
             let n = smallest_eigenvector(cov);
-            if n.dot(points[i] - centroid) < 0.0 { -n } else { n }
+            if n.dot(points[i] - centroid) < 0.0 {
+                -n
+            } else {
+                n
+            }
         })
         .collect()
 }
@@ -117,7 +133,11 @@ fn smallest_eigenvector(a: Mat3) -> Vec3 {
     let m = a - Mat3::from_diagonal(Vec3::splat(lambda));
     let (r0, r1, r2) = (m.row(0), m.row(1), m.row(2));
     let cands = [r0.cross(r1), r0.cross(r2), r1.cross(r2)];
-    let best = cands.iter().copied().max_by(|x, y| x.length_squared().total_cmp(&y.length_squared())).unwrap_or(Vec3::Z);
+    let best = cands
+        .iter()
+        .copied()
+        .max_by(|x, y| x.length_squared().total_cmp(&y.length_squared()))
+        .unwrap_or(Vec3::Z);
     best.normalize_or(Vec3::Z)
 }
 
@@ -127,7 +147,15 @@ mod tests {
 
     #[test]
     fn plane_normals_are_perpendicular_to_it() {
-        let pts: Vec<Vec3> = (0..400).map(|i| Vec3::new((i % 20) as f32 * 0.1, 0.3, (i / 20) as f32 * 0.1 + (i % 3) as f32 * 0.01)).collect();
+        let pts: Vec<Vec3> = (0..400)
+            .map(|i| {
+                Vec3::new(
+                    (i % 20) as f32 * 0.1,
+                    0.3,
+                    (i / 20) as f32 * 0.1 + (i % 3) as f32 * 0.01,
+                )
+            })
+            .collect();
         for n in estimate_normals(&pts, 8) {
             assert!(n.y.abs() > 0.999, "{n}");
         }
@@ -153,12 +181,18 @@ mod tests {
 
     #[test]
     fn knn_finds_the_true_nearest() {
-        let pts: Vec<Vec3> = (0..300).map(|i| Vec3::new((i * 37 % 101) as f32, (i * 17 % 53) as f32, 0.0) * 0.01).collect();
+        let pts: Vec<Vec3> = (0..300)
+            .map(|i| Vec3::new((i * 37 % 101) as f32, (i * 17 % 53) as f32, 0.0) * 0.01)
+            .collect();
         let grid = Grid::new(&pts);
         let mut out = Vec::new();
         for i in [0, 57, 299] {
             grid.knn(i, 6, &mut out);
-            let mut brute: Vec<(f32, u32)> = pts.iter().enumerate().map(|(j, q)| ((*q - pts[i]).length_squared(), j as u32)).collect();
+            let mut brute: Vec<(f32, u32)> = pts
+                .iter()
+                .enumerate()
+                .map(|(j, q)| ((*q - pts[i]).length_squared(), j as u32))
+                .collect();
             brute.sort_by(|a, b| a.partial_cmp(b).unwrap());
             assert_eq!(out, brute[..6].to_vec());
         }

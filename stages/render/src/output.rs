@@ -21,7 +21,9 @@ pub fn write_png(path: &Path, image: &Image) -> Result<()> {
         enc.set_color(png::ColorType::Rgba);
         enc.set_depth(png::BitDepth::Eight);
         let mut writer = enc.write_header().map_err(std::io::Error::other)?;
-        writer.write_image_data(&image.rgba).map_err(std::io::Error::other)?;
+        writer
+            .write_image_data(&image.rgba)
+            .map_err(std::io::Error::other)?;
         writer.finish().map_err(std::io::Error::other)
     })
 }
@@ -41,14 +43,27 @@ pub fn read_png(path: &Path) -> Result<Image> {
     buf.truncate(info.buffer_size());
     let rgba = match info.color_type {
         png::ColorType::Rgba => buf,
-        png::ColorType::Rgb => buf.chunks(3).flat_map(|c| [c[0], c[1], c[2], 255]).collect(),
-        png::ColorType::GrayscaleAlpha => buf.chunks(2).flat_map(|c| [c[0], c[0], c[0], c[1]]).collect(),
+        png::ColorType::Rgb => buf
+            .chunks(3)
+            .flat_map(|c| [c[0], c[1], c[2], 255])
+            .collect(),
+        png::ColorType::GrayscaleAlpha => buf
+            .chunks(2)
+            .flat_map(|c| [c[0], c[0], c[0], c[1]])
+            .collect(),
         png::ColorType::Grayscale => buf.iter().flat_map(|&g| [g, g, g, 255]).collect(),
         png::ColorType::Indexed => {
-            return Err(Error::parse(Location::file(path), "indexed PNG was not expanded"));
+            return Err(Error::parse(
+                Location::file(path),
+                "indexed PNG was not expanded",
+            ));
         }
     };
-    Ok(Image { width: info.width, height: info.height, rgba })
+    Ok(Image {
+        width: info.width,
+        height: info.height,
+        rgba,
+    })
 }
 
 #[cfg(test)]
@@ -63,7 +78,11 @@ mod tests {
         img.rgba[4] = 200;
         write_png(&path, &img).unwrap();
         assert_eq!(read_png(&path).unwrap(), img);
-        let bad = Image { width: 2, height: 2, rgba: vec![0; 3] };
+        let bad = Image {
+            width: 2,
+            height: 2,
+            rgba: vec![0; 3],
+        };
         assert!(write_png(&path, &bad).is_err());
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -18,24 +18,40 @@ struct CpuParams {}
 /// Registers `splat`, `hq_splat`, `sphere_impostor` (wgpu) and `cpu_splat` (software).
 pub fn register_builtin(reg: &mut Registry) {
     for (style, summary) in [
-        (GpuStyle::Splat, "wgpu: oriented elliptical discs, ray–plane per fragment, Phong"),
-        (GpuStyle::HqSplat, "wgpu: Botsch et al. 2005 Gaussian-blended splats, deferred Phong"),
-        (GpuStyle::SphereImpostor, "wgpu: ray-traced sphere per point, exact depth"),
+        (
+            GpuStyle::Splat,
+            "wgpu: oriented elliptical discs, ray–plane per fragment, Phong",
+        ),
+        (
+            GpuStyle::HqSplat,
+            "wgpu: Botsch et al. 2005 Gaussian-blended splats, deferred Phong",
+        ),
+        (
+            GpuStyle::SphereImpostor,
+            "wgpu: ray-traced sphere per point, exact depth",
+        ),
     ] {
         reg.builtin::<RendererKind>(style.name(), summary, move |params| {
             let p: GpuParams = parse_params("renderer", style.name(), params)?;
             Ok(Box::new(GpuSplatRenderer::new(style, p)?) as Box<dyn Renderer>)
         });
     }
-    reg.builtin::<RendererKind>(FALLBACK_RENDERER, "software splat rasterizer (rayon over tiles)", |params| {
-        let _: CpuParams = parse_params("renderer", FALLBACK_RENDERER, params)?;
-        Ok(Box::new(CpuSplat::new()) as Box<dyn Renderer>)
-    });
+    reg.builtin::<RendererKind>(
+        FALLBACK_RENDERER,
+        "software splat rasterizer (rayon over tiles)",
+        |params| {
+            let _: CpuParams = parse_params("renderer", FALLBACK_RENDERER, params)?;
+            Ok(Box::new(CpuSplat::new()) as Box<dyn Renderer>)
+        },
+    );
 }
 
 /// Creates the renderer `spec` names; when that fails for want of a GPU ([`Error::Gpu`]),
 /// creates `cpu_splat` instead and returns a one-line warning saying so.
-pub fn renderer_with_fallback(reg: &Registry, spec: &StageSpec) -> Result<(Box<dyn Renderer>, Option<String>)> {
+pub fn renderer_with_fallback(
+    reg: &Registry,
+    spec: &StageSpec,
+) -> Result<(Box<dyn Renderer>, Option<String>)> {
     match reg.create::<RendererKind>(&spec.kind, &spec.params) {
         Ok(r) => Ok((r, None)),
         Err(Error::Gpu(msg)) => {
@@ -59,10 +75,16 @@ mod tests {
     fn all_four_are_registered_and_params_are_checked() {
         let mut reg = Registry::new();
         register_builtin(&mut reg);
-        assert_eq!(reg.names::<RendererKind>(), ["cpu_splat", "hq_splat", "sphere_impostor", "splat"]);
+        assert_eq!(
+            reg.names::<RendererKind>(),
+            ["cpu_splat", "hq_splat", "sphere_impostor", "splat"]
+        );
         let (r, warn) = renderer_with_fallback(&reg, &StageSpec::named("cpu_splat")).unwrap();
         assert_eq!((r.name(), warn), ("cpu_splat", None));
-        let bad = StageSpec { kind: "cpu_splat".into(), params: ron::from_str("(tiles: 3)").unwrap() };
+        let bad = StageSpec {
+            kind: "cpu_splat".into(),
+            params: ron::from_str("(tiles: 3)").unwrap(),
+        };
         assert!(renderer_with_fallback(&reg, &bad).is_err());
         // With or without an adapter, a GPU renderer name yields a working renderer.
         let (r, warn) = renderer_with_fallback(&reg, &StageSpec::named("splat")).unwrap();

@@ -26,12 +26,21 @@ pub fn fibonacci_sphere(n: usize, center: Vec3, radius: f32, color: [f32; 3]) ->
 /// A square sheet of `side`² splats in the plane z = `z`, facing +z, spanning
 /// [-half, half]² in x and y, each with `color(ix, iy)`; radius = spacing · 0.8 (closes a
 /// square lattice, whose covering radius is spacing/√2).
-pub fn square_sheet(side: usize, half: f32, z: f32, color: impl Fn(usize, usize) -> [f32; 3]) -> SplatCloud {
+pub fn square_sheet(
+    side: usize,
+    half: f32,
+    z: f32,
+    color: impl Fn(usize, usize) -> [f32; 3],
+) -> SplatCloud {
     let spacing = 2.0 * half / (side.max(2) - 1) as f32;
     let mut s = SplatCloud::default();
     for iy in 0..side {
         for ix in 0..side {
-            s.positions.push(Vec3::new(-half + ix as f32 * spacing, -half + iy as f32 * spacing, z));
+            s.positions.push(Vec3::new(
+                -half + ix as f32 * spacing,
+                -half + iy as f32 * spacing,
+                z,
+            ));
             s.normals.push(Vec3::Z);
             s.colors.push(color(ix, iy));
             s.radii.push(spacing * 0.8);

@@ -55,7 +55,11 @@ pub fn shade(base: [f32; 3], n: Vec3, p: Vec3, l: &ViewLights) -> [f32; 3] {
         let r = reflect(-l.key_dir, n);
         spec = l.specular * l.key * r.dot(v).max(0.0).powf(l.shininess);
     }
-    [base[0] * diffuse + spec, base[1] * diffuse + spec, base[2] * diffuse + spec]
+    [
+        base[0] * diffuse + spec,
+        base[1] * diffuse + spec,
+        base[2] * diffuse + spec,
+    ]
 }
 
 fn reflect(i: Vec3, n: Vec3) -> Vec3 {

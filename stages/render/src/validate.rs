@@ -12,11 +12,17 @@ pub fn check_inputs(renderer: &str, splats: &SplatCloud, camera: &Camera) -> Res
         )));
     }
     if splats.is_empty() {
-        return Err(Error::Input(format!("{renderer}: nothing to draw: the splat cloud is empty")));
+        return Err(Error::Input(format!(
+            "{renderer}: nothing to draw: the splat cloud is empty"
+        )));
     }
-    splats.validate().map_err(|e| Error::Input(format!("{renderer}: {e}")))?;
+    splats
+        .validate()
+        .map_err(|e| Error::Input(format!("{renderer}: {e}")))?;
     if let Some(i) = splats.normals.iter().position(|n| !n.is_finite()) {
-        return Err(Error::Input(format!("{renderer}: splat {i} has a non-finite normal")));
+        return Err(Error::Input(format!(
+            "{renderer}: splat {i} has a non-finite normal"
+        )));
     }
     let finite = camera.eye.is_finite() && camera.target.is_finite() && camera.up.is_finite();
     let dir = camera.target - camera.eye;
@@ -26,7 +32,10 @@ pub fn check_inputs(renderer: &str, splats: &SplatCloud, camera: &Camera) -> Res
         )));
     }
     if !(camera.fov_y_deg > 0.0 && camera.fov_y_deg < 180.0) {
-        return Err(Error::Input(format!("{renderer}: field of view {} is not in (0, 180)", camera.fov_y_deg)));
+        return Err(Error::Input(format!(
+            "{renderer}: field of view {} is not in (0, 180)",
+            camera.fov_y_deg
+        )));
     }
     if !(camera.near > 0.0 && camera.far > camera.near) {
         return Err(Error::Input(format!(

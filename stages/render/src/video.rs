@@ -11,23 +11,38 @@ use std::process::{Command, Stdio};
 /// ffmpeg is not installed or fails. Returns one line saying what it did.
 pub fn encode_video(frames_dir: &Path, fps: f64, out_dir: &Path) -> Result<String> {
     if !(fps.is_finite() && fps > 0.0) {
-        return Err(Error::Input(format!("video frame rate {fps} must be positive")));
+        return Err(Error::Input(format!(
+            "video frame rate {fps} must be positive"
+        )));
     }
     let frames = list_frames(frames_dir)?;
     if frames.is_empty() {
-        return Err(Error::Input(format!("{}: no frame_*.png to assemble", frames_dir.display())));
+        return Err(Error::Input(format!(
+            "{}: no frame_*.png to assemble",
+            frames_dir.display()
+        )));
     }
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
     let why_gif = if ffmpeg_available() {
         match run_ffmpeg(frames_dir, fps, out_dir) {
-            Ok(path) => return Ok(format!("video: {} ({} frames, ffmpeg)", path.display(), frames.len())),
+            Ok(path) => {
+                return Ok(format!(
+                    "video: {} ({} frames, ffmpeg)",
+                    path.display(),
+                    frames.len()
+                ))
+            }
             Err(e) => format!("ffmpeg failed ({e})"),
         }
     } else {
         "ffmpeg not installed".to_string()
     };
     let path = write_gif(&frames, fps, out_dir)?;
-    Ok(format!("video: {} ({} frames, animated GIF; {why_gif})", path.display(), frames.len()))
+    Ok(format!(
+        "video: {} ({} frames, animated GIF; {why_gif})",
+        path.display(),
+        frames.len()
+    ))
 }
 
 fn list_frames(dir: &Path) -> Result<Vec<PathBuf>> {
@@ -58,7 +73,14 @@ fn run_ffmpeg(frames_dir: &Path, fps: f64, out_dir: &Path) -> std::result::Resul
         .args(["-y", "-loglevel", "error", "-framerate", &format!("{fps}")])
         .arg("-i")
         .arg(frames_dir.join("frame_%05d.png"))
-        .args(["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt", "yuv420p"])
+        .args([
+            "-vf",
+            "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+            "-c:v",
+            "libx264",
+            "-pix_fmt",
+            "yuv420p",
+        ])
         .arg(&out)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -77,15 +99,24 @@ fn write_gif(frames: &[PathBuf], fps: f64, out_dir: &Path) -> Result<PathBuf> {
     let first = read_png(&frames[0])?;
     let (w, h) = (first.width, first.height);
     if w > u16::MAX as u32 || h > u16::MAX as u32 {
-        return Err(Error::Input(format!("{}: {w}x{h} is too large for a GIF", frames[0].display())));
+        return Err(Error::Input(format!(
+            "{}: {w}x{h} is too large for a GIF",
+            frames[0].display()
+        )));
     }
     // GIF delays are in hundredths of a second.
     let delay = (100.0 / fps).round().clamp(1.0, u16::MAX as f64) as u16;
     write_atomic(&path, |out| {
-        let mut enc = gif::Encoder::new(out, w as u16, h as u16, &[]).map_err(std::io::Error::other)?;
-        enc.set_repeat(gif::Repeat::Infinite).map_err(std::io::Error::other)?;
+        let mut enc =
+            gif::Encoder::new(out, w as u16, h as u16, &[]).map_err(std::io::Error::other)?;
+        enc.set_repeat(gif::Repeat::Infinite)
+            .map_err(std::io::Error::other)?;
         for (k, file) in frames.iter().enumerate() {
-            let mut img = if k == 0 { first.clone() } else { read_png(file).map_err(std::io::Error::other)? };
+            let mut img = if k == 0 {
+                first.clone()
+            } else {
+                read_png(file).map_err(std::io::Error::other)?
+            };
             if (img.width, img.height) != (w, h) {
                 return Err(std::io::Error::other(format!(
                     "{}: size {}x{} differs from the first frame's {w}x{h}",
@@ -119,7 +150,11 @@ mod tests {
         }
         let msg = encode_video(&frames, 10.0, &dir).unwrap();
         assert!(msg.contains("3 frames"), "{msg}");
-        let made = if msg.contains("ffmpeg)") { dir.join("out.mp4") } else { dir.join("out.gif") };
+        let made = if msg.contains("ffmpeg)") {
+            dir.join("out.mp4")
+        } else {
+            dir.join("out.gif")
+        };
         assert!(std::fs::metadata(&made).unwrap().len() > 0);
         assert!(encode_video(&dir.join("nothing"), 10.0, &dir).is_err());
         std::fs::remove_dir_all(&dir).unwrap();

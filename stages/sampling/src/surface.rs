@@ -170,46 +170,9 @@ impl SurfaceTable {
         ids: &mut [u32],
         mut col: Option<&mut [[u8; 3]]>,
     ) {
-        // Draw a batch of picks first: the table look-ups are independent, so their cache
-        // misses overlap instead of queueing behind each sample's arithmetic. The random
-        // stream is consumed in the same order as one sample at a time.
-        const BATCH: usize = 64;
-        let mut picks = [0u32; BATCH];
-        let mut draws = [0u64; BATCH];
-        for base in (0..pos.len()).step_by(BATCH) {
-            let len = BATCH.min(pos.len() - base);
-            for b in 0..len {
-                picks[b] = picker.pick(rng) as u32;
-                draws[b] = rng.next_u64();
-            }
-            for b in 0..len {
-                self.place(
-                    base + b,
-                    picks[b] as usize,
-                    draws[b],
-                    pos,
-                    nor,
-                    ids,
-                    col.as_deref_mut(),
-                );
-            }
-        }
-    }
-
-    /// Writes sample `k` on triangle `t` from the random word `bits`.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn place(
-        &self,
-        k: usize,
-        t: usize,
-        bits: u64,
-        pos: &mut [Vec3],
-        nor: &mut [Vec3],
-        ids: &mut [u32],
-        col: Option<&mut [[u8; 3]]>,
-    ) {
-        {
+        for k in 0..pos.len() {
+            let t = picker.pick(rng);
+            let bits = rng.next_u64();
             let s = unit_f32(bits as u32).sqrt();
             let r2 = unit_f32((bits >> 32) as u32);
             // P = (1 − √r1) A + √r1 (1 − r2) B + √r1 r2 C, written as A + v (B − A) + w (C − A).
@@ -227,7 +190,7 @@ impl SurfaceTable {
                 }
             };
             ids[k] = t as u32;
-            if let (Some(col), Some(cc)) = (col, &self.corner_colors) {
+            if let (Some(col), Some(cc)) = (col.as_deref_mut(), &self.corner_colors) {
                 let [c0, c1, c2] = cc[t];
                 let c = (c0 * u + c1 * v + c2 * w).clamp(Vec3::ZERO, Vec3::ONE) * 255.0;
                 col[k] = [c.x.round() as u8, c.y.round() as u8, c.z.round() as u8];

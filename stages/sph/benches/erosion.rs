@@ -9,10 +9,13 @@ use spherode_core::{Aabb, ErosionContext, Pipeline, PointCloud, Registry, Solver
 use spherode_sph::{build_world, CpuSolver};
 
 const SPACING: f32 = 0.0125;
-const PARAMS: &str = "(critical_stress: 8.0, erodibility: 6.0)";
+const PARAMS: &str = "(critical_stress: 5.0, erodibility: 20.0)";
 
 fn pipeline() -> Pipeline {
-    let mut p = Pipeline { seed: 3, ..Default::default() };
+    let mut p = Pipeline {
+        seed: 3,
+        ..Default::default()
+    };
     p.scene.domain = Aabb::new(Vec3::ZERO, Vec3::new(1.1, 0.4, 0.3));
     p.scene.spacing = SPACING;
     p.scene.fluid = vec![FluidBlock {
@@ -21,12 +24,18 @@ fn pipeline() -> Pipeline {
         velocity: Vec3::new(1.5, 0.0, 0.0),
         jitter: 0.05,
     }];
-    p.scene.solids = vec![SolidSpec { mesh: "block.obj".into(), ..Default::default() }];
+    p.scene.solids = vec![SolidSpec {
+        mesh: "block.obj".into(),
+        ..Default::default()
+    }];
     p.sph.artificial_viscosity = 0.05;
     p.sph.xsph = 0.3;
     p.sph.boundary.layers = 1;
     p.erosion = Some(ErosionSettings {
-        model: StageSpec { kind: "sediment_transport".into(), params: ron::from_str(PARAMS).unwrap() },
+        model: StageSpec {
+            kind: "sediment_transport".into(),
+            params: ron::from_str(PARAMS).unwrap(),
+        },
     });
     p
 }
@@ -37,13 +46,18 @@ fn block() -> PointCloud {
     for i in 0..16 {
         for j in 0..12 {
             for k in 0..12 {
-                let x = Vec3::new(0.5, 0.0, 0.075) + (Vec3::new(i as f32, j as f32, k as f32) + 0.5) * SPACING;
+                let x = Vec3::new(0.5, 0.0, 0.075)
+                    + (Vec3::new(i as f32, j as f32, k as f32) + 0.5) * SPACING;
                 positions.push(x);
             }
         }
     }
     let normals = vec![Vec3::ZERO; positions.len()];
-    PointCloud { positions, normals, colors: None }
+    PointCloud {
+        positions,
+        normals,
+        colors: None,
+    }
 }
 
 fn erosion_vs_step(c: &mut Criterion) {
@@ -56,7 +70,9 @@ fn erosion_vs_step(c: &mut Criterion) {
     while world.time < 0.15 {
         solver.step(&mut world).unwrap();
     }
-    let model = reg.create::<ErosionKind>("sediment_transport", &ron::from_str(PARAMS).unwrap()).unwrap();
+    let model = reg
+        .create::<ErosionKind>("sediment_transport", &ron::from_str(PARAMS).unwrap())
+        .unwrap();
     let ctx = ErosionContext {
         h: solver.h(),
         spacing: SPACING,
@@ -74,7 +90,9 @@ fn erosion_vs_step(c: &mut Criterion) {
             BatchSize::LargeInput,
         )
     });
-    g.bench_function("solver_step", |b| b.iter(|| solver.step(&mut world).unwrap()));
+    g.bench_function("solver_step", |b| {
+        b.iter(|| solver.step(&mut world).unwrap())
+    });
     g.finish();
 }
 

@@ -2,6 +2,7 @@
 //! neighbor searches alone on the same 32,768 fluid positions.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use spherode_core::pipeline::StageSpec;
 use spherode_core::registry::NeighborSearchKind;
 use spherode_core::{Neighborhoods, Phase, Registry, Solver};
 use spherode_sph::{bench, build_world, CpuSolver};
@@ -19,7 +20,10 @@ fn steps(c: &mut Criterion) {
     g.sample_size(20);
     for search in ["sorted_grid", "hash_grid"] {
         let mut p = base.clone();
-        p.sph.neighbor_search.kind = search.into();
+        if p.sph.neighbor_search.kind != search {
+            // Another search: its own default params, not the pipeline's.
+            p.sph.neighbor_search = StageSpec::named(search);
+        }
         let mut world = build_world(&p, &[]).unwrap();
         let fluid = world.particles.count(Phase::Fluid) as u64;
         let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
@@ -47,9 +51,13 @@ fn searches(c: &mut Criterion) {
     g.sample_size(20);
     g.throughput(Throughput::Elements(pos.len() as u64));
     for name in ["sorted_grid", "hash_grid"] {
-        let mut s = reg
-            .create::<NeighborSearchKind>(name, &ron::Value::Unit)
-            .unwrap();
+        let spec = &p.sph.neighbor_search;
+        let params = if spec.kind == name {
+            spec.params.clone()
+        } else {
+            ron::Value::Unit
+        };
+        let mut s = reg.create::<NeighborSearchKind>(name, &params).unwrap();
         let mut out = Neighborhoods::default();
         g.bench_function(BenchmarkId::from_parameter(name), |b| {
             b.iter(|| s.find(&pos, h, &mut out))

@@ -11,16 +11,30 @@ use spherode_sph::erosion::{
 
 const N: usize = 8;
 /// Drag 0.01 N per m/s, no pressure, steady flow wrapping over the bed.
-const FLOW: Flow = Flow { drag: 0.01, pressure: 0.0, decay: 1.0, wrap: N as f32 * SPACING };
+const FLOW: Flow = Flow {
+    drag: 0.01,
+    pressure: 0.0,
+    decay: 1.0,
+    wrap: N as f32 * SPACING,
+};
 
 fn shear(critical_stress: f32, erodibility: f32) -> ShearThreshold {
-    ShearThreshold::new(ShearThresholdParams { critical_stress, erodibility, ..Default::default() })
-        .unwrap()
+    ShearThreshold::new(ShearThresholdParams {
+        critical_stress,
+        erodibility,
+        ..Default::default()
+    })
+    .unwrap()
 }
 
 fn shear_by_traction(critical_stress: f32, erodibility: f32) -> ShearThreshold {
     let stress = StressSource::Traction;
-    let p = ShearThresholdParams { critical_stress, erodibility, stress, ..Default::default() };
+    let p = ShearThresholdParams {
+        critical_stress,
+        erodibility,
+        stress,
+        ..Default::default()
+    };
     ShearThreshold::new(p).unwrap()
 }
 
@@ -55,20 +69,38 @@ fn a_critical_stress_above_the_load_erodes_nothing() {
         let stats = run(&mut w, model, 100, FLOW);
         assert_eq!(stats.eroded_mass, 0.0, "{}", model.name());
         assert_eq!(stats.detached, 0);
-        assert_eq!(w.particles.sediment[..N * N * 3], before.sediment[..N * N * 3]);
+        assert_eq!(
+            w.particles.sediment[..N * N * 3],
+            before.sediment[..N * N * 3]
+        );
         assert_eq!(w.particles.mass, before.mass);
     }
 }
 
 #[test]
 fn still_water_does_not_erode_whatever_its_pressure() {
-    for model in [&shear(0.0, 100.0) as &dyn ErosionModel, &transport(0.0, 100.0)] {
+    for model in [
+        &shear(0.0, 100.0) as &dyn ErosionModel,
+        &transport(0.0, 100.0),
+    ] {
         let mut w = bed_and_water(N, 3, 3, 0.0);
         let before = w.particles.clone();
-        let stats = run(&mut w, model, 50, Flow { pressure: 5000.0, ..FLOW });
+        let stats = run(
+            &mut w,
+            model,
+            50,
+            Flow {
+                pressure: 5000.0,
+                ..FLOW
+            },
+        );
         assert_eq!(stats.eroded_mass, 0.0, "{}", model.name());
         let p = &w.particles;
-        assert!(p.phase == before.phase && p.mass == before.mass, "{}", model.name());
+        assert!(
+            p.phase == before.phase && p.mass == before.mass,
+            "{}",
+            model.name()
+        );
         assert!(p.sediment == before.sediment, "{}", model.name());
     }
 }
@@ -79,7 +111,15 @@ fn by_traction_only_the_tangential_part_wears() {
     let centre = (N / 2) * N + N / 2;
     let model = shear_by_traction(1.0, 1.0);
     let mut w = bed_and_water(N, 3, 3, 0.0);
-    run(&mut w, &model, 5, Flow { pressure: 5000.0, ..FLOW });
+    run(
+        &mut w,
+        &model,
+        5,
+        Flow {
+            pressure: 5000.0,
+            ..FLOW
+        },
+    );
     let budget = RHO_SOLID * SPACING.powi(3);
     assert!(w.particles.sediment[centre] > (1.0 - 1e-4) * budget);
     let slow = spent_after(&shear_by_traction(2.0, 0.05), 0.5, 60);
@@ -89,11 +129,18 @@ fn by_traction_only_the_tangential_part_wears() {
 
 #[test]
 fn faster_flow_erodes_more() {
-    for model in [&shear(2.0, 0.05) as &dyn ErosionModel, &transport(2.0, 0.05)] {
+    for model in [
+        &shear(2.0, 0.05) as &dyn ErosionModel,
+        &transport(2.0, 0.05),
+    ] {
         let slow = spent_after(model, 0.5, 60);
         let fast = spent_after(model, 1.5, 60);
         assert!(slow > 0.0, "{}: slow flow erodes too", model.name());
-        assert!(fast > 2.0 * slow, "{}: slow {slow}, fast {fast}", model.name());
+        assert!(
+            fast > 2.0 * slow,
+            "{}: slow {slow}, fast {fast}",
+            model.name()
+        );
     }
 }
 
@@ -122,7 +169,11 @@ fn spent_solid_detaches_as_sediment_keeping_its_mass() {
         .filter(|&i| p.phase[i] == Phase::Sediment)
         .map(|i| p.mass[i] as f64)
         .sum();
-    assert!((stats.eroded_mass - mass).abs() <= 1e-12 * mass, "{} vs {mass}", stats.eroded_mass);
+    assert!(
+        (stats.eroded_mass - mass).abs() <= 1e-12 * mass,
+        "{} vs {mass}",
+        stats.eroded_mass
+    );
     for i in 0..p.len() {
         if p.phase[i] == Phase::Sediment {
             assert_eq!(before.phase[i], Phase::Solid);
@@ -147,9 +198,20 @@ fn mass_is_conserved_through_erosion_and_deposition() {
     let mut w = bed_and_water(N, 3, 4, 2.0);
     let m0 = w.particles.total_mass();
     // The flow slows to a stop, so what it picked up it must drop again.
-    let stats = run(&mut w, &model, 400, Flow { decay: 0.985, ..FLOW });
+    let stats = run(
+        &mut w,
+        &model,
+        400,
+        Flow {
+            decay: 0.985,
+            ..FLOW
+        },
+    );
     let m1 = w.particles.total_mass();
-    assert!(stats.eroded_mass > 0.0 && stats.deposited_mass > 0.0, "{stats:?}");
+    assert!(
+        stats.eroded_mass > 0.0 && stats.deposited_mass > 0.0,
+        "{stats:?}"
+    );
     assert!(stats.detached > 0 && stats.settled > 0, "{stats:?}");
     assert!(((m1 - m0) / m0).abs() < 1e-6, "mass {m0} → {m1}");
     let carried: f64 = (0..w.particles.len())
@@ -157,7 +219,11 @@ fn mass_is_conserved_through_erosion_and_deposition() {
         .map(|i| w.particles.sediment[i] as f64)
         .sum();
     assert!(carried >= 0.0);
-    assert!(w.particles.sediment.iter().all(|s| s.is_finite() && *s >= 0.0));
+    assert!(w
+        .particles
+        .sediment
+        .iter()
+        .all(|s| s.is_finite() && *s >= 0.0));
 }
 
 #[test]
@@ -185,9 +251,18 @@ fn suspended_sediment_in_still_water_settles_onto_the_bed() {
         .map(|i| w.particles.sediment[i] as f64)
         .sum();
     let gained = solid_mass(&w.particles) - bed_before;
-    assert!(still_carried < 0.01 * load, "{still_carried} of {load} still suspended");
-    assert!((gained - load).abs() < 1e-3 * load, "bed gained {gained} of {load}");
-    assert!((stats.deposited_mass - load).abs() < 1e-3 * load, "{stats:?}");
+    assert!(
+        still_carried < 0.01 * load,
+        "{still_carried} of {load} still suspended"
+    );
+    assert!(
+        (gained - load).abs() < 1e-3 * load,
+        "bed gained {gained} of {load}"
+    );
+    assert!(
+        (stats.deposited_mass - load).abs() < 1e-3 * load,
+        "{stats:?}"
+    );
 }
 
 #[test]
@@ -202,7 +277,12 @@ fn a_resting_grain_deposits_and_a_moving_one_does_not() {
     let m = RHO_SOLID * SPACING.powi(3);
     let centre = Vec3A::new(3.0 * SPACING, SPACING, 3.0 * SPACING);
     w.particles.push(centre, Vec3A::ZERO, m, Phase::Sediment);
-    w.particles.push(centre + Vec3A::X * 2.0 * SPACING, Vec3A::X, m, Phase::Sediment);
+    w.particles.push(
+        centre + Vec3A::X * 2.0 * SPACING,
+        Vec3A::X,
+        m,
+        Phase::Sediment,
+    );
     let (resting, moving) = (w.particles.len() - 2, w.particles.len() - 1);
     let mut nbrs = Neighborhoods::default();
     neighbors(&w.particles, &mut nbrs);
@@ -211,13 +291,20 @@ fn a_resting_grain_deposits_and_a_moving_one_does_not() {
         let s = model.update(&mut w, &nbrs, &ctx(), 1e-3);
         settled += s.settled;
         if step < 15 {
-            assert_eq!(w.particles.phase[resting], Phase::Sediment, "rests {step} ms first");
+            assert_eq!(
+                w.particles.phase[resting],
+                Phase::Sediment,
+                "rests {step} ms first"
+            );
         }
     }
     assert_eq!(settled, 1);
     let p = &w.particles;
     assert_eq!(p.phase[resting], Phase::Solid);
-    assert_eq!(p.sediment[resting], m, "a deposited grain is fully erodible");
+    assert_eq!(
+        p.sediment[resting], m,
+        "a deposited grain is fully erodible"
+    );
     assert!(p.psi[resting] > 0.0);
     assert_eq!(p.phase[moving], Phase::Sediment);
 }
@@ -225,11 +312,22 @@ fn a_resting_grain_deposits_and_a_moving_one_does_not() {
 #[test]
 fn the_same_scene_gives_the_same_bits_on_any_thread_count() {
     let go = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
             let model = transport(2.0, 20.0);
             let mut w = bed_and_water(N, 3, 3, 2.0);
-            let stats = run(&mut w, &model, 120, Flow { decay: 0.99, ..FLOW });
+            let stats = run(
+                &mut w,
+                &model,
+                120,
+                Flow {
+                    decay: 0.99,
+                    ..FLOW
+                },
+            );
             (w, stats)
         })
     };
@@ -241,5 +339,8 @@ fn the_same_scene_gives_the_same_bits_on_any_thread_count() {
 }
 
 fn solid_mass(p: &spherode_core::Particles) -> f64 {
-    (0..p.len()).filter(|&i| p.phase[i] == Phase::Solid).map(|i| p.mass[i] as f64).sum()
+    (0..p.len())
+        .filter(|&i| p.phase[i] == Phase::Solid)
+        .map(|i| p.mass[i] as f64)
+        .sum()
 }

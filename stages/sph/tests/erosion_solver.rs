@@ -11,7 +11,10 @@ use spherode_core::{Phase, World};
 fn bed_spent(before: &World, after: &World) -> f64 {
     let erodible = |w: &World| -> f64 {
         let p = &w.particles;
-        (0..p.len()).filter(|&i| p.phase[i] == Phase::Solid).map(|i| p.sediment[i] as f64).sum()
+        (0..p.len())
+            .filter(|&i| p.phase[i] == Phase::Solid)
+            .map(|i| p.sediment[i] as f64)
+            .sum()
     };
     erodible(before) - erodible(after)
 }
@@ -38,9 +41,22 @@ fn faster_inflow_erodes_more_and_a_stronger_bed_less() {
     let (fast, w) = eroded_by("shear_threshold", soft, 1.5, 0.1);
     assert!(slow > 0.0 && fast > 1.5 * slow, "slow {slow}, fast {fast}");
     let _ = w;
-    let (tough, _) = eroded_by("shear_threshold", "(critical_stress: 20.0, erodibility: 10.0)", 1.5, 0.1);
-    let (stiff, _) = eroded_by("shear_threshold", "(critical_stress: 5.0, erodibility: 2.5)", 1.5, 0.1);
-    assert!(tough < fast && stiff < fast, "fast {fast}, tough {tough}, stiff {stiff}");
+    let (tough, _) = eroded_by(
+        "shear_threshold",
+        "(critical_stress: 20.0, erodibility: 10.0)",
+        1.5,
+        0.1,
+    );
+    let (stiff, _) = eroded_by(
+        "shear_threshold",
+        "(critical_stress: 5.0, erodibility: 2.5)",
+        1.5,
+        0.1,
+    );
+    assert!(
+        tough < fast && stiff < fast,
+        "fast {fast}, tough {tough}, stiff {stiff}"
+    );
 }
 
 #[test]
@@ -51,9 +67,16 @@ fn mass_is_conserved_through_erosion_transport_and_deposition() {
     let m0 = w.particles.total_mass();
     let (eroded, deposited) = advance(&mut w, &mut solver, 0.15);
     let m1 = w.particles.total_mass();
-    assert!(eroded > 0.0 && deposited > 0.0, "eroded {eroded}, deposited {deposited}");
+    assert!(
+        eroded > 0.0 && deposited > 0.0,
+        "eroded {eroded}, deposited {deposited}"
+    );
     assert!(((m1 - m0) / m0).abs() < 1e-6, "total mass {m0} → {m1}");
-    assert!(w.particles.sediment.iter().all(|s| s.is_finite() && *s >= 0.0));
+    assert!(w
+        .particles
+        .sediment
+        .iter()
+        .all(|s| s.is_finite() && *s >= 0.0));
 }
 
 #[test]
@@ -102,7 +125,10 @@ fn sediment_in_still_water_settles_and_deposits() {
     let settled = p.count(Phase::Solid) - solids0;
     assert!(settled >= 4, "{settled} grains deposited on the bed");
     assert_eq!(settled + p.count(Phase::Sediment), 12);
-    assert!((deposited - settled as f64 * grain as f64).abs() < 1e-9, "{deposited}");
+    assert!(
+        (deposited - settled as f64 * grain as f64).abs() < 1e-9,
+        "{deposited}"
+    );
     assert!(((p.total_mass() - m0) / m0).abs() < 1e-6);
     let y1 = grain_height(&w);
     eprintln!("grains high in the water: mean height {y0} → {y1}");
@@ -127,8 +153,10 @@ fn grains_sink_through_still_water() {
     }
     let height = |w: &World| {
         let p = &w.particles;
-        let ys: Vec<f32> =
-            (0..p.len()).filter(|&i| p.phase[i] != Phase::Fluid && p.mass[i] == grain).map(|i| p.position[i].y).collect();
+        let ys: Vec<f32> = (0..p.len())
+            .filter(|&i| p.phase[i] != Phase::Fluid && p.mass[i] == grain)
+            .map(|i| p.position[i].y)
+            .collect();
         ys.iter().sum::<f32>() / ys.len() as f32
     };
     let y0 = height(&w);
@@ -147,7 +175,13 @@ fn the_same_seed_gives_the_same_run() {
         w
     };
     let a = run();
-    let b = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(run);
-    assert!(a.particles.count(Phase::Sediment) > 0 || a.particles.sediment.iter().any(|&s| s > 0.0));
+    let b = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(run);
+    assert!(
+        a.particles.count(Phase::Sediment) > 0 || a.particles.sediment.iter().any(|&s| s > 0.0)
+    );
     assert!(a.particles == b.particles, "runs differ");
 }

@@ -28,7 +28,12 @@ impl Globals {
             key: [l.key_dir.x, l.key_dir.y, l.key_dir.z, l.key],
             light: [l.head, l.ambient, l.specular, l.shininess],
             ray: [th * aspect, th, depth_offset, 0.0],
-            viewport: [camera.width as f32, camera.height as f32, camera.near, camera.far],
+            viewport: [
+                camera.width as f32,
+                camera.height as f32,
+                camera.near,
+                camera.far,
+            ],
         }
     }
 }

@@ -39,7 +39,10 @@ fn instance_layout() -> wgpu::VertexBufferLayout<'static> {
 }
 
 fn strip() -> wgpu::PrimitiveState {
-    wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::TriangleStrip, ..Default::default() }
+    wgpu::PrimitiveState {
+        topology: wgpu::PrimitiveTopology::TriangleStrip,
+        ..Default::default()
+    }
 }
 
 fn depth(write: bool, compare: wgpu::CompareFunction) -> Option<wgpu::DepthStencilState> {
@@ -137,7 +140,10 @@ impl Pipelines {
             };
             let accum_target = Some(wgpu::ColorTargetState {
                 format: ACCUM_FORMAT,
-                blend: Some(wgpu::BlendState { color: add, alpha: add }),
+                blend: Some(wgpu::BlendState {
+                    color: add,
+                    alpha: add,
+                }),
                 write_mask: wgpu::ColorWrites::ALL,
             });
             let accumulate = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -166,10 +172,11 @@ impl Pipelines {
                 },
                 count: None,
             };
-            let textures_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("hq_splat accumulators"),
-                entries: &[tex(0), tex(1)],
-            });
+            let textures_layout =
+                device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                    label: Some("hq_splat accumulators"),
+                    entries: &[tex(0), tex(1)],
+                });
             let full_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some("hq_splat normalize"),
                 bind_group_layouts: &[Some(&globals_layout), Some(&textures_layout)],
@@ -196,8 +203,16 @@ impl Pipelines {
                 multiview_mask: None,
                 cache: None,
             });
-            HqPipelines { accumulate, normalize, textures_layout }
+            HqPipelines {
+                accumulate,
+                normalize,
+                textures_layout,
+            }
         });
-        Pipelines { globals_layout, main, hq }
+        Pipelines {
+            globals_layout,
+            main,
+            hq,
+        }
     }
 }

@@ -41,7 +41,10 @@ pub struct GpuParams {
 
 impl Default for GpuParams {
     fn default() -> Self {
-        GpuParams { chunk_splats: 1 << 20, depth_offset: 1.0 }
+        GpuParams {
+            chunk_splats: 1 << 20,
+            depth_offset: 1.0,
+        }
     }
 }
 
@@ -86,7 +89,10 @@ impl GpuSplatRenderer {
             return Err(Error::StageParams {
                 kind: "renderer".into(),
                 name: style.name().into(),
-                message: format!("depth_offset {} must be finite and ≥ 0", params.depth_offset),
+                message: format!(
+                    "depth_offset {} must be finite and ≥ 0",
+                    params.depth_offset
+                ),
             });
         }
         let ctx = spherode_gpu::context()?;
@@ -103,7 +109,10 @@ impl GpuSplatRenderer {
             d.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("globals"),
                 layout: &pipelines.globals_layout,
-                entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: globals.as_entire_binding(),
+                }],
             })
         })?;
         Ok(GpuSplatRenderer {
@@ -128,11 +137,17 @@ impl GpuSplatRenderer {
     fn chunk_capacity(&self) -> u64 {
         let limits = self.ctx.device.limits();
         let by_device = limits.max_buffer_size / INSTANCE_BYTES;
-        (self.params.chunk_splats.max(1) as u64).min(by_device).max(1)
+        (self.params.chunk_splats.max(1) as u64)
+            .min(by_device)
+            .max(1)
     }
 
     fn ensure_targets(&mut self, width: u32, height: u32) -> Result<()> {
-        if self.targets.as_ref().is_some_and(|t| t.width == width && t.height == height) {
+        if self
+            .targets
+            .as_ref()
+            .is_some_and(|t| t.width == width && t.height == height)
+        {
             return Ok(());
         }
         let max = self.ctx.device.limits().max_texture_dimension_2d;
@@ -145,7 +160,11 @@ impl GpuSplatRenderer {
         let ctx = self.ctx;
         let hq = self.pipelines.hq.as_ref();
         let targets = checked(ctx, "render targets", |d| {
-            let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+            let size = wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            };
             let make = |label, format, usage| {
                 d.create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),
@@ -159,7 +178,11 @@ impl GpuSplatRenderer {
                 })
             };
             let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
-            let color = make("color", COLOR_FORMAT, attach | wgpu::TextureUsages::COPY_SRC);
+            let color = make(
+                "color",
+                COLOR_FORMAT,
+                attach | wgpu::TextureUsages::COPY_SRC,
+            );
             let depth = make("depth", DEPTH_FORMAT, attach);
             let accum = hq.map(|hq| {
                 let usage = attach | wgpu::TextureUsages::TEXTURE_BINDING;
@@ -169,8 +192,14 @@ impl GpuSplatRenderer {
                     label: Some("hq_splat accumulators"),
                     layout: &hq.textures_layout,
                     entries: &[
-                        wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&a) },
-                        wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&b) },
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: wgpu::BindingResource::TextureView(&a),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::TextureView(&b),
+                        },
                     ],
                 });
                 (a, b, group)
@@ -189,7 +218,11 @@ impl GpuSplatRenderer {
     }
 
     fn ensure_instances(&mut self, count: u64) -> Result<()> {
-        if self.instances.as_ref().is_some_and(|(_, cap)| *cap >= count) {
+        if self
+            .instances
+            .as_ref()
+            .is_some_and(|(_, cap)| *cap >= count)
+        {
             return Ok(());
         }
         let buffer = checked(self.ctx, "instance buffer", |d| {
@@ -210,19 +243,43 @@ impl GpuSplatRenderer {
         self.ensure_targets(camera.width, camera.height)?;
         self.ensure_instances(chunk as u64)?;
         let globals = Globals::new(camera, lighting, self.params.depth_offset);
-        self.ctx.queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        self.ctx
+            .queue
+            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
         let bg = lighting.background;
-        let background = wgpu::Color { r: bg[0] as f64, g: bg[1] as f64, b: bg[2] as f64, a: 1.0 };
-        let chunks: Vec<std::ops::Range<usize>> =
-            (0..n).step_by(chunk).map(|s| s..(s + chunk).min(n)).collect();
-        let Self { style, ctx, pipelines, globals_group, targets, instances, staging, .. } = self;
+        let background = wgpu::Color {
+            r: bg[0] as f64,
+            g: bg[1] as f64,
+            b: bg[2] as f64,
+            a: 1.0,
+        };
+        let chunks: Vec<std::ops::Range<usize>> = (0..n)
+            .step_by(chunk)
+            .map(|s| s..(s + chunk).min(n))
+            .collect();
+        let Self {
+            style,
+            ctx,
+            pipelines,
+            globals_group,
+            targets,
+            instances,
+            staging,
+            ..
+        } = self;
         let (ctx, style) = (*ctx, *style);
         let t = targets.as_ref().expect("targets exist");
         let (buffer, _) = instances.as_ref().expect("instance buffer exists");
-        let pass = Pass { label: style.name(), depth: &t.depth_view, globals: globals_group, instances: buffer };
+        let pass = Pass {
+            label: style.name(),
+            depth: &t.depth_view,
+            globals: globals_group,
+            instances: buffer,
+        };
         let mut upload = |r: &std::ops::Range<usize>| {
             pack(splats, r.clone(), staging);
-            ctx.queue.write_buffer(buffer, 0, bytemuck::cast_slice(staging));
+            ctx.queue
+                .write_buffer(buffer, 0, bytemuck::cast_slice(staging));
         };
         let new_encoder = || ctx.device.create_command_encoder(&Default::default());
         match style {
@@ -231,7 +288,14 @@ impl GpuSplatRenderer {
                     upload(r);
                     let mut enc = new_encoder();
                     let colors = [(&t.color_view, background)];
-                    pass.run(&mut enc, &pipelines.main, &colors, k == 0, k == 0, r.len() as u32);
+                    pass.run(
+                        &mut enc,
+                        &pipelines.main,
+                        &colors,
+                        k == 0,
+                        k == 0,
+                        r.len() as u32,
+                    );
                     ctx.queue.submit([enc.finish()]);
                 }
             }
@@ -315,7 +379,11 @@ impl Pass<'_> {
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
-                        load: if clear_colors { wgpu::LoadOp::Clear(*clear) } else { wgpu::LoadOp::Load },
+                        load: if clear_colors {
+                            wgpu::LoadOp::Clear(*clear)
+                        } else {
+                            wgpu::LoadOp::Load
+                        },
                         store: wgpu::StoreOp::Store,
                     },
                 })
@@ -327,7 +395,11 @@ impl Pass<'_> {
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: self.depth,
                 depth_ops: Some(wgpu::Operations {
-                    load: if clear_depth { wgpu::LoadOp::Clear(1.0) } else { wgpu::LoadOp::Load },
+                    load: if clear_depth {
+                        wgpu::LoadOp::Clear(1.0)
+                    } else {
+                        wgpu::LoadOp::Load
+                    },
                     store: wgpu::StoreOp::Store,
                 }),
                 stencil_ops: None,
@@ -348,7 +420,12 @@ impl Renderer for GpuSplatRenderer {
         self.style.name()
     }
 
-    fn render(&mut self, splats: &SplatCloud, camera: &Camera, lighting: &Lighting) -> Result<Image> {
+    fn render(
+        &mut self,
+        splats: &SplatCloud,
+        camera: &Camera,
+        lighting: &Lighting,
+    ) -> Result<Image> {
         check_inputs(self.style.name(), splats, camera)?;
         let ctx = self.ctx;
         let name = self.style.name();

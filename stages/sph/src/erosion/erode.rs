@@ -50,22 +50,28 @@ pub(crate) fn erosion_pass(
 ) {
     let area = ctx.spacing * ctx.spacing;
     let setup = load_setup(ctx, law);
-    spent.par_iter_mut().zip(fluid_weight.par_iter_mut()).enumerate().for_each(
-        |(b, (spent, fw))| {
+    spent
+        .par_iter_mut()
+        .zip(fluid_weight.par_iter_mut())
+        .enumerate()
+        .for_each(|(b, (spent, fw))| {
             *spent = 0.0;
             *fw = 0.0;
             if p.phase[b] != Phase::Solid || p.sediment[b] <= 0.0 {
                 return;
             }
-            if let Some(Load { shear, fluid_weight }) = load_on(p, nbrs.of(b), b, &setup) {
+            if let Some(Load {
+                shear,
+                fluid_weight,
+            }) = load_on(p, nbrs.of(b), b, &setup)
+            {
                 *fw = fluid_weight;
                 let excess = shear - law.critical_stress;
                 if excess > 0.0 {
                     *spent = (law.erodibility * excess * area * dt).min(p.sediment[b]);
                 }
             }
-        },
-    );
+        });
 }
 
 /// True when a solid particle that lost `spent` this step has no erodible mass left, so it

@@ -91,7 +91,8 @@ pub fn create_model(reg: &Registry, p: &Pipeline) -> Result<Option<Box<dyn Erosi
         return Ok(None);
     };
     let params = with_material(&settings.model.params, scene_material(p)?)?;
-    reg.create::<ErosionKind>(&settings.model.kind, &params).map(Some)
+    reg.create::<ErosionKind>(&settings.model.kind, &params)
+        .map(Some)
 }
 
 /// The one material of the scene's solids (the default when there is no solid).
@@ -125,7 +126,10 @@ fn with_material(params: &ron::Value, m: Material) -> Result<ron::Value> {
             )))
         }
     };
-    for (key, value) in [("critical_stress", m.critical_stress), ("erodibility", m.erodibility)] {
+    for (key, value) in [
+        ("critical_stress", m.critical_stress),
+        ("erodibility", m.erodibility),
+    ] {
         let k = ron::Value::String(key.into());
         if map.get(&k).is_none() {
             map.insert(k, ron::Value::from(value));
@@ -142,10 +146,16 @@ mod tests {
     fn pipeline(kind: &str, params: &str, materials: &[Material]) -> Pipeline {
         let mut p = Pipeline::default();
         p.erosion = Some(ErosionSettings {
-            model: StageSpec { kind: kind.into(), params: ron::from_str(params).unwrap() },
+            model: StageSpec {
+                kind: kind.into(),
+                params: ron::from_str(params).unwrap(),
+            },
         });
         for m in materials {
-            p.scene.solids.push(SolidSpec { material: *m, ..Default::default() });
+            p.scene.solids.push(SolidSpec {
+                material: *m,
+                ..Default::default()
+            });
         }
         p
     }
@@ -158,7 +168,11 @@ mod tests {
 
     #[test]
     fn the_scene_material_fills_what_params_leave_out() {
-        let m = Material { critical_stress: 7.5, erodibility: 0.25, ..Default::default() };
+        let m = Material {
+            critical_stress: 7.5,
+            erodibility: 0.25,
+            ..Default::default()
+        };
         let merged = with_material(&ron::from_str("(erodibility: 1.0)").unwrap(), m).unwrap();
         let q: ShearThresholdParams = parse_params("erosion", "x", &merged).unwrap();
         assert_eq!((q.critical_stress, q.erodibility), (7.5, 1.0));
@@ -170,7 +184,10 @@ mod tests {
     #[test]
     fn two_materials_and_bad_params_are_refused() {
         let a = Material::default();
-        let b = Material { critical_stress: a.critical_stress + 1.0, ..a };
+        let b = Material {
+            critical_stress: a.critical_stress + 1.0,
+            ..a
+        };
         let p = pipeline("shear_threshold", "()", &[a, b]);
         let e = create_model(&registry(), &p).err().unwrap().to_string();
         assert!(e.contains("scene.solids[1]"), "{e}");
@@ -179,6 +196,8 @@ mod tests {
         let p = pipeline("sediment_transport", "(suspended_fraction: 2.0)", &[a]);
         let e = create_model(&registry(), &p).err().unwrap().to_string();
         assert!(e.contains("suspended_fraction"), "{e}");
-        assert!(create_model(&registry(), &Pipeline::default()).unwrap().is_none());
+        assert!(create_model(&registry(), &Pipeline::default())
+            .unwrap()
+            .is_none());
     }
 }

@@ -129,16 +129,22 @@ impl SedimentTransportParams {
         non_negative(n, "deposition_speed", self.deposition_speed)?;
         non_negative(n, "rest_time", self.rest_time)?;
         if !(self.suspended_fraction >= 0.0 && self.suspended_fraction < 1.0) {
-            return Err(bad(n, format!(
-                "suspended_fraction must lie in [0, 1), got {}",
-                self.suspended_fraction
-            )));
+            return Err(bad(
+                n,
+                format!(
+                    "suspended_fraction must lie in [0, 1), got {}",
+                    self.suspended_fraction
+                ),
+            ));
         }
         if !(self.contact_distance > 0.0 && self.contact_distance <= 2.0) {
-            return Err(bad(n, format!(
-                "contact_distance must lie in (0, 2] spacings, got {}",
-                self.contact_distance
-            )));
+            return Err(bad(
+                n,
+                format!(
+                    "contact_distance must lie in (0, 2] spacings, got {}",
+                    self.contact_distance
+                ),
+            ));
         }
         Ok(())
     }
@@ -158,12 +164,19 @@ fn non_negative(name: &str, key: &str, v: f32) -> Result<()> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(bad(name, format!("{key} must be finite and not negative, got {v}")))
+        Err(bad(
+            name,
+            format!("{key} must be finite and not negative, got {v}"),
+        ))
     }
 }
 
 fn bad(name: &str, message: String) -> Error {
-    Error::StageParams { kind: "erosion".into(), name: name.into(), message }
+    Error::StageParams {
+        kind: "erosion".into(),
+        name: name.into(),
+        message,
+    }
 }
 
 #[cfg(test)]
@@ -182,9 +195,23 @@ mod tests {
 
     #[test]
     fn nonsense_is_refused_with_the_key() {
-        let s = SedimentTransportParams { suspended_fraction: 1.0, ..Default::default() };
-        assert!(s.validate().unwrap_err().to_string().contains("suspended_fraction"));
-        let t = ShearThresholdParams { erodibility: -1.0, ..Default::default() };
-        assert!(t.validate().unwrap_err().to_string().contains("erodibility"));
+        let s = SedimentTransportParams {
+            suspended_fraction: 1.0,
+            ..Default::default()
+        };
+        assert!(s
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("suspended_fraction"));
+        let t = ShearThresholdParams {
+            erodibility: -1.0,
+            ..Default::default()
+        };
+        assert!(t
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("erodibility"));
     }
 }

@@ -37,7 +37,10 @@ impl SedimentTransport {
     /// A model with these (validated) parameters.
     pub fn new(params: SedimentTransportParams) -> spherode_core::Result<Self> {
         params.validate()?;
-        Ok(SedimentTransport { params, scratch: Mutex::new(Scratch::default()) })
+        Ok(SedimentTransport {
+            params,
+            scratch: Mutex::new(Scratch::default()),
+        })
     }
 
     /// The parameters in force.
@@ -50,7 +53,11 @@ impl SedimentTransport {
         let g = Vec3A::from(ctx.gravity);
         TransportSetup {
             h: ctx.h,
-            down: if g.length_squared() > 0.0 { g.normalize() } else { Vec3A::ZERO },
+            down: if g.length_squared() > 0.0 {
+                g.normalize()
+            } else {
+                Vec3A::ZERO
+            },
             capacity: q.capacity,
             settle_share: (q.settling_speed * dt / ctx.spacing).min(1.0),
             suspended_fraction: q.suspended_fraction,
@@ -82,7 +89,16 @@ impl ErosionModel for SedimentTransport {
         s.prepare(p.len());
         let law = self.params.shear();
         erosion_pass(p, neighbors, ctx, dt, &law, &mut s.spent, &mut s.share);
-        give_pass(p, neighbors, &t, &s.spent, &mut s.out, &mut s.share, &mut s.rest, &mut s.psi);
+        give_pass(
+            p,
+            neighbors,
+            &t,
+            &s.spent,
+            &mut s.out,
+            &mut s.share,
+            &mut s.rest,
+            &mut s.psi,
+        );
         gather_pass(p, neighbors, t.h, t.down, &s.out, &s.share, &mut s.gain);
         apply(p, s, self.params.rest_time)
     }

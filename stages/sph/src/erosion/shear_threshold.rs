@@ -21,7 +21,10 @@ impl ShearThreshold {
     /// A model with these (validated) parameters.
     pub fn new(params: ShearThresholdParams) -> spherode_core::Result<Self> {
         params.validate()?;
-        Ok(ShearThreshold { params, scratch: Mutex::new(Scratch::default()) })
+        Ok(ShearThreshold {
+            params,
+            scratch: Mutex::new(Scratch::default()),
+        })
     }
 
     /// The parameters in force.
@@ -46,7 +49,15 @@ impl ErosionModel for ShearThreshold {
         let s = &mut *guard;
         let p = &mut world.particles;
         s.prepare(p.len());
-        erosion_pass(p, neighbors, ctx, dt, &self.params, &mut s.spent, &mut s.share);
+        erosion_pass(
+            p,
+            neighbors,
+            ctx,
+            dt,
+            &self.params,
+            &mut s.spent,
+            &mut s.share,
+        );
         let mut stats = ErosionStats::default();
         for b in 0..p.len() {
             let spent = s.spent[b];

@@ -4,8 +4,8 @@
 //! Plain functions on the particle arrays, inlined into the models' rayon loops: no trait
 //! objects, nothing allocated.
 
-use glam::Vec3A;
 use super::params::StressSource;
+use glam::Vec3A;
 use spherode_core::{Particles, Phase};
 
 /// Smoothing weight (1 − r²/h²)³, the poly6 shape without its normalization; used where only
@@ -139,7 +139,10 @@ pub(crate) fn load_on(p: &Particles, nbrs: &[u32], b: usize, s: &LoadSetup) -> O
         }
         StressSource::Traction => tangential(p.traction[b]).length() / (s.spacing * s.spacing),
     };
-    Some(Load { shear, fluid_weight })
+    Some(Load {
+        shear,
+        fluid_weight,
+    })
 }
 
 #[cfg(test)]
@@ -171,7 +174,10 @@ mod tests {
         let (mut p, all) = sheet();
         let centre = 4;
         p.traction[centre] = Vec3A::new(3.0, -4.0, 0.0);
-        let setup = LoadSetup { stress: StressSource::Traction, ..setup(0.25) };
+        let setup = LoadSetup {
+            stress: StressSource::Traction,
+            ..setup(0.25)
+        };
         let load = load_on(&p, &all, centre, &setup).unwrap();
         // The normal of the top sheet's centre points up, so only x counts: 3 N / 0.01 m².
         assert!((load.shear - 300.0).abs() < 1e-2, "{load:?}");
@@ -187,7 +193,13 @@ mod tests {
     }
 
     fn setup(h: f32) -> LoadSetup {
-        LoadSetup { stress: StressSource::Velocity, h, spacing: 0.1, viscosity: 0.5, turbulent: 2.0 }
+        LoadSetup {
+            stress: StressSource::Velocity,
+            h,
+            spacing: 0.1,
+            viscosity: 0.5,
+            turbulent: 2.0,
+        }
     }
 
     #[test]
@@ -202,7 +214,11 @@ mod tests {
         let load = load_on(&p, &all, centre, &setup(0.25)).unwrap();
         // One fluid neighbour 0.1 m above: slip 5 m/s over a gap of 0.1 m.
         let want = 0.5 * 5.0 / 0.1 + 2.0 * 25.0;
-        assert!((load.shear - want).abs() < 1e-3 * want, "{} vs {want}", load.shear);
+        assert!(
+            (load.shear - want).abs() < 1e-3 * want,
+            "{} vs {want}",
+            load.shear
+        );
     }
 
     #[test]

@@ -70,75 +70,78 @@ pub(crate) fn give_pass(
     psi: &mut [f32],
 ) {
     let h2 = t.h * t.h;
-    (out, share, rest, psi).into_par_iter().enumerate().for_each(|(i, (out, share, rest, psi))| {
-        *out = 0.0;
-        *rest = -1.0;
-        *psi = 0.0;
-        match p.phase[i] {
-            Phase::Solid => {
-                if spent[i] > 0.0 && *share > 0.0 {
-                    *out = t.suspended_fraction * spent[i];
-                }
-            }
-            Phase::Fluid => {
-                *share = 0.0;
-                let carried = p.sediment[i];
-                if carried <= 0.0 {
-                    return;
-                }
-                let capacity = t.capacity * p.velocity[i].length() * p.mass[i];
-                let excess = carried - capacity;
-                if excess <= 0.0 {
-                    return;
-                }
-                let xi = p.position[i];
-                let mut sum = 0.0f32;
-                for &k in nbrs.of(i) {
-                    let k = k as usize;
-                    if k == i {
-                        continue;
-                    }
-                    let d = p.position[k] - xi;
-                    let r2 = d.length_squared();
-                    if r2 > 0.0 && r2 < h2 {
-                        sum += share_weight(Phase::Fluid, p.phase[k], d, r2, h2, t.down);
+    (out, share, rest, psi)
+        .into_par_iter()
+        .enumerate()
+        .for_each(|(i, (out, share, rest, psi))| {
+            *out = 0.0;
+            *rest = -1.0;
+            *psi = 0.0;
+            match p.phase[i] {
+                Phase::Solid => {
+                    if spent[i] > 0.0 && *share > 0.0 {
+                        *out = t.suspended_fraction * spent[i];
                     }
                 }
-                if sum > 0.0 {
-                    *share = sum;
-                    *out = excess * t.settle_share;
-                }
-            }
-            Phase::Sediment => {
-                *share = 0.0;
-                if p.velocity[i].length() >= t.deposition_speed {
-                    return;
-                }
-                let xi = p.position[i];
-                let c2 = t.contact * t.contact;
-                let mut touching = false;
-                let mut density = poly6(0.0, t.h);
-                for &k in nbrs.of(i) {
-                    let k = k as usize;
-                    if k == i || !is_static(p.phase[k]) {
-                        continue;
+                Phase::Fluid => {
+                    *share = 0.0;
+                    let carried = p.sediment[i];
+                    if carried <= 0.0 {
+                        return;
                     }
-                    let d = p.position[k] - xi;
-                    let r2 = d.length_squared();
-                    density += poly6(r2, t.h);
-                    let bed = p.phase[k] == Phase::Solid || t.walls;
-                    // Resting means lying on something: the contact lies below the grain.
-                    let under = d.dot(t.down) >= 0.3 * r2.sqrt() || t.down == Vec3A::ZERO;
-                    touching |= bed && under && r2 < c2;
+                    let capacity = t.capacity * p.velocity[i].length() * p.mass[i];
+                    let excess = carried - capacity;
+                    if excess <= 0.0 {
+                        return;
+                    }
+                    let xi = p.position[i];
+                    let mut sum = 0.0f32;
+                    for &k in nbrs.of(i) {
+                        let k = k as usize;
+                        if k == i {
+                            continue;
+                        }
+                        let d = p.position[k] - xi;
+                        let r2 = d.length_squared();
+                        if r2 > 0.0 && r2 < h2 {
+                            sum += share_weight(Phase::Fluid, p.phase[k], d, r2, h2, t.down);
+                        }
+                    }
+                    if sum > 0.0 {
+                        *share = sum;
+                        *out = excess * t.settle_share;
+                    }
                 }
-                if touching {
-                    *rest = p.sediment[i].max(0.0) + t.dt;
-                    *psi = t.rest_density / density;
+                Phase::Sediment => {
+                    *share = 0.0;
+                    if p.velocity[i].length() >= t.deposition_speed {
+                        return;
+                    }
+                    let xi = p.position[i];
+                    let c2 = t.contact * t.contact;
+                    let mut touching = false;
+                    let mut density = poly6(0.0, t.h);
+                    for &k in nbrs.of(i) {
+                        let k = k as usize;
+                        if k == i || !is_static(p.phase[k]) {
+                            continue;
+                        }
+                        let d = p.position[k] - xi;
+                        let r2 = d.length_squared();
+                        density += poly6(r2, t.h);
+                        let bed = p.phase[k] == Phase::Solid || t.walls;
+                        // Resting means lying on something: the contact lies below the grain.
+                        let under = d.dot(t.down) >= 0.3 * r2.sqrt() || t.down == Vec3A::ZERO;
+                        touching |= bed && under && r2 < c2;
+                    }
+                    if touching {
+                        *rest = p.sediment[i].max(0.0) + t.dt;
+                        *psi = t.rest_density / density;
+                    }
                 }
+                Phase::Boundary => *share = 0.0,
             }
-            Phase::Boundary => *share = 0.0,
-        }
-    });
+        });
 }
 
 /// Gathers into `gain[i]` the shares particle `i` receives from its givers.

@@ -54,7 +54,12 @@ pub fn bed_and_water(n: usize, bed: usize, water: usize, speed: f32) -> World {
             }
         }
     }
-    World { particles: p, spacing: s, dt: 1e-3, ..Default::default() }
+    World {
+        particles: p,
+        spacing: s,
+        dt: 1e-3,
+        ..Default::default()
+    }
 }
 
 /// CSR neighbourhoods within `H`, self included, sorted — what the solver's search gives.
@@ -163,22 +168,35 @@ pub fn spent(initial: &Particles, now: &Particles) -> f64 {
 pub fn channel(kind: &str, params: &str, speed: f32, water_height: f32) -> spherode_core::Pipeline {
     use spherode_core::pipeline::{ErosionSettings, FluidBlock, SolidSpec, StageSpec};
     let s = SPACING;
-    let mut p = spherode_core::Pipeline { seed: 7, ..Default::default() };
+    let mut p = spherode_core::Pipeline {
+        seed: 7,
+        ..Default::default()
+    };
     p.scene.domain = spherode_core::Aabb::new(Vec3::ZERO, Vec3::new(0.4, 0.2, 0.08));
     p.scene.spacing = s;
     p.scene.fluid = vec![FluidBlock {
         min: Vec3::new(0.0, 2.05 * s, 0.0),
-        max: Vec3::new(if speed > 0.0 { 0.2 } else { 0.4 }, 2.05 * s + water_height, 0.08),
+        max: Vec3::new(
+            if speed > 0.0 { 0.2 } else { 0.4 },
+            2.05 * s + water_height,
+            0.08,
+        ),
         velocity: Vec3::new(speed, 0.0, 0.0),
         jitter: 0.1,
     }];
-    p.scene.solids = vec![SolidSpec { mesh: "bed.obj".into(), ..Default::default() }];
+    p.scene.solids = vec![SolidSpec {
+        mesh: "bed.obj".into(),
+        ..Default::default()
+    }];
     // A small, shallow tank rings under weakly compressible SPH; damping lets water at rest
     // stay at rest (speeds of a few cm/s instead of growing sloshing).
     p.sph.artificial_viscosity = 0.05;
     p.sph.xsph = 0.5;
     p.erosion = Some(ErosionSettings {
-        model: StageSpec { kind: kind.into(), params: ron::from_str(params).unwrap() },
+        model: StageSpec {
+            kind: kind.into(),
+            params: ron::from_str(params).unwrap(),
+        },
     });
     p
 }
@@ -195,7 +213,11 @@ pub fn bed_cloud() -> spherode_core::PointCloud {
         }
     }
     let normals = vec![Vec3::Y; positions.len()];
-    spherode_core::PointCloud { positions, normals, colors: None }
+    spherode_core::PointCloud {
+        positions,
+        normals,
+        colors: None,
+    }
 }
 
 /// The world and solver for `p` with the bed of [`bed_cloud`].
