@@ -5,12 +5,12 @@
 //! quoted string, like stage names are. An unknown string lists the valid ones.
 
 /// Declares a `Copy` enum with snake_case string names, `Display`, `FromStr`, and serde as a
-/// string.
+/// string; one variant carries `#[default]`.
 #[macro_export]
 macro_rules! string_enum {
     ($(#[$m:meta])* $vis:vis enum $name:ident { $($(#[$vm:meta])* $var:ident => $s:literal),+ $(,)? }) => {
         $(#[$m])*
-        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
         $vis enum $name { $($(#[$vm])* $var),+ }
 
         impl $name {

@@ -175,7 +175,7 @@ impl Simulation {
             particles: &self.world.particles,
             spacing: p.scene.spacing,
         };
-        if k % p.export.every as usize == 0 {
+        if k.is_multiple_of(p.export.every as usize) {
             for e in &mut self.exporters {
                 e.write(&frame, &self.out)?;
             }
@@ -210,7 +210,7 @@ impl Simulation {
         self.write_metrics()?;
         self.next_frame += 1;
         let every = p.run.checkpoint_every as usize;
-        if every > 0 && self.next_frame % every == 0 {
+        if every > 0 && self.next_frame.is_multiple_of(every) {
             self.save_checkpoint()?;
         }
         Ok(())

@@ -80,6 +80,7 @@ crate::string_enum! {
     /// What decides a particle's colour.
     pub enum ColorBy {
         /// Fluid, solid and sediment in their own colours.
+        #[default]
         Phase => "phase",
         /// Speed through a perceptual colormap.
         Speed => "speed",
@@ -87,12 +88,6 @@ crate::string_enum! {
         Pressure => "pressure",
         /// Density through a perceptual colormap.
         Density => "density",
-    }
-}
-
-impl Default for ColorBy {
-    fn default() -> Self {
-        ColorBy::Phase
     }
 }
 

@@ -70,15 +70,10 @@ crate::string_enum! {
     /// The solver backend.
     pub enum Backend {
         /// rayon over particles.
+        #[default]
         Cpu => "cpu",
         /// wgpu compute shaders.
         Wgpu => "wgpu",
-    }
-}
-
-impl Default for Backend {
-    fn default() -> Self {
-        Backend::Cpu
     }
 }
 
@@ -113,13 +108,8 @@ crate::string_enum! {
         /// Müller eq. 10: −Σ m_j (p_i + p_j)/(2ρ_j) ∇W.
         Symmetric => "symmetric",
         /// −Σ m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W, which conserves momentum exactly.
+        #[default]
         Momentum => "momentum",
-    }
-}
-
-impl Default for PressureForm {
-    fn default() -> Self {
-        PressureForm::Momentum
     }
 }
 
@@ -171,15 +161,10 @@ crate::string_enum! {
     /// Wall model.
     pub enum BoundaryKind {
         /// Layers of static particles with Akinci volume weights.
+        #[default]
         Particles => "particles",
         /// Reflect positions and velocities at the box faces.
         Clamp => "clamp",
-    }
-}
-
-impl Default for BoundaryKind {
-    fn default() -> Self {
-        BoundaryKind::Particles
     }
 }
 

@@ -76,7 +76,7 @@ pub fn validate_physics(p: &Pipeline) -> Result<()> {
         }
     }
     let sph = &p.sph;
-    if !(sph.rest_density > 0.0) {
+    if !(sph.rest_density.is_finite() && sph.rest_density > 0.0) {
         return bad("sph.rest_density must be positive".into());
     }
     if !(sph.support_ratio >= 1.0 && sph.support_ratio <= 5.0) {
@@ -92,7 +92,7 @@ pub fn validate_physics(p: &Pipeline) -> Result<()> {
     if sph.boundary.kind == BoundaryKind::Particles && sph.boundary.layers == 0 {
         return bad("sph.boundary.layers must be at least 1 for particle walls".into());
     }
-    if !(sph.max_speed > 0.0) {
+    if !(sph.max_speed.is_finite() && sph.max_speed > 0.0) {
         return bad("sph.max_speed must be positive".into());
     }
     let r = &p.run;

@@ -7,15 +7,10 @@ crate::string_enum! {
     /// Where sampled points take their normals from.
     pub enum NormalSource {
         /// The flat normal of the triangle the point lies on.
+        #[default]
         Face => "face",
         /// The vertex normals interpolated barycentrically (face normal where the mesh has none).
         Vertex => "vertex",
-    }
-}
-
-impl Default for NormalSource {
-    fn default() -> Self {
-        NormalSource::Face
     }
 }
 

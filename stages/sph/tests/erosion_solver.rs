@@ -162,6 +162,7 @@ fn grains_sink_through_still_water() {
     let y0 = height(&w);
     advance(&mut w, &mut solver, 0.4);
     let y1 = height(&w);
+    eprintln!("PROBE mean grain height {y0} -> {y1}");
     assert!(y1 < y0 - 0.02, "mean grain height {y0} → {y1}");
 }
 

@@ -28,6 +28,9 @@ fn register_font() {
 
 type Plot<T> = Result<T, Box<dyn std::error::Error + Send + Sync>>;
 
+/// A variant's label, its (x, y) points and what they measure.
+type Series<'a> = (&'a str, &'a Vec<(f64, f64)>, &'a str);
+
 /// Writes `phases.png`, `metric.png` (simulations) and `frames.png` (when frames exist).
 pub fn write(out: &Path, rows: &[VariantResult]) -> anyhow::Result<()> {
     register_font();
@@ -130,7 +133,7 @@ fn phases(buf: &mut [u8], w: u32, h: u32, rows: &[VariantResult]) -> Plot<()> {
 fn metric(buf: &mut [u8], w: u32, h: u32, rows: &[VariantResult]) -> Plot<()> {
     let root = BitMapBackend::with_buffer(buf, (w, h)).into_drawing_area();
     root.fill(&WHITE)?;
-    let series: Vec<(&str, &Vec<(f64, f64)>, &str)> = rows
+    let series: Vec<Series> = rows
         .iter()
         .filter_map(|r| match &r.measured {
             Measured::Sim(s) => Some((r.label.as_str(), &s.series, s.series_name)),

@@ -144,13 +144,15 @@ mod tests {
     use spherode_core::pipeline::{ErosionSettings, SolidSpec, StageSpec};
 
     fn pipeline(kind: &str, params: &str, materials: &[Material]) -> Pipeline {
-        let mut p = Pipeline::default();
-        p.erosion = Some(ErosionSettings {
-            model: StageSpec {
-                kind: kind.into(),
-                params: ron::from_str(params).unwrap(),
-            },
-        });
+        let mut p = Pipeline {
+            erosion: Some(ErosionSettings {
+                model: StageSpec {
+                    kind: kind.into(),
+                    params: ron::from_str(params).unwrap(),
+                },
+            }),
+            ..Default::default()
+        };
         for m in materials {
             p.scene.solids.push(SolidSpec {
                 material: *m,

@@ -13,7 +13,6 @@ use spherode_core::{Error, Result};
 
 spherode_core::string_enum! {
     /// How a solid particle's shear stress is measured.
-    #[derive(Default)]
     pub enum StressSource {
         /// From the near-wall flow: τ = μ|ū_t|/d̄ + ρ0·C_f·|ū_t|² (zero in still water).
         #[default]

@@ -183,7 +183,7 @@ pub(crate) fn xsph_pass<D: SphKernel>(
             let (xi, vi, ri) = (pos[i], vel[i], rho[i]);
             for &j in nb.of(i) {
                 let j = j as usize;
-                if j == i || !phase[j].is_dynamic() {
+                if j == i || phase[j] != phase[i] {
                     continue;
                 }
                 let r2 = (xi - pos[j]).length_squared();

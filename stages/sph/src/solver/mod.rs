@@ -24,7 +24,7 @@ use engine::Engine;
 use glam::Vec3A;
 use spherode_core::particles::PermuteScratch;
 use spherode_core::pipeline::{SphSettings, TimeStep};
-use spherode_core::registry::{ErosionKind, IntegratorKind};
+use spherode_core::registry::IntegratorKind;
 use spherode_core::{
     Aabb, ErosionContext, ErosionModel, Error, Integrator, Phase, Pipeline, Registry, Result,
     Solver, StepStats, World,
@@ -97,10 +97,9 @@ impl CpuSolver {
         };
         let integrator =
             registry.create::<IntegratorKind>(&sph.integrator.kind, &sph.integrator.params)?;
-        let erosion = match &p.erosion {
-            Some(e) => Some(registry.create::<ErosionKind>(&e.model.kind, &e.model.params)?),
-            None => None,
-        };
+        // Through `create_model`, so the scene's solid material (critical stress,
+        // erodibility) reaches the model where its params leave them out.
+        let erosion = crate::erosion::create_model(registry, p)?;
         let engine = Engine {
             cfg,
             search: SearchImpl::from_spec(&sph.neighbor_search, registry)?,
