@@ -27,9 +27,16 @@ pub fn initial_world(p: &Pipeline) -> anyhow::Result<World> {
 }
 
 /// The solver the pipeline's `sph.backend` names.
-pub fn create_solver(p: &Pipeline, reg: &Registry, world: &World) -> anyhow::Result<Box<dyn Solver>> {
+///
+/// The wgpu solver starts from a world the CPU solver has prepared, so both use the same
+/// boundary weights ψ (computed with the pipeline's own density kernel, plugins included).
+pub fn create_solver(p: &Pipeline, reg: &Registry, world: &mut World) -> anyhow::Result<Box<dyn Solver>> {
+    let mut cpu = spherode_sph::CpuSolver::new(p, reg, world)?;
+    if world.step == 0 {
+        cpu.prepare(world)?;
+    }
     Ok(match p.sph.backend {
-        Backend::Cpu => Box::new(spherode_sph::CpuSolver::new(p, reg, world)?),
+        Backend::Cpu => Box::new(cpu),
         Backend::Wgpu => Box::new(spherode_gpu::sph::WgpuSolver::new(p, reg, world)?),
     })
 }
@@ -78,7 +85,8 @@ impl Simulation {
                 (w, 0, 0.0, 0.0, solid, Vec::new())
             }
         };
-        let solver = create_solver(&pipeline, reg, &world)?;
+        let mut world = world;
+        let solver = create_solver(&pipeline, reg, &mut world)?;
         let mut exporters: Vec<Box<dyn Exporter>> = Vec::new();
         let ex = &pipeline.export;
         let params = ron::from_str::<ron::Value>(&format!(
@@ -181,8 +189,8 @@ impl Simulation {
             }
         }
         if let (Some(r), Some(settings)) = (&mut self.renderer, &p.render) {
-            let splats = spherode_render::splats_from_frame(&frame, settings);
             let camera = spherode_render::camera_for(settings, &p.scene.domain);
+            let splats = spherode_render::splats_from_frame_facing(&frame, settings, camera.eye);
             let lighting: Lighting = settings.lighting;
             let image = r.render(&splats, &camera, &lighting)?;
             let path = self.out.join("frames").join(format!("frame_{k:05}.png"));

@@ -112,8 +112,16 @@ impl Sampler for ForeignSampler {
                     };
                     return Ok(Sampled { cloud, report });
                 }
-                Done::Ok => break,
-                Done::TooSmall => capacity = out.written,
+                Done::Ok => {
+                    return Err(plugin_error(
+                        &self.handle.path,
+                        format!(
+                            "{}: sample claims {} points in room for {capacity}",
+                            self.handle.name, out.written
+                        ),
+                    ))
+                }
+                Done::TooSmall => capacity = out.written.max(capacity + 1),
             }
         }
         Err(plugin_error(

@@ -9,7 +9,7 @@ crate::string_enum! {
         /// The flat normal of the triangle the point lies on.
         #[default]
         Face => "face",
-        /// The vertex normals interpolated barycentrically (face normal where the mesh has none).
+        /// The vertex normals interpolated barycentrically (area-weighted normals over welded positions where the file has none).
         Vertex => "vertex",
     }
 }

@@ -56,6 +56,12 @@ pub trait Solver: Send {
     /// Advances `world` by one (adaptive) step. A device backend may advance only the clock
     /// here and keep particle arrays on the device until [`Solver::sync`].
     fn step(&mut self, world: &mut World) -> Result<StepStats>;
+    /// Fills the derived state of a fresh world (boundary weights ψ, densities, pressures,
+    /// accelerations) without advancing it, so frame 0 is complete and another backend can
+    /// start from it; the default does nothing.
+    fn prepare(&mut self, _world: &mut World) -> Result<()> {
+        Ok(())
+    }
     /// Brings `world.particles` up to date with the backend's own copy (before a frame or a
     /// checkpoint is written); CPU solvers work on `world` directly and need nothing here.
     fn sync(&mut self, _world: &mut World) -> Result<()> {

@@ -89,3 +89,37 @@ fn resume_equals_uninterrupted() {
     assert_eq!(world, resumed);
     let _ = Vec3::ZERO;
 }
+
+/// `prepare` fills a fresh world's derived state without advancing it (what the app does
+/// before frame 0 and before handing the world to another backend), and a prepared world
+/// then steps like a fresh one.
+#[test]
+fn prepare_fills_a_fresh_world_without_stepping_it() {
+    let p = scene();
+    let reg = common::registry();
+    let mut world = build_world(&p, &[]).unwrap();
+    let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
+    world.particles.psi.iter_mut().for_each(|x| *x = 0.0);
+    solver.prepare(&mut world).unwrap();
+    assert_eq!((world.step, world.time), (0, 0.0));
+    let q = &world.particles;
+    assert!((0..q.len())
+        .filter(|&i| !q.phase[i].is_dynamic())
+        .all(|i| q.psi[i] > 0.0));
+    assert!((0..q.len())
+        .filter(|&i| q.phase[i].is_dynamic())
+        .all(|i| q.density[i] > 0.0 && q.acceleration[i].is_finite()));
+    let fresh = run(&p, 2, 20);
+    for _ in 0..20 {
+        solver.step(&mut world).unwrap();
+    }
+    let ke = |w: &World| -> f64 {
+        w.particles
+            .velocity
+            .iter()
+            .map(|v| v.length_squared() as f64)
+            .sum()
+    };
+    let (a, b) = (ke(&fresh), ke(&world));
+    assert!(a > 0.0 && ((a - b) / a).abs() < 1e-3, "kinetic {a} vs {b}");
+}

@@ -59,6 +59,96 @@ fn faster_inflow_erodes_more_and_a_stronger_bed_less() {
     );
 }
 
+/// The solver builds its model through `create_model`: the solid's material numbers reach
+/// it when the model's params leave them out (as `--set scene.solids[0].material...` does).
+#[test]
+fn the_solid_material_sets_the_solver_model_critical_stress() {
+    let run = |critical_stress: f32| {
+        let mut p = channel("shear_threshold", "()", 1.5, 0.06);
+        p.scene.solids[0].material.critical_stress = critical_stress;
+        p.scene.solids[0].material.erodibility = 10.0;
+        let (mut w, mut solver) = solver_for(&p);
+        let before = w.clone();
+        advance(&mut w, &mut solver, 0.1);
+        bed_spent(&before, &w)
+    };
+    assert_eq!(run(1e6), 0.0);
+    let soft = run(5.0);
+    assert!(soft > 0.0, "a soft material eroded {soft}");
+}
+
+/// Largest relative difference between each static particle's ψ and the Akinci volume
+/// ρ0 / Σ_k W_bk over static neighbours with the density kernel `kernel`.
+fn psi_error(w: &World, kernel: &str) -> f32 {
+    use spherode_sph::{KernelImpl, SphKernel};
+    let k = KernelImpl::builtin_or_poly6(kernel, 2.0 * SPACING);
+    let q = &w.particles;
+    let fixed: Vec<usize> = (0..q.len()).filter(|&i| !q.phase[i].is_dynamic()).collect();
+    let mut worst = 0.0f32;
+    for &b in &fixed {
+        let sum: f32 = fixed
+            .iter()
+            .map(|&j| {
+                let r2 = (q.position[b] - q.position[j]).length_squared();
+                k.w(r2.sqrt(), r2)
+            })
+            .sum();
+        let want = RHO0 / sum;
+        worst = worst.max((q.psi[b] - want).abs() / want);
+    }
+    worst
+}
+
+/// After steps that detach and deposit particles, every static particle's ψ is re-derived
+/// with the solver's density kernel (here the cubic spline, so the models' own poly6 ψ of a
+/// deposited grain would not do, and neither would the stale ψ of its neighbours).
+#[test]
+fn psi_is_rederived_with_the_density_kernel_after_erosion_changes() {
+    let kernel = "cubic_spline";
+    // Detachment: a soft bed under a fast flow.
+    let mut p = channel(
+        "shear_threshold",
+        "(critical_stress: 5.0, erodibility: 200.0)",
+        1.5,
+        0.06,
+    );
+    p.sph.kernels.density = kernel.into();
+    let (mut w, mut solver) = solver_for(&p);
+    advance(&mut w, &mut solver, 0.1);
+    assert!(w.particles.count(Phase::Sediment) > 0, "nothing detached");
+    let q = &w.particles;
+    assert!((0..q.len())
+        .filter(|&i| q.phase[i] == Phase::Sediment)
+        .all(|i| q.psi[i] == 0.0));
+    let e = psi_error(&w, kernel);
+    assert!(e < 1e-4, "ψ off by {e} (relative) after detachment");
+    // Deposition: grains laid in the water on the bed of a still tank.
+    let mut p = channel(
+        "sediment_transport",
+        "(critical_stress: 1e6, rest_time: 0.02)",
+        0.0,
+        0.08,
+    );
+    p.sph.kernels.density = kernel.into();
+    let (mut w, mut solver) = solver_for(&p);
+    let grain = RHO_SOLID * SPACING.powi(3);
+    let mut n = 0;
+    for i in 0..w.particles.len() {
+        let x = w.particles.position[i];
+        if w.particles.phase[i] == Phase::Fluid && x.y < 0.06 && n < 8 {
+            w.particles.phase[i] = Phase::Sediment;
+            w.particles.mass[i] = grain;
+            n += 1;
+        }
+    }
+    let solids0 = w.particles.count(Phase::Solid);
+    advance(&mut w, &mut solver, 0.2);
+    let settled = w.particles.count(Phase::Solid) - solids0;
+    assert!(settled > 0, "no grain deposited");
+    let e = psi_error(&w, kernel);
+    assert!(e < 1e-4, "ψ off by {e} (relative) after {settled} deposits");
+}
+
 #[test]
 fn mass_is_conserved_through_erosion_transport_and_deposition() {
     let params = "(critical_stress: 2.0, erodibility: 20.0, capacity: 0.02, settling_speed: 0.2)";
@@ -134,11 +224,19 @@ fn sediment_in_still_water_settles_and_deposits() {
     eprintln!("grains high in the water: mean height {y0} → {y1}");
 }
 
-/// Grains released high in still water sink. Ignored until the solver's equation of state
-/// gives a grain the pressure of the water around it (today a grain's pressure stiffness
-/// scales with its rest density, so it floats at the same compression as water).
+/// Grains released high in still water sink. Ignored: a grain one particle in size is held
+/// by the water's particle lattice. Buoyancy itself is right (density, pressure and the
+/// multiphase momentum form give a grain the water's pressure force, and XSPH no longer
+/// couples the phases), but as the grain sinks a fraction of a spacing the particles under it
+/// compress until their pair pressure carries its whole weight (measured with grains of
+/// 4000 kg/m³ at 4 cm depth: pressure force = g to 1 %, water just below at 3–4 kPa against
+/// 0.5 kPa hydrostatic), and a weakly compressible lattice at positive pressure resists the
+/// rearrangement that would let water flow up around the grain. So grains sink ~2 mm in
+/// 0.4 s (density 1600) and then rest in their cells. The fix left is a grain model that is
+/// not a lattice particle: two-way coupled SPH–DEM (drag plus −V∇p on sub-resolution
+/// grains), or drift at the settling speed.
 #[test]
-#[ignore = "needs a pressure-continuous equation of state for sediment in the solver"]
+#[ignore = "one-particle grains are caged by the water's particle lattice; needs a grain model (see doc)"]
 fn grains_sink_through_still_water() {
     let p = channel("sediment_transport", "(critical_stress: 1e6)", 0.0, 0.08);
     let (mut w, mut solver) = solver_for(&p);
@@ -162,7 +260,6 @@ fn grains_sink_through_still_water() {
     let y0 = height(&w);
     advance(&mut w, &mut solver, 0.4);
     let y1 = height(&w);
-    eprintln!("PROBE mean grain height {y0} -> {y1}");
     assert!(y1 < y0 - 0.02, "mean grain height {y0} → {y1}");
 }
 

@@ -74,7 +74,8 @@ fn scene_splats(p: &Pipeline, reg: &Registry) -> anyhow::Result<(SplatCloud, sph
     }
     let world = initial_world(p)?;
     let frame = Frame { index: 0, time: 0.0, steps: 0, particles: &world.particles, spacing: p.scene.spacing };
-    Ok((spherode_render::splats_from_frame(&frame, settings), p.scene.domain))
+    let eye = spherode_render::camera_for(settings, &p.scene.domain).eye;
+    Ok((spherode_render::splats_from_frame_facing(&frame, settings, eye), p.scene.domain))
 }
 
 /// Mean absolute channel difference (0..1) and the fraction of pixels off by more than 10 %.

@@ -60,7 +60,7 @@ pub fn measure(
     let record_every = (args.steps / 100).max(1);
     for r in 0..args.repeat.max(1) {
         let mut world = initial_world(p)?;
-        let mut solver = create_solver(p, reg, &world)?;
+        let mut solver = create_solver(p, reg, &mut world)?;
         let mut sum = PhaseTimes::default();
         for s in 0..args.steps {
             if interrupted.load(Ordering::SeqCst) {
@@ -136,8 +136,8 @@ fn render_end(
         particles: &world.particles,
         spacing: p.scene.spacing,
     };
-    let splats = spherode_render::splats_from_frame(&frame, settings);
     let camera = spherode_render::camera_for(settings, &p.scene.domain);
+    let splats = spherode_render::splats_from_frame_facing(&frame, settings, camera.eye);
     Ok(renderer.render(&splats, &camera, &settings.lighting)?)
 }
 

@@ -26,6 +26,10 @@ pub(crate) struct Engine {
     pub touches: Vec<bool>,
     pub aux: Vec<Aux>,
     pub times: PhaseTimes,
+    /// Search and lists over static particles for ψ, kept so that re-deriving ψ after an
+    /// erosion step reuses their buffers instead of allocating.
+    pub psi_grid: SortedGrid,
+    pub psi_nbrs: Neighborhoods,
 }
 
 fn ms(t: Instant) -> f64 {
@@ -82,9 +86,19 @@ impl Engine {
         self.times.forces += ms(t);
     }
 
-    /// Recomputes ψ of every static particle with the density kernel.
+    /// Recomputes ψ of every static particle with the solver's density kernel: at the
+    /// start, and after an erosion step that detached or deposited particles (a changed
+    /// particle changes the ψ of its static neighbours, and a deposited grain needs a ψ of
+    /// the kernel the density sum uses). Reuses the engine's buffers.
     pub fn compute_psi(&mut self, p: &mut Particles) {
-        compute_psi(&self.density_k, p, self.cfg.radius, self.cfg.rho0);
+        psi_with(
+            &self.density_k,
+            p,
+            self.cfg.radius,
+            self.cfg.rho0,
+            &mut self.psi_grid,
+            &mut self.psi_nbrs,
+        );
     }
 }
 
@@ -92,7 +106,19 @@ impl Engine {
 pub(crate) fn compute_psi(k: &KernelImpl, p: &mut Particles, radius: f32, rho0: f32) {
     let mut grid = SortedGrid::default();
     let mut nb = Neighborhoods::default();
+    psi_with(k, p, radius, rho0, &mut grid, &mut nb);
+}
+
+/// [`compute_psi`] with caller-owned search buffers.
+fn psi_with(
+    k: &KernelImpl,
+    p: &mut Particles,
+    radius: f32,
+    rho0: f32,
+    grid: &mut SortedGrid,
+    nb: &mut Neighborhoods,
+) {
     let phase = &p.phase;
-    grid.find_where(&p.position, radius, &|i| !phase[i].is_dynamic(), &mut nb);
-    with_kernel!(k, |kk| psi_pass(kk, &nb, p, rho0));
+    grid.find_where(&p.position, radius, &|i| !phase[i].is_dynamic(), nb);
+    with_kernel!(k, |kk| psi_pass(kk, nb, p, rho0));
 }

@@ -162,7 +162,10 @@ pub(crate) fn traction_pass<P: SphKernel, V: SphKernel>(
 }
 
 /// XSPH (Monaghan 1989): v_i += ε Σ_j (m_j / ρ̄_ij)(v_j − v_i) W_ij, computed into `out`
-/// and then added, so every particle sees the old velocities.
+/// and then added, so every particle sees the old velocities. Only pairs of one phase are
+/// smoothed: XSPH keeps a continuum's particles moving together, but the slip of sediment
+/// grains through water is physical (resisted by viscosity, not erased); applied across
+/// phases, ε = 0.5 would halve a sinking grain's velocity relative to the water every step.
 pub(crate) fn xsph_pass<D: SphKernel>(
     k: &D,
     nb: &Neighborhoods,
@@ -195,4 +198,34 @@ pub(crate) fn xsph_pass<D: SphKernel>(
         .par_iter_mut()
         .zip(out.par_iter())
         .for_each(|(v, o)| *v += *o);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernels::{FixedKernel, Poly6};
+    use spherode_core::Phase;
+
+    /// Two water particles and a grain sinking between them: XSPH evens out the water's
+    /// velocities but leaves the grain's slip alone.
+    #[test]
+    fn xsph_smooths_within_a_phase_only() {
+        let mut p = Particles::default();
+        let s = 0.02;
+        p.push(Vec3A::ZERO, Vec3A::X, 8e-3, Phase::Fluid);
+        p.push(Vec3A::new(s, 0.0, 0.0), Vec3A::ZERO, 8e-3, Phase::Fluid);
+        p.push(Vec3A::new(0.0, s, 0.0), -Vec3A::Y, 12.8e-3, Phase::Sediment);
+        p.density = vec![1000.0, 1000.0, 1600.0];
+        let mut nb = Neighborhoods::default();
+        nb.reset(3);
+        for _ in 0..3 {
+            nb.indices.extend([0u32, 1, 2]);
+        }
+        nb.offsets = vec![0, 3, 6, 9];
+        let mut buf = Vec::new();
+        xsph_pass(&Poly6::new(2.0 * s), &nb, &mut p, 0.5, &mut buf);
+        assert!(p.velocity[0].x < 1.0 && p.velocity[1].x > 0.0);
+        assert!((p.velocity[0].x + p.velocity[1].x - 1.0).abs() < 1e-6);
+        assert_eq!(p.velocity[2], -Vec3A::Y);
+    }
 }

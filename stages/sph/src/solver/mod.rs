@@ -112,6 +112,8 @@ impl CpuSolver {
             touches: Vec::new(),
             aux: Vec::new(),
             times: Default::default(),
+            psi_grid: Default::default(),
+            psi_nbrs: Default::default(),
         };
         Ok(CpuSolver {
             engine,
@@ -155,6 +157,21 @@ impl CpuSolver {
         self.engine.evaluate(&mut world.particles);
     }
 
+    /// Fills the derived state of a fresh world (ψ with this solver's density kernel,
+    /// densities, pressures, accelerations) without advancing it, so frame 0 is complete and
+    /// another backend can start from it. A world that has already stepped is left alone.
+    pub fn prepare(&mut self, world: &mut World) -> Result<()> {
+        if world.particles.is_empty() {
+            return Err(Error::Input("the world has no particles".into()));
+        }
+        if world.step == 0 {
+            self.engine.compute_psi(&mut world.particles);
+            self.engine.evaluate(&mut world.particles);
+        }
+        self.primed = true;
+        Ok(())
+    }
+
     fn reorder(&mut self, world: &mut World) {
         let t = Instant::now();
         let p = &mut world.particles;
@@ -177,6 +194,10 @@ impl CpuSolver {
 impl Solver for CpuSolver {
     fn name(&self) -> &str {
         "cpu"
+    }
+
+    fn prepare(&mut self, world: &mut World) -> Result<()> {
+        CpuSolver::prepare(self, world)
     }
 
     fn step(&mut self, world: &mut World) -> Result<StepStats> {
@@ -227,6 +248,11 @@ impl Solver for CpuSolver {
             let e = model.update(world, &self.engine.nbrs, &self.erosion_ctx, dt);
             stats.eroded_mass = e.eroded_mass;
             stats.deposited_mass = e.deposited_mass;
+            if e.detached + e.settled > 0 {
+                // ψ of the changed particles' static neighbours is stale, and a deposited
+                // grain carries the model's poly6 ψ: re-derive all with the density kernel.
+                self.engine.compute_psi(&mut world.particles);
+            }
             self.engine.times.erosion += t.elapsed().as_secs_f64() * 1e3;
         }
         let (v_max, a_max) = timestep::extremes(&world.particles);
