@@ -21,7 +21,10 @@ impl Aabb {
 
     /// The box that contains nothing; growing it by any point gives that point.
     pub fn empty() -> Self {
-        Aabb { min: Vec3::splat(f32::INFINITY), max: Vec3::splat(f32::NEG_INFINITY) }
+        Aabb {
+            min: Vec3::splat(f32::INFINITY),
+            max: Vec3::splat(f32::NEG_INFINITY),
+        }
     }
 
     /// The bounds of a set of points (empty for no points).
@@ -76,6 +79,9 @@ impl Aabb {
 
     /// The box grown by `margin` on every side.
     pub fn expanded(&self, margin: f32) -> Self {
-        Aabb { min: self.min - Vec3::splat(margin), max: self.max + Vec3::splat(margin) }
+        Aabb {
+            min: self.min - Vec3::splat(margin),
+            max: self.max + Vec3::splat(margin),
+        }
     }
 }

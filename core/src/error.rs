@@ -21,12 +21,20 @@ pub struct Location {
 impl Location {
     /// A location that names only the file.
     pub fn file(file: impl Into<PathBuf>) -> Self {
-        Location { file: file.into(), line: None, column: None }
+        Location {
+            file: file.into(),
+            line: None,
+            column: None,
+        }
     }
 
     /// A location with a line (and optionally a column).
     pub fn at(file: impl Into<PathBuf>, line: usize, column: Option<usize>) -> Self {
-        Location { file: file.into(), line: Some(line), column }
+        Location {
+            file: file.into(),
+            line: Some(line),
+            column,
+        }
     }
 }
 
@@ -120,12 +128,18 @@ pub enum Error {
 impl Error {
     /// An I/O error on `path`.
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io { path: path.into(), source }
+        Error::Io {
+            path: path.into(),
+            source,
+        }
     }
 
     /// A parse error at `location`.
     pub fn parse(location: Location, message: impl Into<String>) -> Self {
-        Error::Parse { location, message: message.into() }
+        Error::Parse {
+            location,
+            message: message.into(),
+        }
     }
 }
 

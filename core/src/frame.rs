@@ -52,7 +52,9 @@ impl SplatCloud {
             return Err(crate::Error::Input("splat arrays differ in length".into()));
         }
         if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
-            return Err(crate::Error::Input(format!("splat {i} has a non-finite position")));
+            return Err(crate::Error::Input(format!(
+                "splat {i} has a non-finite position"
+            )));
         }
         if let Some(i) = self.radii.iter().position(|r| !(r.is_finite() && *r > 0.0)) {
             return Err(crate::Error::Input(format!("splat {i} has a bad radius")));

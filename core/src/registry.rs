@@ -89,7 +89,13 @@ pub struct Registry {
 
 impl std::fmt::Debug for Registry {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_map().entries(self.kinds.iter().map(|(k, v)| (k, v.keys().collect::<Vec<_>>()))).finish()
+        f.debug_map()
+            .entries(
+                self.kinds
+                    .iter()
+                    .map(|(k, v)| (k, v.keys().collect::<Vec<_>>())),
+            )
+            .finish()
     }
 }
 
@@ -121,7 +127,11 @@ impl Registry {
         }
         table.insert(
             name.to_string(),
-            Entry { origin, summary: summary.to_string(), factory: Box::new(factory) },
+            Entry {
+                origin,
+                summary: summary.to_string(),
+                factory: Box::new(factory),
+            },
         );
         Ok(())
     }
@@ -154,7 +164,9 @@ impl Registry {
 
     /// True when `name` is registered under `K`.
     pub fn contains<K: StageKind>(&self, name: &str) -> bool {
-        self.kinds.get(K::KIND).is_some_and(|t| t.contains_key(name))
+        self.kinds
+            .get(K::KIND)
+            .is_some_and(|t| t.contains_key(name))
     }
 
     /// Where `name` of kind `K` came from.
@@ -169,7 +181,10 @@ impl Registry {
 
     /// Names registered under the kind called `kind`, sorted.
     pub fn names_of(&self, kind: &str) -> Vec<String> {
-        self.kinds.get(kind).map(|t| t.keys().cloned().collect()).unwrap_or_default()
+        self.kinds
+            .get(kind)
+            .map(|t| t.keys().cloned().collect())
+            .unwrap_or_default()
     }
 
     /// Every registered stage, by kind then name.
@@ -189,11 +204,14 @@ impl Registry {
     }
 
     fn entry<K: StageKind>(&self, name: &str) -> Result<&Entry> {
-        self.kinds.get(K::KIND).and_then(|t| t.get(name)).ok_or_else(|| Error::UnknownStage {
-            kind: K::KIND.to_string(),
-            name: name.to_string(),
-            known: self.names::<K>().join(", "),
-        })
+        self.kinds
+            .get(K::KIND)
+            .and_then(|t| t.get(name))
+            .ok_or_else(|| Error::UnknownStage {
+                kind: K::KIND.to_string(),
+                name: name.to_string(),
+                known: self.names::<K>().join(", "),
+            })
     }
 }
 
@@ -209,11 +227,14 @@ pub fn parse_params<T: DeserializeOwned + Default>(
         ron::Value::Map(m) if m.is_empty() => return Ok(T::default()),
         _ => {}
     }
-    params.clone().into_rust::<T>().map_err(|e| Error::StageParams {
-        kind: kind.to_string(),
-        name: name.to_string(),
-        message: e.to_string(),
-    })
+    params
+        .clone()
+        .into_rust::<T>()
+        .map_err(|e| Error::StageParams {
+            kind: kind.to_string(),
+            name: name.to_string(),
+            message: e.to_string(),
+        })
 }
 
 #[cfg(test)]
@@ -237,12 +258,17 @@ mod tests {
         let mut r = Registry::new();
         r.builtin::<NeighborSearchKind>("sorted_grid", "", |_| Ok(Box::new(Dummy)));
         r.builtin::<NeighborSearchKind>("hash_grid", "", |_| Ok(Box::new(Dummy)));
-        let err = r.create::<NeighborSearchKind>("sortedgrid", &ron::Value::Unit).err().unwrap();
+        let err = r
+            .create::<NeighborSearchKind>("sortedgrid", &ron::Value::Unit)
+            .err()
+            .unwrap();
         assert_eq!(
             err.to_string(),
             "unknown neighbor_search 'sortedgrid'; known: hash_grid, sorted_grid"
         );
-        assert!(r.create::<NeighborSearchKind>("hash_grid", &ron::Value::Unit).is_ok());
+        assert!(r
+            .create::<NeighborSearchKind>("hash_grid", &ron::Value::Unit)
+            .is_ok());
     }
 
     #[test]
@@ -255,7 +281,10 @@ mod tests {
             Origin::Plugin("x.so".into()),
             Arc::new(|_| Ok(Box::new(Dummy))),
         );
-        assert!(again.unwrap_err().to_string().contains("already registered"));
+        assert!(again
+            .unwrap_err()
+            .to_string()
+            .contains("already registered"));
     }
 
     #[derive(serde::Deserialize, Default, Debug, PartialEq)]
@@ -267,7 +296,10 @@ mod tests {
     #[test]
     fn params_parse_with_defaults_and_refuse_unknown_keys() {
         let v: ron::Value = ron::from_str("(cell_factor: 2.0)").unwrap();
-        assert_eq!(parse_params::<P>("k", "n", &v).unwrap(), P { cell_factor: 2.0 });
+        assert_eq!(
+            parse_params::<P>("k", "n", &v).unwrap(),
+            P { cell_factor: 2.0 }
+        );
         let v: ron::Value = ron::from_str("()").unwrap();
         assert_eq!(parse_params::<P>("k", "n", &v).unwrap(), P::default());
         let v: ron::Value = ron::from_str("(cel_factor: 2.0)").unwrap();

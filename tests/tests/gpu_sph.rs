@@ -35,12 +35,24 @@ struct Summary {
 
 fn summarize(w: &World) -> Summary {
     let p = &w.particles;
-    let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.phase[i] == Phase::Fluid).collect();
-    let front = fluid.iter().map(|&i| p.position[i].x).fold(f32::MIN, f32::max);
-    let com = fluid.iter().map(|&i| glam::Vec3::from(p.position[i])).sum::<glam::Vec3>()
+    let fluid: Vec<usize> = (0..p.len())
+        .filter(|&i| p.phase[i] == Phase::Fluid)
+        .collect();
+    let front = fluid
+        .iter()
+        .map(|&i| p.position[i].x)
+        .fold(f32::MIN, f32::max);
+    let com = fluid
+        .iter()
+        .map(|&i| glam::Vec3::from(p.position[i]))
+        .sum::<glam::Vec3>()
         / fluid.len() as f32;
     let mean_density = fluid.iter().map(|&i| p.density[i]).sum::<f32>() / fluid.len() as f32;
-    Summary { front, com, mean_density }
+    Summary {
+        front,
+        com,
+        mean_density,
+    }
 }
 
 fn run(solver: &mut dyn Solver, world: &mut World, steps: usize) -> Summary {
@@ -57,7 +69,10 @@ fn wgpu_and_cpu_agree_on_a_dam_break() {
     let reg = registry();
     let start = build_world(&pipeline, &[]).unwrap();
     let adapter = spherode_gpu::context().err().map(|e| e.to_string());
-    if !spherode_tests::gpu_available_or_skip("wgpu_and_cpu_agree_on_a_dam_break", adapter.as_deref()) {
+    if !spherode_tests::gpu_available_or_skip(
+        "wgpu_and_cpu_agree_on_a_dam_break",
+        adapter.as_deref(),
+    ) {
         return;
     }
     let mut gpu_world = start.clone();
@@ -76,8 +91,18 @@ fn wgpu_and_cpu_agree_on_a_dam_break() {
             "t = {:.3} s: front cpu {:.4} gpu {:.4}; com cpu {:?} gpu {:?}; density cpu {:.2} gpu {:.2}",
             cpu_world.time, c.front, g.front, c.com, g.com, c.mean_density, g.mean_density
         );
-        assert!((c.front - g.front).abs() < front_tol * c.front, "fronts differ: {} vs {}", c.front, g.front);
-        assert!((c.com - g.com).length() < com_tol * a, "centres of mass differ: {:?} vs {:?}", c.com, g.com);
+        assert!(
+            (c.front - g.front).abs() < front_tol * c.front,
+            "fronts differ: {} vs {}",
+            c.front,
+            g.front
+        );
+        assert!(
+            (c.com - g.com).length() < com_tol * a,
+            "centres of mass differ: {:?} vs {:?}",
+            c.com,
+            g.com
+        );
         assert!((c.mean_density - g.mean_density).abs() < rho_tol * 1000.0);
     }
     // By 0.1 s the column has collapsed well past its width in both.
@@ -91,6 +116,12 @@ fn wgpu_refuses_what_it_does_not_simulate() {
     pipeline.sph.surface_tension.coefficient = 0.07;
     let reg = registry();
     let world = build_world(&pipeline, &[]).unwrap();
-    let err = WgpuSolver::new(&pipeline, &reg, &world).err().expect("refused").to_string();
-    assert!(err.contains("surface tension") && err.contains("cpu"), "{err}");
+    let err = WgpuSolver::new(&pipeline, &reg, &world)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        err.contains("surface tension") && err.contains("cpu"),
+        "{err}"
+    );
 }

@@ -30,13 +30,16 @@ pub struct Checkpoint {
 /// Writes `dir/checkpoint.json` atomically.
 pub fn save(dir: &Path, c: &Checkpoint) -> anyhow::Result<()> {
     let path = dir.join(FILE);
-    write_atomic(&path, |w| serde_json::to_writer(w, c).map_err(std::io::Error::other))?;
+    write_atomic(&path, |w| {
+        serde_json::to_writer(w, c).map_err(std::io::Error::other)
+    })?;
     Ok(())
 }
 
 /// Reads `dir/checkpoint.json`.
 pub fn load(dir: &Path) -> anyhow::Result<Checkpoint> {
     let path = dir.join(FILE);
-    let text = std::fs::read(&path).with_context(|| format!("{}: no checkpoint", path.display()))?;
+    let text =
+        std::fs::read(&path).with_context(|| format!("{}: no checkpoint", path.display()))?;
     serde_json::from_slice(&text).with_context(|| format!("{}: corrupt checkpoint", path.display()))
 }

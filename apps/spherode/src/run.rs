@@ -41,7 +41,10 @@ pub fn run(args: &RunArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()
         None => {
             let path = args.pipeline.as_ref().expect("clap requires a pipeline");
             let p = load_checked(path, &args.sets, reg)?;
-            let out = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&p.name));
+            let out = args
+                .out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("out").join(&p.name));
             std::fs::create_dir_all(&out).with_context(|| format!("{}", out.display()))?;
             write_bytes_atomic(&out.join("pipeline.ron"), p.to_ron().as_bytes())?;
             (p, out, None)
@@ -127,7 +130,8 @@ pub fn run(args: &RunArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()
     write_summary(&sim, steps, secs)?;
     if let Some(render) = &sim.pipeline.render {
         if render.video {
-            let msg = spherode_render::encode_video(&out.join("frames"), sim.pipeline.run.fps, &out)?;
+            let msg =
+                spherode_render::encode_video(&out.join("frames"), sim.pipeline.run.fps, &out)?;
             if !quiet {
                 eprintln!("{msg}");
             }

@@ -17,7 +17,12 @@ pub fn run(p: &Pipeline, reg: &Registry, out: &Path, quiet: bool) -> anyhow::Res
     let s = p.sample.as_ref().expect("checked by is_sample_only");
     let mesh = spherode_sampling::load_obj(&s.mesh)?;
     let sampler = reg.create::<SamplerKind>(&s.sampler.kind, &s.sampler.params)?;
-    let request = SampleRequest { count: s.count, spacing: s.spacing, seed: p.seed, normals: s.normals };
+    let request = SampleRequest {
+        count: s.count,
+        spacing: s.spacing,
+        seed: p.seed,
+        normals: s.normals,
+    };
     let t0 = Instant::now();
     let sampled = sampler.sample(&mesh, &request)?;
     let secs = t0.elapsed().as_secs_f64();
@@ -45,7 +50,10 @@ pub fn run(p: &Pipeline, reg: &Registry, out: &Path, quiet: bool) -> anyhow::Res
         "seconds": secs,
         "points_per_second": cloud.len() as f64 / secs.max(1e-12),
     });
-    write_bytes_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    write_bytes_atomic(
+        &out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
     if !quiet {
         eprintln!(
             "{}: {} points from {} triangles ({} used, {} skipped) with {} in {:.3} s; wrote {}",

@@ -7,8 +7,8 @@ use crate::checkpoint::{self, Checkpoint};
 use crate::metrics::{self, Row};
 use anyhow::Context;
 use spherode_core::atomic_file::write_bytes_atomic;
-use spherode_core::registry::ExporterKind;
 use spherode_core::pipeline::Backend;
+use spherode_core::registry::ExporterKind;
 use spherode_core::{
     Exporter, Frame, Lighting, Phase, PhaseTimes, Pipeline, Registry, Renderer, Solver, World,
 };
@@ -19,8 +19,9 @@ use std::time::Instant;
 pub fn initial_world(p: &Pipeline) -> anyhow::Result<World> {
     let mut solids = Vec::with_capacity(p.scene.solids.len());
     for (i, spec) in p.scene.solids.iter().enumerate() {
-        let cloud = spherode_sampling::place_solid(spec, p.scene.spacing, p.seed.wrapping_add(i as u64))
-            .with_context(|| format!("scene.solids[{i}] ({})", spec.mesh.display()))?;
+        let cloud =
+            spherode_sampling::place_solid(spec, p.scene.spacing, p.seed.wrapping_add(i as u64))
+                .with_context(|| format!("scene.solids[{i}] ({})", spec.mesh.display()))?;
         solids.push(cloud);
     }
     Ok(spherode_sph::build_world(p, &solids)?)
@@ -30,7 +31,11 @@ pub fn initial_world(p: &Pipeline) -> anyhow::Result<World> {
 ///
 /// The wgpu solver starts from a world the CPU solver has prepared, so both use the same
 /// boundary weights ψ (computed with the pipeline's own density kernel, plugins included).
-pub fn create_solver(p: &Pipeline, reg: &Registry, world: &mut World) -> anyhow::Result<Box<dyn Solver>> {
+pub fn create_solver(
+    p: &Pipeline,
+    reg: &Registry,
+    world: &mut World,
+) -> anyhow::Result<Box<dyn Solver>> {
     let mut cpu = spherode_sph::CpuSolver::new(p, reg, world)?;
     if world.step == 0 {
         cpu.prepare(world)?;
@@ -75,7 +80,14 @@ impl Simulation {
         resume: Option<Checkpoint>,
     ) -> anyhow::Result<Simulation> {
         let (world, next_frame, eroded, deposited, initial_solid, rows) = match resume {
-            Some(c) => (c.world, c.next_frame, c.eroded_mass, c.deposited_mass, c.initial_solid_mass, c.rows),
+            Some(c) => (
+                c.world,
+                c.next_frame,
+                c.eroded_mass,
+                c.deposited_mass,
+                c.initial_solid_mass,
+                c.rows,
+            ),
             None => {
                 let w = initial_world(&pipeline)?;
                 let solid: f64 = (0..w.particles.len())
@@ -97,12 +109,14 @@ impl Simulation {
             exporters.push(reg.create::<ExporterKind>("ply", &params)?);
         }
         if ex.vtk {
-            let vtk = ron::from_str::<ron::Value>(&format!("(skip_boundary: {})", ex.skip_boundary))?;
+            let vtk =
+                ron::from_str::<ron::Value>(&format!("(skip_boundary: {})", ex.skip_boundary))?;
             exporters.push(reg.create::<ExporterKind>("vtk", &vtk)?);
         }
         let (renderer, renderer_name) = match &pipeline.render {
             Some(r) => {
-                let (renderer, warning) = spherode_render::renderer_with_fallback(reg, &r.renderer)?;
+                let (renderer, warning) =
+                    spherode_render::renderer_with_fallback(reg, &r.renderer)?;
                 if let Some(w) = warning {
                     eprintln!("warning: {w}");
                 }

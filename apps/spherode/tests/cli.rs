@@ -16,7 +16,10 @@ fn spherode(args: &[&str]) -> Output {
 }
 
 fn text(o: &Output) -> (String, String) {
-    (String::from_utf8_lossy(&o.stdout).into(), String::from_utf8_lossy(&o.stderr).into())
+    (
+        String::from_utf8_lossy(&o.stdout).into(),
+        String::from_utf8_lossy(&o.stderr).into(),
+    )
 }
 
 fn temp_file(name: &str, content: &str) -> PathBuf {
@@ -33,10 +36,29 @@ fn stages_lists_every_kind() {
     assert!(o.status.success());
     let (out, _) = text(&o);
     for name in [
-        "sampler:", "alias", "poisson_disk", "volume", "neighbor_search:", "sorted_grid",
-        "hash_grid", "brute_force", "kernel:", "poly6", "spiky", "cubic_spline", "eos:",
-        "tait", "integrator:", "leapfrog", "renderer:", "cpu_splat", "splat", "erosion:",
-        "shear_threshold", "exporter:", "ply",
+        "sampler:",
+        "alias",
+        "poisson_disk",
+        "volume",
+        "neighbor_search:",
+        "sorted_grid",
+        "hash_grid",
+        "brute_force",
+        "kernel:",
+        "poly6",
+        "spiky",
+        "cubic_spline",
+        "eos:",
+        "tait",
+        "integrator:",
+        "leapfrog",
+        "renderer:",
+        "cpu_splat",
+        "splat",
+        "erosion:",
+        "shear_threshold",
+        "exporter:",
+        "ply",
     ] {
         assert!(out.contains(name), "`stages` lacks {name}:\n{out}");
     }
@@ -48,7 +70,12 @@ fn every_shipped_pipeline_validates() {
     for entry in std::fs::read_dir(root().join("pipelines")).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "ron") {
-            let rel = path.strip_prefix(root()).unwrap().to_str().unwrap().to_string();
+            let rel = path
+                .strip_prefix(root())
+                .unwrap()
+                .to_str()
+                .unwrap()
+                .to_string();
             let o = spherode(&["validate", &rel]);
             let (_, err) = text(&o);
             assert!(o.status.success(), "{rel} does not validate: {err}");
@@ -69,12 +96,20 @@ fn validate_prints_the_resolved_pipeline_and_honours_set() {
     let (out, err) = text(&o);
     assert!(o.status.success(), "{err}");
     assert!(out.contains("\"hash_grid\""), "{out}");
-    assert!(out.contains("rest_density"), "defaults are filled in: {out}");
+    assert!(
+        out.contains("rest_density"),
+        "defaults are filled in: {out}"
+    );
 }
 
 #[test]
 fn bad_set_path_is_refused() {
-    let o = spherode(&["validate", "pipelines/dam_break.ron", "--set", "sph.spaceing=1"]);
+    let o = spherode(&[
+        "validate",
+        "pipelines/dam_break.ron",
+        "--set",
+        "sph.spaceing=1",
+    ]);
     assert!(!o.status.success());
     let (_, err) = text(&o);
     assert!(err.contains("unknown key 'spaceing'"), "{err}");
@@ -83,9 +118,21 @@ fn bad_set_path_is_refused() {
 #[test]
 fn malformed_ron_fails_with_line_and_column() {
     let cases = [
-        ("missing_paren.ron", "(\n  name: \"x\",\n  seed: 1,\n", "missing_paren.ron:4:"),
-        ("wrong_type.ron", "(\n  name: \"x\",\n  seed: \"one\",\n)", "wrong_type.ron:3:"),
-        ("unknown_key.ron", "(\n  nmae: \"x\",\n)", "unknown_key.ron:2:"),
+        (
+            "missing_paren.ron",
+            "(\n  name: \"x\",\n  seed: 1,\n",
+            "missing_paren.ron:4:",
+        ),
+        (
+            "wrong_type.ron",
+            "(\n  name: \"x\",\n  seed: \"one\",\n)",
+            "wrong_type.ron:3:",
+        ),
+        (
+            "unknown_key.ron",
+            "(\n  nmae: \"x\",\n)",
+            "unknown_key.ron:2:",
+        ),
     ];
     for (name, content, expect) in cases {
         let p = temp_file(name, content);
@@ -107,7 +154,9 @@ fn unknown_stage_name_lists_the_known_ones() {
     assert!(!o.status.success());
     let (_, err) = text(&o);
     assert!(
-        err.contains("unknown neighbor_search 'sortedgrid'; known: brute_force, hash_grid, sorted_grid"),
+        err.contains(
+            "unknown neighbor_search 'sortedgrid'; known: brute_force, hash_grid, sorted_grid"
+        ),
         "{err}"
     );
 }

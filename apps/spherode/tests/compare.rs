@@ -20,7 +20,11 @@ fn root() -> PathBuf {
 }
 
 fn spherode(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_spherode")).args(args).current_dir(root()).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_spherode"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
 }
 
 fn setup(name: &str) -> (PathBuf, String) {
@@ -37,10 +41,19 @@ fn one_row_per_combination_with_sane_values() {
     let (d, p) = setup("rows");
     let out = d.join("out");
     let o = spherode(&[
-        "-q", "compare", &p,
-        "--vary", "sph.neighbor_search.kind=hash_grid,sorted_grid",
-        "--vary", "sph.kernels.pressure=spiky,cubic_spline",
-        "--steps", "20", "--repeat", "2", "--out", out.to_str().unwrap(),
+        "-q",
+        "compare",
+        &p,
+        "--vary",
+        "sph.neighbor_search.kind=hash_grid,sorted_grid",
+        "--vary",
+        "sph.kernels.pressure=spiky,cubic_spline",
+        "--steps",
+        "20",
+        "--repeat",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
@@ -67,9 +80,15 @@ fn one_row_per_combination_with_sane_values() {
     // The same kernel with a different neighbor search gives the same physics.
     let ke = col("ke_rel_diff_vs_first");
     let same_physics: f64 = lines[3].split(',').nth(ke).unwrap().parse().unwrap();
-    assert!(same_physics.abs() < 1e-3, "sorted_grid/spiky vs hash_grid/spiky: {same_physics}");
+    assert!(
+        same_physics.abs() < 1e-3,
+        "sorted_grid/spiky vs hash_grid/spiky: {same_physics}"
+    );
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(report.contains("- machine: ") && report.contains("- build profile: "), "{report}");
+    assert!(
+        report.contains("- machine: ") && report.contains("- build profile: "),
+        "{report}"
+    );
     for f in ["phases.png", "metric.png", "frames.png"] {
         assert!(out.join(f).metadata().unwrap().len() > 1000, "{f}");
     }
@@ -81,16 +100,27 @@ fn unknown_vary_key_lists_the_valid_ones() {
     let o = spherode(&["compare", &p, "--vary", "sph.neighbour_search.kind=a,b"]);
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("unknown key 'neighbour_search'") && err.contains("neighbor_search"), "{err}");
+    assert!(
+        err.contains("unknown key 'neighbour_search'") && err.contains("neighbor_search"),
+        "{err}"
+    );
 }
 
 #[test]
 fn unknown_vary_value_lists_the_valid_ones() {
     let (_, p) = setup("badvalue");
-    let o = spherode(&["compare", &p, "--vary", "sph.neighbor_search.kind=sorted_grid,octree"]);
+    let o = spherode(&[
+        "compare",
+        &p,
+        "--vary",
+        "sph.neighbor_search.kind=sorted_grid,octree",
+    ]);
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("'octree'") && err.contains("brute_force, hash_grid, sorted_grid"), "{err}");
+    assert!(
+        err.contains("'octree'") && err.contains("brute_force, hash_grid, sorted_grid"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -98,14 +128,29 @@ fn samplers_compare_on_the_bunny() {
     let (d, _) = setup("samplers");
     let out = d.join("out");
     let o = spherode(&[
-        "-q", "compare", "pipelines/compare_samplers.ron",
-        "--vary", "sample.sampler.kind=cdf,alias,poisson_disk",
-        "--set", "sample.count=5000", "--set", "render.width=64", "--set", "render.height=48",
-        "--repeat", "1", "--out", out.to_str().unwrap(),
+        "-q",
+        "compare",
+        "pipelines/compare_samplers.ron",
+        "--vary",
+        "sample.sampler.kind=cdf,alias,poisson_disk",
+        "--set",
+        "sample.count=5000",
+        "--set",
+        "render.width=64",
+        "--set",
+        "render.height=48",
+        "--repeat",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
     assert_eq!(rows.len(), 3);
     for r in &rows {
         assert_eq!(r[1], "5000");
@@ -113,13 +158,23 @@ fn samplers_compare_on_the_bunny() {
         assert!(max_dist < 1e-4, "points lie on the mesh: {r:?}");
     }
     let min_spacing = |r: &Vec<&str>| r[6].parse::<f64>().unwrap();
-    assert!(min_spacing(&rows[2]) > 5.0 * min_spacing(&rows[1]), "blue noise spaces points out");
+    assert!(
+        min_spacing(&rows[2]) > 5.0 * min_spacing(&rows[1]),
+        "blue noise spaces points out"
+    );
 }
 
 #[test]
 fn mixing_sample_and_solver_keys_is_refused() {
     let (_, p) = setup("mixed");
-    let o = spherode(&["compare", &p, "--vary", "sample.count=1,2", "--vary", "sph.xsph=0,0.1"]);
+    let o = spherode(&[
+        "compare",
+        &p,
+        "--vary",
+        "sample.count=1,2",
+        "--vary",
+        "sph.xsph=0,0.1",
+    ]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("separate comparisons"));
 }

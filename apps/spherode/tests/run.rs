@@ -36,7 +36,11 @@ fn write_pipeline(d: &Path) -> String {
 }
 
 fn ok(o: &Output) {
-    assert!(o.status.success(), "spherode failed: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "spherode failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }
 
 #[test]
@@ -44,17 +48,37 @@ fn run_writes_every_output() {
     let d = dir("outputs");
     let pipeline = write_pipeline(&d);
     let out = d.join("out");
-    ok(&spherode(&["-q", "run", &pipeline, "--out", out.to_str().unwrap()]));
-    for f in ["pipeline.ron", "metrics.csv", "summary.json", "particles/frame_00000.ply", "frames/frame_00000.png"] {
+    ok(&spherode(&[
+        "-q",
+        "run",
+        &pipeline,
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    for f in [
+        "pipeline.ron",
+        "metrics.csv",
+        "summary.json",
+        "particles/frame_00000.ply",
+        "frames/frame_00000.png",
+    ] {
         assert!(out.join(f).exists(), "missing {f}");
     }
     let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
     let rows: Vec<&str> = metrics.lines().collect();
     assert!(rows[0].starts_with("frame,time,steps,dt,n_fluid,n_solid,n_sediment,kinetic_energy,max_speed,density_error,ms_per_step"));
-    assert_eq!(rows.len(), 1 + 7, "frames at t = 0, 0.01, ..., 0.06:\n{metrics}");
+    assert_eq!(
+        rows.len(),
+        1 + 7,
+        "frames at t = 0, 0.01, ..., 0.06:\n{metrics}"
+    );
     let last: Vec<&str> = rows[7].split(',').collect();
     assert!(last[1].parse::<f64>().unwrap() >= 0.06 - 1e-9);
-    assert!(last[8].parse::<f64>().unwrap() > 0.1, "the column collapses: {}", rows[7]);
+    assert!(
+        last[8].parse::<f64>().unwrap() > 0.1,
+        "the column collapses: {}",
+        rows[7]
+    );
     assert!(out.join("particles/frame_00006.ply").exists());
     // The written pipeline is the resolved one and runs again as it is.
     let resolved = out.join("pipeline.ron");
@@ -67,13 +91,33 @@ fn resume_equals_an_uninterrupted_run() {
     let pipeline = write_pipeline(&d);
     let full = d.join("full");
     let half = d.join("half");
-    ok(&spherode(&["-q", "run", &pipeline, "--out", full.to_str().unwrap()]));
     ok(&spherode(&[
-        "-q", "run", &pipeline, "--out", half.to_str().unwrap(),
-        "--set", "run.duration=0.03", "--set", "run.checkpoint_every=1",
+        "-q",
+        "run",
+        &pipeline,
+        "--out",
+        full.to_str().unwrap(),
+    ]));
+    ok(&spherode(&[
+        "-q",
+        "run",
+        &pipeline,
+        "--out",
+        half.to_str().unwrap(),
+        "--set",
+        "run.duration=0.03",
+        "--set",
+        "run.checkpoint_every=1",
     ]));
     assert!(half.join("checkpoint.json").exists());
-    ok(&spherode(&["-q", "run", "--resume", half.to_str().unwrap(), "--set", "run.duration=0.06"]));
+    ok(&spherode(&[
+        "-q",
+        "run",
+        "--resume",
+        half.to_str().unwrap(),
+        "--set",
+        "run.duration=0.06",
+    ]));
     let a = std::fs::read(full.join("particles/frame_00006.ply")).unwrap();
     let b = std::fs::read(half.join("particles/frame_00006.ply")).unwrap();
     assert!(a == b, "resumed run differs from the uninterrupted one");
@@ -85,7 +129,15 @@ fn ctrl_c_writes_a_checkpoint_and_exits_cleanly() {
     let pipeline = write_pipeline(&d);
     let out = d.join("out");
     let mut child = Command::new(env!("CARGO_BIN_EXE_spherode"))
-        .args(["-q", "run", &pipeline, "--out", out.to_str().unwrap(), "--set", "run.duration=100"])
+        .args([
+            "-q",
+            "run",
+            &pipeline,
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "run.duration=100",
+        ])
         .spawn()
         .unwrap();
     // Wait until the run is under way (its first frame exists), then interrupt it.
@@ -97,7 +149,11 @@ fn ctrl_c_writes_a_checkpoint_and_exits_cleanly() {
     }
     std::thread::sleep(std::time::Duration::from_millis(300));
     let pid = child.id().to_string();
-    assert!(Command::new("kill").args(["-INT", &pid]).status().unwrap().success());
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
     let status = child.wait().unwrap();
     assert!(status.success(), "Ctrl-C exits cleanly, got {status}");
     assert!(out.join("checkpoint.json").exists());
@@ -109,13 +165,24 @@ fn blow_up_stops_with_step_and_particle() {
     let pipeline = write_pipeline(&d);
     let out = d.join("out");
     let o = spherode(&[
-        "-q", "run", &pipeline, "--out", out.to_str().unwrap(),
-        "--set", "sph.time_step.adaptive=false", "--set", "sph.time_step.dt=0.01",
-        "--set", "sph.max_speed=20",
+        "-q",
+        "run",
+        &pipeline,
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "sph.time_step.adaptive=false",
+        "--set",
+        "sph.time_step.dt=0.01",
+        "--set",
+        "sph.max_speed=20",
     ]);
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("blew up at step") && err.contains("particle"), "{err}");
+    assert!(
+        err.contains("blew up at step") && err.contains("particle"),
+        "{err}"
+    );
     assert!(!err.contains("panicked"), "{err}");
     // Frames written before the blow-up are complete files.
     assert!(out.join("metrics.csv").exists());

@@ -44,7 +44,9 @@ mod tests {
     use crate::pipeline::FluidBlock;
 
     fn err(text: &str) -> String {
-        parse_pipeline(text, Path::new("p.ron")).unwrap_err().to_string()
+        parse_pipeline(text, Path::new("p.ron"))
+            .unwrap_err()
+            .to_string()
     }
 
     #[test]

@@ -76,7 +76,9 @@ impl Default for Pipeline {
 impl Pipeline {
     /// The pipeline as pretty RON, as written to `pipeline.ron` beside a run's outputs.
     pub fn to_ron(&self) -> String {
-        let cfg = ron::ser::PrettyConfig::new().depth_limit(6).struct_names(false);
+        let cfg = ron::ser::PrettyConfig::new()
+            .depth_limit(6)
+            .struct_names(false);
         ron::ser::to_string_pretty(self, cfg).expect("pipelines always serialize")
     }
 }
@@ -99,6 +101,9 @@ fn unit() -> ron::Value {
 impl StageSpec {
     /// A stage with default params.
     pub fn named(kind: &str) -> Self {
-        StageSpec { kind: kind.to_string(), params: ron::Value::Unit }
+        StageSpec {
+            kind: kind.to_string(),
+            params: ron::Value::Unit,
+        }
     }
 }

@@ -26,8 +26,8 @@ pub fn apply_overrides(pipeline: &Pipeline, sets: &[String]) -> Result<Pipeline>
         };
         // `solids[0].scale` and `solids.0.scale` name the same key.
         let path = path.replace('[', ".").replace(']', "");
-        let slot = find_slot(&mut root, &path)
-            .map_err(|m| Error::Invalid(format!("--set {set}: {m}")))?;
+        let slot =
+            find_slot(&mut root, &path).map_err(|m| Error::Invalid(format!("--set {set}: {m}")))?;
         *slot = match (&*slot, value) {
             (Value::Option(_), v @ Value::Option(_)) => v,
             (Value::Option(_), v) => Value::Option(Some(Box::new(v))),
@@ -38,14 +38,19 @@ pub fn apply_overrides(pipeline: &Pipeline, sets: &[String]) -> Result<Pipeline>
         .map_err(|e| Error::Invalid(format!("--set {}: {e}", sets.join(" --set "))))
 }
 
-fn find_slot<'a>(mut node: &'a mut Value, path: &str) -> std::result::Result<&'a mut Value, String> {
+fn find_slot<'a>(
+    mut node: &'a mut Value,
+    path: &str,
+) -> std::result::Result<&'a mut Value, String> {
     let mut walked = String::new();
     for seg in path.split('.') {
         if seg.is_empty() {
             return Err(format!("empty segment in key path '{path}'"));
         }
         while let Value::Option(Some(_)) = node {
-            let Value::Option(Some(inner)) = node else { unreachable!() };
+            let Value::Option(Some(inner)) = node else {
+                unreachable!()
+            };
             node = inner.as_mut();
         }
         node = match node {
@@ -54,11 +59,21 @@ fn find_slot<'a>(mut node: &'a mut Value, path: &str) -> std::result::Result<&'a
                 if map.get(&key).is_none() {
                     let known: Vec<String> = map
                         .keys()
-                        .filter_map(|k| if let Value::String(s) = k { Some(s.clone()) } else { None })
+                        .filter_map(|k| {
+                            if let Value::String(s) = k {
+                                Some(s.clone())
+                            } else {
+                                None
+                            }
+                        })
                         .collect();
                     return Err(format!(
                         "unknown key '{seg}' under '{}'; known: {}",
-                        if walked.is_empty() { "<pipeline>" } else { &walked },
+                        if walked.is_empty() {
+                            "<pipeline>"
+                        } else {
+                            &walked
+                        },
                         known.join(", ")
                     ));
                 }
@@ -78,7 +93,11 @@ fn find_slot<'a>(mut node: &'a mut Value, path: &str) -> std::result::Result<&'a
                     "'{walked}' is not set in this pipeline; set the whole section first"
                 ))
             }
-            _ => return Err(format!("'{walked}' is a value, not a section; cannot go into '{seg}'")),
+            _ => {
+                return Err(format!(
+                    "'{walked}' is a value, not a section; cannot go into '{seg}'"
+                ))
+            }
         };
         if !walked.is_empty() {
             walked.push('.');
@@ -120,9 +139,16 @@ mod tests {
     #[test]
     fn bad_paths_and_types_are_refused() {
         let p = Pipeline::default();
-        let e = apply_overrides(&p, &["sph.spaceing=1".into()]).unwrap_err().to_string();
-        assert!(e.contains("unknown key 'spaceing'") && e.contains("rest_density"), "{e}");
-        let e = apply_overrides(&p, &["scene.spacing=abc".into()]).unwrap_err().to_string();
+        let e = apply_overrides(&p, &["sph.spaceing=1".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("unknown key 'spaceing'") && e.contains("rest_density"),
+            "{e}"
+        );
+        let e = apply_overrides(&p, &["scene.spacing=abc".into()])
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("--set"), "{e}");
         assert!(apply_overrides(&p, &["render.width=5".into()]).is_err());
         assert!(apply_overrides(&p, &["nokey".into()]).is_err());

@@ -72,7 +72,12 @@ pub struct CameraSpec {
 
 impl Default for CameraSpec {
     fn default() -> Self {
-        CameraSpec { eye: Vec3::new(0.0, 1.0, 3.0), target: Vec3::ZERO, up: Vec3::Y, fov: 40.0 }
+        CameraSpec {
+            eye: Vec3::new(0.0, 1.0, 3.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            fov: 40.0,
+        }
     }
 }
 
@@ -110,6 +115,8 @@ impl Default for PhaseColors {
         PhaseColors {
             fluid: [0.16, 0.45, 0.85],
             solid: [0.78, 0.62, 0.42],
-            sediment: [0.55, 0.36, 0.2], boundary: [0.5, 0.5, 0.5] }
+            sediment: [0.55, 0.36, 0.2],
+            boundary: [0.5, 0.5, 0.5],
+        }
     }
 }

@@ -16,7 +16,12 @@ pub struct RunSettings {
 
 impl Default for RunSettings {
     fn default() -> Self {
-        RunSettings { duration: 1.0, fps: 30.0, max_steps: None, checkpoint_every: 0 }
+        RunSettings {
+            duration: 1.0,
+            fps: 30.0,
+            max_steps: None,
+            checkpoint_every: 0,
+        }
     }
 }
 
@@ -38,6 +43,12 @@ pub struct ExportSettings {
 
 impl Default for ExportSettings {
     fn default() -> Self {
-        ExportSettings { ply: true, ascii: false, vtk: false, skip_boundary: true, every: 1 }
+        ExportSettings {
+            ply: true,
+            ascii: false,
+            vtk: false,
+            skip_boundary: true,
+            every: 1,
+        }
     }
 }

@@ -45,7 +45,12 @@ pub struct FluidBlock {
 
 impl Default for FluidBlock {
     fn default() -> Self {
-        FluidBlock { min: Vec3::ZERO, max: Vec3::splat(0.1), velocity: Vec3::ZERO, jitter: 0.0 }
+        FluidBlock {
+            min: Vec3::ZERO,
+            max: Vec3::splat(0.1),
+            velocity: Vec3::ZERO,
+            jitter: 0.0,
+        }
     }
 }
 

@@ -125,7 +125,10 @@ pub struct SurfaceTension {
 
 impl Default for SurfaceTension {
     fn default() -> Self {
-        SurfaceTension { coefficient: 0.0, threshold: 7.0 }
+        SurfaceTension {
+            coefficient: 0.0,
+            threshold: 7.0,
+        }
     }
 }
 
@@ -186,6 +189,12 @@ pub struct TimeStep {
 
 impl Default for TimeStep {
     fn default() -> Self {
-        TimeStep { adaptive: true, dt: 1e-4, cfl: 0.4, min_dt: 1e-7, max_dt: 2e-3 }
+        TimeStep {
+            adaptive: true,
+            dt: 1e-4,
+            cfl: 0.4,
+            min_dt: 1e-7,
+            max_dt: 2e-3,
+        }
     }
 }

@@ -55,7 +55,9 @@ pub fn validate_physics(p: &Pipeline) -> Result<()> {
     for (i, b) in s.fluid.iter().enumerate() {
         let block = crate::Aabb::new(b.min, b.max);
         if block.is_empty() {
-            return bad(format!("scene.fluid[{i}]: min must be below max on every axis"));
+            return bad(format!(
+                "scene.fluid[{i}]: min must be below max on every axis"
+            ));
         }
         if !s.domain.contains_box(&block) {
             return bad(format!(
@@ -80,7 +82,10 @@ pub fn validate_physics(p: &Pipeline) -> Result<()> {
         return bad("sph.rest_density must be positive".into());
     }
     if !(sph.support_ratio >= 1.0 && sph.support_ratio <= 5.0) {
-        return bad(format!("sph.support_ratio must lie in 1..5, got {}", sph.support_ratio));
+        return bad(format!(
+            "sph.support_ratio must lie in 1..5, got {}",
+            sph.support_ratio
+        ));
     }
     if sph.viscosity < 0.0 || sph.artificial_viscosity < 0.0 || sph.xsph < 0.0 {
         return bad("sph viscosity, artificial_viscosity and xsph must not be negative".into());

@@ -44,6 +44,10 @@ pub trait Renderer: Send {
     /// The registered name.
     fn name(&self) -> &str;
     /// Renders `splats` as seen by `camera` (whose size is the image size).
-    fn render(&mut self, splats: &SplatCloud, camera: &Camera, lighting: &Lighting)
-        -> Result<Image>;
+    fn render(
+        &mut self,
+        splats: &SplatCloud,
+        camera: &Camera,
+        lighting: &Lighting,
+    ) -> Result<Image>;
 }

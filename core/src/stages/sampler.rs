@@ -2,7 +2,6 @@ use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::point_cloud::PointCloud;
 
-
 crate::string_enum! {
     /// Where sampled points take their normals from.
     pub enum NormalSource {

@@ -112,17 +112,24 @@ pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Resul
         let p = load_checked(&args.pipeline, &sets, reg)
             .with_context(|| format!("variant {}", variants::label(combo)))?;
         if mode == Mode::Sampling && p.sample.is_none() {
-            anyhow::bail!("{}: varying sample.* needs a `sample` section", args.pipeline.display());
+            anyhow::bail!(
+                "{}: varying sample.* needs a `sample` section",
+                args.pipeline.display()
+            );
         }
         if mode == Mode::Rendering && p.render.is_none() {
-            anyhow::bail!("{}: varying render.* needs a `render` section", args.pipeline.display());
+            anyhow::bail!(
+                "{}: varying render.* needs a `render` section",
+                args.pipeline.display()
+            );
         }
         pipelines.push(p);
     }
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(&pipelines[0].name).join("compare"));
+    let out = args.out.clone().unwrap_or_else(|| {
+        PathBuf::from("out")
+            .join(&pipelines[0].name)
+            .join("compare")
+    });
     std::fs::create_dir_all(&out).with_context(|| format!("{}", out.display()))?;
 
     let interrupted = Arc::new(AtomicBool::new(false));
@@ -130,7 +137,11 @@ pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Resul
         let flag = interrupted.clone();
         let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
     }
-    let pb = progress::bar(combos.len() as u64, quiet, "{elapsed_precise} [{bar:30}] {pos}/{len} {msg}");
+    let pb = progress::bar(
+        combos.len() as u64,
+        quiet,
+        "{elapsed_precise} [{bar:30}] {pos}/{len} {msg}",
+    );
     let mut results: Vec<VariantResult> = Vec::new();
     for (combo, p) in combos.iter().zip(&pipelines) {
         if interrupted.load(Ordering::SeqCst) {
@@ -155,7 +166,10 @@ pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Resul
     plots::write(&out, &results)?;
     if !quiet {
         println!("{}", report::table(&results));
-        eprintln!("wrote summary.csv, report.md and plots to {}", out.display());
+        eprintln!(
+            "wrote summary.csv, report.md and plots to {}",
+            out.display()
+        );
     }
     Ok(())
 }

@@ -58,7 +58,11 @@ fn rgb_to_image(rgb: &[u8], w: u32, h: u32) -> Image {
     for px in rgb.chunks_exact(3) {
         rgba.extend_from_slice(&[px[0], px[1], px[2], 255]);
     }
-    Image { width: w, height: h, rgba }
+    Image {
+        width: w,
+        height: h,
+        rgba,
+    }
 }
 
 /// Per variant, the segments of its bar: (name, ms).
@@ -88,7 +92,10 @@ fn phases(buf: &mut [u8], w: u32, h: u32, rows: &[VariantResult]) -> Plot<()> {
     let n = rows.len();
     let labels: Vec<String> = rows.iter().map(|r| r.label.clone()).collect();
     let mut chart = ChartBuilder::on(&root)
-        .caption("time per phase (median ms per step or run)", ("sans-serif", 22))
+        .caption(
+            "time per phase (median ms per step or run)",
+            ("sans-serif", 22),
+        )
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(60)
@@ -117,7 +124,10 @@ fn phases(buf: &mut [u8], w: u32, h: u32, rows: &[VariantResult]) -> Plot<()> {
                 let seg = segments(r);
                 let below: f64 = seg[..k].iter().map(|s| s.1).sum();
                 let x = i as f64;
-                Rectangle::new([(x - 0.3, below), (x + 0.3, below + seg[k].1)], color.filled())
+                Rectangle::new(
+                    [(x - 0.3, below), (x + 0.3, below + seg[k].1)],
+                    color.filled(),
+                )
             })
             .collect();
         chart
@@ -125,7 +135,11 @@ fn phases(buf: &mut [u8], w: u32, h: u32, rows: &[VariantResult]) -> Plot<()> {
             .label(*name)
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.filled()));
     }
-    chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.85)).draw()?;
+    chart
+        .configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.85))
+        .draw()?;
     root.present()?;
     Ok(())
 }
@@ -144,8 +158,11 @@ fn metric(buf: &mut [u8], w: u32, h: u32, rows: &[VariantResult]) -> Plot<()> {
     let simulated = series.iter().flat_map(|s| s.1.iter());
     let x1 = simulated.clone().map(|p| p.0).fold(1e-9, f64::max) * if dam { 1.1 } else { 1.0 };
     // The reference only over the simulated range.
-    let reference: Vec<(f64, f64)> =
-        if dam { martin_moyce().into_iter().filter(|p| p.0 <= x1).collect() } else { Vec::new() };
+    let reference: Vec<(f64, f64)> = if dam {
+        martin_moyce().into_iter().filter(|p| p.0 <= x1).collect()
+    } else {
+        Vec::new()
+    };
     let (mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY);
     for &(_, y) in simulated.chain(reference.iter()) {
         if y.is_finite() {
@@ -163,36 +180,48 @@ fn metric(buf: &mut [u8], w: u32, h: u32, rows: &[VariantResult]) -> Plot<()> {
         .x_label_area_size(40)
         .y_label_area_size(70)
         .build_cartesian_2d(0f64..x1, y0..y1 + 0.05 * (y1 - y0))?;
-    chart.configure_mesh().x_desc(if dam { "T" } else { "t (s)" }).draw()?;
+    chart
+        .configure_mesh()
+        .x_desc(if dam { "T" } else { "t (s)" })
+        .draw()?;
     for (k, (label, s, _)) in series.iter().enumerate() {
         let color = PALETTE[k % PALETTE.len()];
         chart
             .draw_series(LineSeries::new(s.iter().copied(), color.stroke_width(2)))?
             .label(*label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
+            });
     }
     if dam {
         chart
-            .draw_series(
-                reference.iter().map(|&p| Circle::new(p, 4, BLACK.filled())),
-            )?
+            .draw_series(reference.iter().map(|&p| Circle::new(p, 4, BLACK.filled())))?
             .label("Martin & Moyce 1952")
             .legend(|(x, y)| Circle::new((x + 8, y), 4, BLACK.filled()));
     }
-    chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.85)).draw()?;
+    chart
+        .configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.85))
+        .draw()?;
     root.present()?;
     Ok(())
 }
 
 /// The variants' last frames side by side at a common height, labelled.
 fn strip(rows: &[VariantResult]) -> Option<(Vec<u8>, u32, u32)> {
-    let images: Vec<(&str, &Image)> =
-        rows.iter().filter_map(|r| r.image.as_ref().map(|i| (r.label.as_str(), i))).collect();
+    let images: Vec<(&str, &Image)> = rows
+        .iter()
+        .filter_map(|r| r.image.as_ref().map(|i| (r.label.as_str(), i)))
+        .collect();
     if images.is_empty() {
         return None;
     }
     let th = 240u32;
-    let widths: Vec<u32> = images.iter().map(|(_, i)| (i.width * th / i.height.max(1)).max(1)).collect();
+    let widths: Vec<u32> = images
+        .iter()
+        .map(|(_, i)| (i.width * th / i.height.max(1)).max(1))
+        .collect();
     let total: u32 = widths.iter().sum::<u32>() + 4 * (images.len() as u32 - 1);
     let label_h = 28u32;
     let h = th + label_h;
@@ -214,7 +243,11 @@ fn strip(rows: &[VariantResult]) -> Option<(Vec<u8>, u32, u32)> {
         let root = BitMapBackend::with_buffer(&mut rgb, (total, h)).into_drawing_area();
         let mut x = 0i32;
         for ((label, _), &tw) in images.iter().zip(&widths) {
-            let _ = root.draw_text(label, &("sans-serif", 18).into_font().color(&BLACK), (x + 6, 5));
+            let _ = root.draw_text(
+                label,
+                &("sans-serif", 18).into_font().color(&BLACK),
+                (x + 6, 5),
+            );
             x += tw as i32 + 4;
         }
         let _ = root.present();

@@ -33,7 +33,8 @@ pub fn measure(
     let settings = p.render.as_ref().expect("checked by the caller");
     let (splats, bounds) = scene_splats(p, reg)?;
     // No silent fallback here: comparing cpu_splat with itself would be a lie.
-    let mut renderer = reg.create::<RendererKind>(&settings.renderer.kind, &settings.renderer.params)?;
+    let mut renderer =
+        reg.create::<RendererKind>(&settings.renderer.kind, &settings.renderer.params)?;
     let camera = spherode_render::camera_for(settings, &bounds);
     let mut times = Vec::new();
     let mut image = None;
@@ -67,15 +68,29 @@ fn scene_splats(p: &Pipeline, reg: &Registry) -> anyhow::Result<(SplatCloud, sph
     if let Some(s) = &p.sample {
         let mesh = spherode_sampling::load_obj(&s.mesh)?;
         let sampler = reg.create::<SamplerKind>(&s.sampler.kind, &s.sampler.params)?;
-        let req = SampleRequest { count: s.count, spacing: s.spacing, seed: p.seed, normals: s.normals };
+        let req = SampleRequest {
+            count: s.count,
+            spacing: s.spacing,
+            seed: p.seed,
+            normals: s.normals,
+        };
         let cloud = sampler.sample(&mesh, &req)?.cloud;
         let bounds = cloud.bounds();
         return Ok((spherode_render::splats_from_cloud(&cloud, None), bounds));
     }
     let world = initial_world(p)?;
-    let frame = Frame { index: 0, time: 0.0, steps: 0, particles: &world.particles, spacing: p.scene.spacing };
+    let frame = Frame {
+        index: 0,
+        time: 0.0,
+        steps: 0,
+        particles: &world.particles,
+        spacing: p.scene.spacing,
+    };
     let eye = spherode_render::camera_for(settings, &p.scene.domain).eye;
-    Ok((spherode_render::splats_from_frame_facing(&frame, settings, eye), p.scene.domain))
+    Ok((
+        spherode_render::splats_from_frame_facing(&frame, settings, eye),
+        p.scene.domain,
+    ))
 }
 
 /// Mean absolute channel difference (0..1) and the fraction of pixels off by more than 10 %.
@@ -86,12 +101,17 @@ pub fn difference(a: &Image, b: &Image) -> (f64, f64) {
     let mut sum = 0u64;
     let mut off = 0usize;
     for (pa, pb) in a.rgba.chunks_exact(4).zip(b.rgba.chunks_exact(4)) {
-        let d: Vec<u32> = (0..3).map(|k| (pa[k] as i32 - pb[k] as i32).unsigned_abs()).collect();
+        let d: Vec<u32> = (0..3)
+            .map(|k| (pa[k] as i32 - pb[k] as i32).unsigned_abs())
+            .collect();
         sum += d.iter().map(|&x| x as u64).sum::<u64>();
         if d.iter().any(|&x| x > 25) {
             off += 1;
         }
     }
     let pixels = (a.width as usize * a.height as usize).max(1);
-    (sum as f64 / (pixels as f64 * 3.0 * 255.0), off as f64 / pixels as f64)
+    (
+        sum as f64 / (pixels as f64 * 3.0 * 255.0),
+        off as f64 / pixels as f64,
+    )
 }

@@ -72,7 +72,9 @@ fn ke_and_com(base: &SimResult, r: &SimResult) -> (f64, f64) {
     } else {
         r.kinetic_energy
     };
-    let d: f64 = (0..3).map(|k| (r.center_of_mass[k] - base.center_of_mass[k]).powi(2)).sum();
+    let d: f64 = (0..3)
+        .map(|k| (r.center_of_mass[k] - base.center_of_mass[k]).powi(2))
+        .sum();
     (ke, d.sqrt())
 }
 
@@ -139,7 +141,9 @@ pub fn table(rows: &[VariantResult]) -> String {
         Measured::Sim(base) => {
             s.push_str("| variant | ms/step | neighbors | density | forces | integrate | erosion | M particle-steps/s | density err | ΔKE vs first | Δcom vs first (m) | dam break Z (Martin–Moyce) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
             for r in rows {
-                let Measured::Sim(m) = &r.measured else { continue };
+                let Measured::Sim(m) = &r.measured else {
+                    continue;
+                };
                 let (ke, com) = ke_and_com(base, m);
                 let db = match m.dam_break {
                     Some(d) => match d.reference_z {
@@ -160,23 +164,37 @@ pub fn table(rows: &[VariantResult]) -> String {
         Measured::Sample(_) => {
             s.push_str("| variant | points | seconds | M points/s | mean dist / diag | max dist / diag | min spacing | mean spacing |\n|---|---|---|---|---|---|---|---|\n");
             for r in rows {
-                let Measured::Sample(m) = &r.measured else { continue };
+                let Measured::Sample(m) = &r.measured else {
+                    continue;
+                };
                 let _ = writeln!(
                     s,
                     "| {} | {} | {:.4} | {:.2} | {:.2e} | {:.2e} | {:.3e} | {:.3e} |",
-                    r.label, m.points, m.seconds, m.points_per_s / 1e6, m.mean_distance,
-                    m.max_distance, m.min_spacing, m.mean_spacing
+                    r.label,
+                    m.points,
+                    m.seconds,
+                    m.points_per_s / 1e6,
+                    m.mean_distance,
+                    m.max_distance,
+                    m.min_spacing,
+                    m.mean_spacing
                 );
             }
         }
         Measured::Render(_) => {
             s.push_str("| variant | splats | ms/image | M splats/s | mean diff vs first | pixels off > 10 % |\n|---|---|---|---|---|---|\n");
             for r in rows {
-                let Measured::Render(m) = &r.measured else { continue };
+                let Measured::Render(m) = &r.measured else {
+                    continue;
+                };
                 let _ = writeln!(
                     s,
                     "| {} | {} | {:.2} | {:.2} | {:.4} | {:.2} % |",
-                    r.label, m.splats, m.ms, m.splats_per_s / 1e6, m.mean_difference,
+                    r.label,
+                    m.splats,
+                    m.ms,
+                    m.splats_per_s / 1e6,
+                    m.mean_difference,
                     100.0 * m.differing_pixels
                 );
             }

@@ -38,7 +38,12 @@ pub fn measure(
     let s = p.sample.as_ref().expect("checked by the caller");
     let mesh = spherode_sampling::load_obj(&s.mesh)?;
     let sampler = reg.create::<SamplerKind>(&s.sampler.kind, &s.sampler.params)?;
-    let request = SampleRequest { count: s.count, spacing: s.spacing, seed: p.seed, normals: s.normals };
+    let request = SampleRequest {
+        count: s.count,
+        spacing: s.spacing,
+        seed: p.seed,
+        normals: s.normals,
+    };
     let mut times = Vec::new();
     let mut cloud = PointCloud::default();
     for _ in 0..args.repeat.max(1) {
@@ -159,7 +164,8 @@ fn spacing(cloud: &PointCloud) -> (f64, f64) {
                         if let Some(list) = grid.get(&(k + glam::IVec3::new(dx, dy, dz))) {
                             for &j in list {
                                 if j as usize != i {
-                                    best = best.min(p.distance_squared(cloud.positions[j as usize]));
+                                    best =
+                                        best.min(p.distance_squared(cloud.positions[j as usize]));
                                 }
                             }
                         }
@@ -173,7 +179,10 @@ fn spacing(cloud: &PointCloud) -> (f64, f64) {
         return (0.0, 0.0);
     }
     let min = nearest.iter().copied().fold(f32::INFINITY, f32::min) as f64;
-    (min, nearest.iter().map(|&d| d as f64).sum::<f64>() / nearest.len() as f64)
+    (
+        min,
+        nearest.iter().map(|&d| d as f64).sum::<f64>() / nearest.len() as f64,
+    )
 }
 
 #[cfg(test)]

@@ -101,7 +101,11 @@ pub fn measure(
     };
     let dam_break = column.as_ref().map(|c| {
         let (t, z) = c.point(&world);
-        DamBreak { t, z, reference_z: reference_z(t) }
+        DamBreak {
+            t,
+            z,
+            reference_z: reference_z(t),
+        }
     });
     Ok(Some(VariantResult {
         label: label.to_string(),
@@ -117,7 +121,11 @@ pub fn measure(
             center_of_mass: fluid_center(&world),
             dam_break,
             series,
-            series_name: if column.is_some() { "surge front Z = x/a against T" } else { "kinetic energy (J) against t (s)" },
+            series_name: if column.is_some() {
+                "surge front Z = x/a against T"
+            } else {
+                "kinetic energy (J) against t (s)"
+            },
         }),
     }))
 }
@@ -174,13 +182,18 @@ struct DamColumn {
 
 impl DamColumn {
     fn of(p: &Pipeline) -> Option<DamColumn> {
-        let [block] = p.scene.fluid.as_slice() else { return None };
+        let [block] = p.scene.fluid.as_slice() else {
+            return None;
+        };
         let x0 = p.scene.domain.min.x as f64;
         let g = p.sph.gravity.length() as f64;
         let a = block.max.x as f64 - x0;
         let against_wall = (block.min.x as f64 - x0).abs() <= p.scene.spacing as f64;
-        (against_wall && a > 0.0 && g > 0.0 && p.scene.solids.is_empty())
-            .then(|| DamColumn { x0, a, time_scale: (2.0 * g / a).sqrt() })
+        (against_wall && a > 0.0 && g > 0.0 && p.scene.solids.is_empty()).then(|| DamColumn {
+            x0,
+            a,
+            time_scale: (2.0 * g / a).sqrt(),
+        })
     }
 
     /// (T, Z) now.
@@ -208,8 +221,11 @@ pub fn martin_moyce() -> Vec<(f64, f64)> {
 
 /// Martin & Moyce's Z at `t`, linearly interpolated, when `t` lies inside the data.
 fn reference_z(t: f64) -> Option<f64> {
-    martin_moyce().windows(2).find(|w| w[0].0 <= t && t <= w[1].0).map(|w| {
-        let s = (t - w[0].0) / (w[1].0 - w[0].0);
-        w[0].1 + s * (w[1].1 - w[0].1)
-    })
+    martin_moyce()
+        .windows(2)
+        .find(|w| w[0].0 <= t && t <= w[1].0)
+        .map(|w| {
+            let s = (t - w[0].0) / (w[1].0 - w[0].0);
+            w[0].1 + s * (w[1].1 - w[0].1)
+        })
 }

@@ -16,12 +16,19 @@ pub fn parse_axes(vary: &[String]) -> anyhow::Result<Vec<Axis>> {
             let (key, values) = v
                 .split_once('=')
                 .ok_or_else(|| anyhow::anyhow!("--vary {v}: expected key.path=value1,value2"))?;
-            let values: Vec<String> =
-                values.split(',').map(str::trim).filter(|s| !s.is_empty()).map(String::from).collect();
+            let values: Vec<String> = values
+                .split(',')
+                .map(str::trim)
+                .filter(|s| !s.is_empty())
+                .map(String::from)
+                .collect();
             if values.is_empty() {
                 anyhow::bail!("--vary {v}: no values");
             }
-            Ok(Axis { key: key.to_string(), values })
+            Ok(Axis {
+                key: key.to_string(),
+                values,
+            })
         })
         .collect()
 }
@@ -45,7 +52,11 @@ pub fn combinations(axes: &[Axis]) -> Vec<Vec<(String, String)>> {
 
 /// A short name for a combination: the values joined with ` / `.
 pub fn label(combo: &[(String, String)]) -> String {
-    combo.iter().map(|(_, v)| v.as_str()).collect::<Vec<_>>().join(" / ")
+    combo
+        .iter()
+        .map(|(_, v)| v.as_str())
+        .collect::<Vec<_>>()
+        .join(" / ")
 }
 
 #[cfg(test)]

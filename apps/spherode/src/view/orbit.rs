@@ -78,7 +78,12 @@ mod tests {
         let b = Aabb::new(Vec3::ZERO, Vec3::new(1.0, 0.5, 0.3));
         let o = Orbit::fit(&b, 40.0);
         let cam = Camera::fit(&b, 16, 9, 40.0);
-        assert!((o.eye() - cam.eye).length() < 1e-4, "{:?} vs {:?}", o.eye(), cam.eye);
+        assert!(
+            (o.eye() - cam.eye).length() < 1e-4,
+            "{:?} vs {:?}",
+            o.eye(),
+            cam.eye
+        );
     }
 
     #[test]

@@ -38,7 +38,9 @@ impl Source {
             }
             Ok(Source {
                 frames,
-                kind: Kind::Run { spacing: pipeline.scene.spacing },
+                kind: Kind::Run {
+                    spacing: pipeline.scene.spacing,
+                },
                 bounds: pipeline.scene.domain,
                 settings: pipeline.render.unwrap_or_default(),
             })
@@ -70,10 +72,18 @@ impl Source {
     pub fn splats(&self, k: usize) -> anyhow::Result<SplatCloud> {
         let path = &self.frames[k.min(self.frames.len() - 1)];
         Ok(match self.kind {
-            Kind::Cloud => spherode_render::splats_from_cloud(&spherode_export::read_cloud_ply(path)?, None),
+            Kind::Cloud => {
+                spherode_render::splats_from_cloud(&spherode_export::read_cloud_ply(path)?, None)
+            }
             Kind::Run { spacing } => {
                 let particles = spherode_export::read_particles_ply(path)?;
-                let frame = Frame { index: k, time: 0.0, steps: 0, particles: &particles, spacing };
+                let frame = Frame {
+                    index: k,
+                    time: 0.0,
+                    steps: 0,
+                    particles: &particles,
+                    spacing,
+                };
                 spherode_render::splats_from_frame(&frame, &self.settings)
             }
         })

@@ -16,9 +16,8 @@ use winit::window::{Window, WindowId};
 
 /// Runs the event loop until the window closes; errors inside it end the loop and return.
 pub fn show(source: Source, renderer: Box<dyn Renderer>, fps: f64) -> anyhow::Result<()> {
-    let event_loop = EventLoop::new().context(
-        "cannot open a window (no display?); `spherode render` writes PNGs without one",
-    )?;
+    let event_loop = EventLoop::new()
+        .context("cannot open a window (no display?); `spherode render` writes PNGs without one")?;
     let orbit = Orbit::fit(&source.bounds, source.settings().fov);
     let mut app = Viewer {
         home: orbit,
@@ -73,22 +72,35 @@ impl Viewer {
 
     fn open(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
         let ctx = spherode_gpu::context().context("the viewer needs a graphics adapter")?;
-        let window = Arc::new(event_loop.create_window(
-            Window::default_attributes().with_title("spherode view").with_inner_size(winit::dpi::LogicalSize::new(1280, 720)),
-        )?);
+        let window = Arc::new(
+            event_loop.create_window(
+                Window::default_attributes()
+                    .with_title("spherode view")
+                    .with_inner_size(winit::dpi::LogicalSize::new(1280, 720)),
+            )?,
+        );
         let surface = ctx
             .instance
             .create_surface(window.clone())
             .context("creating the window surface")?;
         let caps = surface.get_capabilities(&ctx.adapter);
         if !caps.usages.contains(wgpu::TextureUsages::COPY_DST) {
-            anyhow::bail!("the window surface on {} cannot be copied into", ctx.describe());
+            anyhow::bail!(
+                "the window surface on {} cannot be copied into",
+                ctx.describe()
+            );
         }
-        let format = [wgpu::TextureFormat::Rgba8Unorm, wgpu::TextureFormat::Bgra8Unorm]
-            .into_iter()
-            .chain([wgpu::TextureFormat::Rgba8UnormSrgb, wgpu::TextureFormat::Bgra8UnormSrgb])
-            .find(|f| caps.formats.contains(f))
-            .context("the window surface offers no 8-bit RGBA or BGRA format")?;
+        let format = [
+            wgpu::TextureFormat::Rgba8Unorm,
+            wgpu::TextureFormat::Bgra8Unorm,
+        ]
+        .into_iter()
+        .chain([
+            wgpu::TextureFormat::Rgba8UnormSrgb,
+            wgpu::TextureFormat::Bgra8UnormSrgb,
+        ])
+        .find(|f| caps.formats.contains(f))
+        .context("the window surface offers no 8-bit RGBA or BGRA format")?;
         let size = window.inner_size();
         let config = wgpu::SurfaceConfiguration {
             usage: wgpu::TextureUsages::COPY_DST,
@@ -101,9 +113,19 @@ impl Viewer {
             view_formats: vec![],
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
-        spherode_gpu::checked(ctx, "configuring the window surface", |d| surface.configure(d, &config))?;
-        let bgra = matches!(format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb);
-        self.gfx = Some(Gfx { window, surface, config, bgra });
+        spherode_gpu::checked(ctx, "configuring the window surface", |d| {
+            surface.configure(d, &config)
+        })?;
+        let bgra = matches!(
+            format,
+            wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+        );
+        self.gfx = Some(Gfx {
+            window,
+            surface,
+            config,
+            bgra,
+        });
         self.update_title();
         Ok(())
     }
@@ -122,13 +144,18 @@ impl Viewer {
     }
 
     fn redraw(&mut self) -> anyhow::Result<()> {
-        let Some(g) = &mut self.gfx else { return Ok(()) };
+        let Some(g) = &mut self.gfx else {
+            return Ok(());
+        };
         let (w, h) = (g.config.width, g.config.height);
         let camera = self.orbit.camera(w, h, &self.source.bounds);
-        let image = self.renderer.render(&self.splats, &camera, &self.source.settings().lighting)?;
+        let image =
+            self.renderer
+                .render(&self.splats, &camera, &self.source.settings().lighting)?;
         let ctx = spherode_gpu::context()?;
         let texture = match g.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 g.surface.configure(&ctx.device, &g.config);
                 g.window.request_redraw();
@@ -140,8 +167,16 @@ impl Viewer {
         ctx.queue.write_texture(
             texture.texture.as_image_copy(),
             &pixels,
-            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4 * w), rows_per_image: Some(h) },
-            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * w),
+                rows_per_image: Some(h),
+            },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
         );
         ctx.queue.present(texture);
         ctx.health()?;
@@ -225,14 +260,19 @@ impl ApplicationHandler for Viewer {
                 Ok(())
             }
             WindowEvent::RedrawRequested => self.redraw(),
-            WindowEvent::MouseInput { state, button: MouseButton::Left, .. } => {
+            WindowEvent::MouseInput {
+                state,
+                button: MouseButton::Left,
+                ..
+            } => {
                 self.drag_from = (state == ElementState::Pressed).then_some(self.cursor);
                 Ok(())
             }
             WindowEvent::CursorMoved { position, .. } => {
                 self.cursor = position;
                 if let Some(from) = self.drag_from {
-                    self.orbit.drag((position.x - from.x) as f32, (position.y - from.y) as f32);
+                    self.orbit
+                        .drag((position.x - from.x) as f32, (position.y - from.y) as f32);
                     self.drag_from = Some(position);
                     self.request_redraw();
                 }
@@ -248,7 +288,12 @@ impl ApplicationHandler for Viewer {
                 Ok(())
             }
             WindowEvent::KeyboardInput {
-                event: KeyEvent { logical_key, state: ElementState::Pressed, .. },
+                event:
+                    KeyEvent {
+                        logical_key,
+                        state: ElementState::Pressed,
+                        ..
+                    },
                 ..
             } => self.key(event_loop, &logical_key),
             _ => Ok(()),

@@ -48,7 +48,11 @@ impl Buffers {
         let n = p.len();
         let pos: Vec<[f32; 4]> = (0..n)
             .map(|i| {
-                let m = if p.phase[i].is_dynamic() { p.mass[i] } else { p.psi[i] };
+                let m = if p.phase[i].is_dynamic() {
+                    p.mass[i]
+                } else {
+                    p.psi[i]
+                };
                 let x = p.position[i];
                 [x.x, x.y, x.z, m]
             })

@@ -169,13 +169,20 @@ impl Solver for WgpuSolver {
         world.step += 1;
         world.time += self.dt as f64;
         world.dt = self.dt;
-        Ok(StepStats { dt: self.dt, times, ..StepStats::default() })
+        Ok(StepStats {
+            dt: self.dt,
+            times,
+            ..StepStats::default()
+        })
     }
 
     fn sync(&mut self, world: &mut World) -> Result<()> {
-        let pos: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&download(self.ctx, &self.buffers.pos)?);
-        let vel: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&download(self.ctx, &self.buffers.vel)?);
-        let rho_p: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&download(self.ctx, &self.buffers.rho_p)?);
+        let pos: Vec<[f32; 4]> =
+            bytemuck::pod_collect_to_vec(&download(self.ctx, &self.buffers.pos)?);
+        let vel: Vec<[f32; 4]> =
+            bytemuck::pod_collect_to_vec(&download(self.ctx, &self.buffers.vel)?);
+        let rho_p: Vec<[f32; 2]> =
+            bytemuck::pod_collect_to_vec(&download(self.ctx, &self.buffers.rho_p)?);
         let p = &mut world.particles;
         for i in 0..self.n {
             p.position[i] = Vec3A::new(pos[i][0], pos[i][1], pos[i][2]);
@@ -192,12 +199,21 @@ impl Solver for WgpuSolver {
             let reason = if !x.is_finite() || !v.is_finite() {
                 Some("non-finite position or velocity".to_string())
             } else if v.length() > self.max_speed_limit {
-                Some(format!("speed {:.3} m/s exceeds sph.max_speed {}", v.length(), self.max_speed_limit))
+                Some(format!(
+                    "speed {:.3} m/s exceeds sph.max_speed {}",
+                    v.length(),
+                    self.max_speed_limit
+                ))
             } else {
                 None
             };
             if let Some(reason) = reason {
-                return Err(Error::BlowUp { step: world.step, time: world.time, particle: i, reason });
+                return Err(Error::BlowUp {
+                    step: world.step,
+                    time: world.time,
+                    particle: i,
+                    reason,
+                });
             }
         }
         Ok(())

@@ -29,7 +29,12 @@ pub struct Passes {
 
 impl Passes {
     /// Compiles every pass and binds it to the buffers.
-    pub fn new(ctx: &GpuContext, k: &KernelSources, b: &Buffers, params: &Params) -> Result<Passes> {
+    pub fn new(
+        ctx: &GpuContext,
+        k: &KernelSources,
+        b: &Buffers,
+        params: &Params,
+    ) -> Result<Passes> {
         let n = params.counts[0];
         let cells = params.dims[3];
         let per = |count: u32, size: u32| count.div_ceil(size).max(1);
@@ -44,33 +49,76 @@ impl Passes {
             build(ctx, k, name, &uniform, buffers, workgroups)
         };
         Ok(Passes {
-            count: make("count", &[&b.pos, &b.cell_count, &b.cell_of, &b.rank], per(n, 256))?,
+            count: make(
+                "count",
+                &[&b.pos, &b.cell_count, &b.cell_of, &b.rank],
+                per(n, 256),
+            )?,
             scan_blocks: make(
                 "scan_blocks",
                 &[&b.cell_count, &b.cell_start, &b.block_sums],
                 per(cells, 256),
             )?,
             scan_sums: make("scan_sums", &[&b.block_sums], 1)?,
-            add_offsets: make("add_offsets", &[&b.cell_start, &b.block_sums], per(cells, 256))?,
-            scatter: make("scatter", &[&b.cell_of, &b.rank, &b.cell_start, &b.sorted], per(n, 256))?,
+            add_offsets: make(
+                "add_offsets",
+                &[&b.cell_start, &b.block_sums],
+                per(cells, 256),
+            )?,
+            scatter: make(
+                "scatter",
+                &[&b.cell_of, &b.rank, &b.cell_start, &b.sorted],
+                per(n, 256),
+            )?,
             density: make(
                 "density",
-                &[&b.pos, &b.phase, &b.cell_start, &b.cell_count, &b.sorted, &b.rho_p, &b.eos_table],
+                &[
+                    &b.pos,
+                    &b.phase,
+                    &b.cell_start,
+                    &b.cell_count,
+                    &b.sorted,
+                    &b.rho_p,
+                    &b.eos_table,
+                ],
                 per(n, 128),
             )?,
             forces: make(
                 "forces",
-                &[&b.pos, &b.vel, &b.phase, &b.cell_start, &b.cell_count, &b.sorted, &b.rho_p, &b.acc],
+                &[
+                    &b.pos,
+                    &b.vel,
+                    &b.phase,
+                    &b.cell_start,
+                    &b.cell_count,
+                    &b.sorted,
+                    &b.rho_p,
+                    &b.acc,
+                ],
                 per(n, 128),
             )?,
-            integrate: make("integrate", &[&b.pos, &b.vel, &b.phase, &b.acc], per(n, 256))?,
+            integrate: make(
+                "integrate",
+                &[&b.pos, &b.vel, &b.phase, &b.acc],
+                per(n, 256),
+            )?,
             _params: uniform,
         })
     }
 
     /// Rebuilds the cell grid: counting sort of particle indices by cell.
     pub fn grid(&self, ctx: &GpuContext, b: &Buffers) -> Result<()> {
-        run(ctx, Some(&b.cell_count), &[&self.count, &self.scan_blocks, &self.scan_sums, &self.add_offsets, &self.scatter])
+        run(
+            ctx,
+            Some(&b.cell_count),
+            &[
+                &self.count,
+                &self.scan_blocks,
+                &self.scan_sums,
+                &self.add_offsets,
+                &self.scatter,
+            ],
+        )
     }
 
     /// Density and pressure.
@@ -110,8 +158,10 @@ fn build(
             compilation_options: Default::default(),
             cache: None,
         });
-        let mut entries =
-            vec![wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() }];
+        let mut entries = vec![wgpu::BindGroupEntry {
+            binding: 0,
+            resource: uniform.as_entire_binding(),
+        }];
         for (i, buf) in buffers.iter().enumerate() {
             entries.push(wgpu::BindGroupEntry {
                 binding: i as u32 + 1,
@@ -123,7 +173,12 @@ fn build(
             layout: &pipeline.get_bind_group_layout(0),
             entries: &entries,
         });
-        Pass { name, pipeline, bind_group, workgroups }
+        Pass {
+            name,
+            pipeline,
+            bind_group,
+            workgroups,
+        }
     })
 }
 

@@ -56,7 +56,11 @@ impl KernelSources {
             "integrate" => include_str!("shaders/integrate.wgsl"),
             other => panic!("no SPH pass called {other}"),
         };
-        let kernels = if matches!(pass, "density" | "forces") { self.wgsl.as_str() } else { "" };
+        let kernels = if matches!(pass, "density" | "forces") {
+            self.wgsl.as_str()
+        } else {
+            ""
+        };
         format!("{}\n{kernels}\n{body}", include_str!("shaders/common.wgsl"))
     }
 }
