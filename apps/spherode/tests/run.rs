@@ -187,3 +187,44 @@ fn blow_up_stops_with_step_and_particle() {
     // Frames written before the blow-up are complete files.
     assert!(out.join("metrics.csv").exists());
 }
+
+#[test]
+fn a_solid_mesh_that_is_not_closed_is_refused() {
+    let d = dir("open_mesh");
+    // A box missing its top face.
+    let obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n\
+               f 1 3 2\nf 1 4 3\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+    let mesh = d.join("open_box.obj");
+    std::fs::write(&mesh, obj).unwrap();
+    let pipeline = d.join("open.ron");
+    std::fs::write(
+        &pipeline,
+        format!(
+            r#"(
+    scene: (
+        domain: (min: (0.0, 0.0, 0.0), max: (0.3, 0.2, 0.1)),
+        spacing: 0.01,
+        fluid: [(min: (0.0, 0.0, 0.0), max: (0.05, 0.1, 0.1))],
+        solids: [(mesh: "{}", scale: 0.05, translation: (0.2, 0.03, 0.05))],
+    ),
+    erosion: Some((model: (kind: "shear_threshold"))),
+)"#,
+            mesh.display()
+        ),
+    )
+    .unwrap();
+    let o = spherode(&[
+        "-q",
+        "run",
+        pipeline.to_str().unwrap(),
+        "--out",
+        d.join("out").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("open_box.obj") && err.contains("closed"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
