@@ -2,9 +2,10 @@
 
 use super::sim_variant::median;
 use super::{CompareArgs, Measured, VariantResult};
+use crate::sample_pipeline::sample_job;
 use crate::simulation::initial_world;
-use spherode_core::registry::{RendererKind, SamplerKind};
-use spherode_core::{Frame, Image, Pipeline, Registry, SampleRequest, SplatCloud};
+use spherode_core::registry::RendererKind;
+use spherode_core::{Frame, Image, Pipeline, Registry, SplatCloud};
 use std::time::Instant;
 
 /// What a renderer variant measured.
@@ -65,16 +66,9 @@ pub fn measure(
 
 fn scene_splats(p: &Pipeline, reg: &Registry) -> anyhow::Result<(SplatCloud, spherode_core::Aabb)> {
     let settings = p.render.as_ref().expect("checked by the caller");
-    if let Some(s) = &p.sample {
-        let mesh = spherode_sampling::load_obj(&s.mesh)?;
-        let sampler = reg.create::<SamplerKind>(&s.sampler.kind, &s.sampler.params)?;
-        let req = SampleRequest {
-            count: s.count,
-            spacing: s.spacing,
-            seed: p.seed,
-            normals: s.normals,
-        };
-        let cloud = sampler.sample(&mesh, &req)?.cloud;
+    if p.sample.is_some() {
+        let job = sample_job(p, reg)?;
+        let cloud = job.sampler.sample(&job.mesh, &job.request)?.cloud;
         let bounds = cloud.bounds();
         return Ok((spherode_render::splats_from_cloud(&cloud, None), bounds));
     }

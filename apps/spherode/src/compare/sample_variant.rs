@@ -2,10 +2,10 @@
 
 use super::sim_variant::median;
 use super::{CompareArgs, Measured, VariantResult};
+use crate::sample_pipeline::{render_cloud, sample_job, SampleJob};
 use glam::Vec3;
 use rayon::prelude::*;
-use spherode_core::registry::SamplerKind;
-use spherode_core::{Mesh, Pipeline, PointCloud, Registry, SampleRequest};
+use spherode_core::{Mesh, Pipeline, PointCloud, Registry};
 use std::collections::HashMap;
 use std::time::Instant;
 
@@ -35,15 +35,11 @@ pub fn measure(
     label: &str,
     args: &CompareArgs,
 ) -> anyhow::Result<Option<VariantResult>> {
-    let s = p.sample.as_ref().expect("checked by the caller");
-    let mesh = spherode_sampling::load_obj(&s.mesh)?;
-    let sampler = reg.create::<SamplerKind>(&s.sampler.kind, &s.sampler.params)?;
-    let request = SampleRequest {
-        count: s.count,
-        spacing: s.spacing,
-        seed: p.seed,
-        normals: s.normals,
-    };
+    let SampleJob {
+        mesh,
+        sampler,
+        request,
+    } = sample_job(p, reg)?;
     let mut times = Vec::new();
     let mut cloud = PointCloud::default();
     for _ in 0..args.repeat.max(1) {
@@ -56,12 +52,7 @@ pub fn measure(
     let (mean_distance, max_distance) = distance_to_mesh(&mesh, &cloud);
     let (min_spacing, mean_spacing) = spacing(&cloud);
     let image = match &p.render {
-        Some(settings) => {
-            let (mut r, _) = spherode_render::renderer_with_fallback(reg, &settings.renderer)?;
-            let splats = spherode_render::splats_from_cloud(&cloud, None);
-            let camera = spherode_render::camera_for(settings, &cloud.bounds());
-            Some(r.render(&splats, &camera, &settings.lighting)?)
-        }
+        Some(settings) => Some(render_cloud(reg, settings, &cloud)?.0),
         None => None,
     };
     Ok(Some(VariantResult {
