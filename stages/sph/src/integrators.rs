@@ -12,6 +12,21 @@ use std::sync::Mutex;
 
 const GRAIN: usize = 1024;
 
+/// Applies `update(i, x, v, a)` to every dynamic particle in parallel: the one loop every
+/// scheme's kicks and drifts are made of.
+fn for_dynamic(p: &mut Particles, update: impl Fn(usize, &mut Vec3A, &mut Vec3A, Vec3A) + Sync) {
+    let phase = &p.phase;
+    (&mut p.position, &mut p.velocity, &p.acceleration)
+        .into_par_iter()
+        .with_min_len(GRAIN)
+        .enumerate()
+        .for_each(|(i, (x, v, a))| {
+            if phase[i].is_dynamic() {
+                update(i, x, v, *a);
+            }
+        });
+}
+
 /// v ← v + a·dt, x ← x + v·dt (semi-implicit Euler; first order, symplectic).
 #[derive(Debug, Default)]
 pub struct SymplecticEuler;
@@ -22,17 +37,10 @@ impl Integrator for SymplecticEuler {
     }
 
     fn step(&self, p: &mut Particles, dt: f32, forces: &mut dyn FnMut(&mut Particles)) {
-        let phase = &p.phase;
-        (&mut p.position, &mut p.velocity, &p.acceleration)
-            .into_par_iter()
-            .with_min_len(GRAIN)
-            .enumerate()
-            .for_each(|(i, (x, v, a))| {
-                if phase[i].is_dynamic() {
-                    *v += *a * dt;
-                    *x += *v * dt;
-                }
-            });
+        for_dynamic(p, |_, x, v, a| {
+            *v += a * dt;
+            *x += *v * dt;
+        });
         forces(p);
     }
 }
@@ -42,17 +50,8 @@ impl Integrator for SymplecticEuler {
 pub struct Leapfrog;
 
 fn half_kick(p: &mut Particles, dt: f32) {
-    let phase = &p.phase;
     let h = 0.5 * dt;
-    (&mut p.velocity, &p.acceleration)
-        .into_par_iter()
-        .with_min_len(GRAIN)
-        .enumerate()
-        .for_each(|(i, (v, a))| {
-            if phase[i].is_dynamic() {
-                *v += *a * h;
-            }
-        });
+    for_dynamic(p, |_, _, v, a| *v += a * h);
 }
 
 impl Integrator for Leapfrog {
@@ -62,16 +61,7 @@ impl Integrator for Leapfrog {
 
     fn step(&self, p: &mut Particles, dt: f32, forces: &mut dyn FnMut(&mut Particles)) {
         half_kick(p, dt);
-        let phase = &p.phase;
-        (&mut p.position, &p.velocity)
-            .into_par_iter()
-            .with_min_len(GRAIN)
-            .enumerate()
-            .for_each(|(i, (x, v))| {
-                if phase[i].is_dynamic() {
-                    *x += *v * dt;
-                }
-            });
+        for_dynamic(p, |_, x, v, _| *x += *v * dt);
         forces(p);
         half_kick(p, dt);
     }
@@ -97,28 +87,13 @@ impl Integrator for VelocityVerlet {
         v0.extend_from_slice(&p.velocity);
         a0.clear();
         a0.extend_from_slice(&p.acceleration);
-        let phase = &p.phase;
-        (&mut p.position, &mut p.velocity, &p.acceleration)
-            .into_par_iter()
-            .with_min_len(GRAIN)
-            .enumerate()
-            .for_each(|(i, (x, v, a))| {
-                if phase[i].is_dynamic() {
-                    *x += *v * dt + *a * (0.5 * dt * dt);
-                    *v += *a * dt;
-                }
-            });
+        for_dynamic(p, |_, x, v, a| {
+            *x += *v * dt + a * (0.5 * dt * dt);
+            *v += a * dt;
+        });
         forces(p);
-        let phase = &p.phase;
-        (&mut p.velocity, &p.acceleration)
-            .into_par_iter()
-            .with_min_len(GRAIN)
-            .enumerate()
-            .for_each(|(i, (v, a))| {
-                if phase[i].is_dynamic() {
-                    *v = v0[i] + (a0[i] + *a) * (0.5 * dt);
-                }
-            });
+        let (v0, a0) = (&*v0, &*a0);
+        for_dynamic(p, |i, _, v, a| *v = v0[i] + (a0[i] + a) * (0.5 * dt));
     }
 }
 
