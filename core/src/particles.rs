@@ -5,7 +5,7 @@
 //! particle.
 
 use glam::Vec3A;
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// What a particle is; decides which forces act on it and how it is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
@@ -47,7 +47,11 @@ impl Phase {
 }
 
 /// All particles of a world, one array per attribute, all of the same length.
+///
+/// Serde goes through the derived code (`remote = "Self"` makes it inherent functions) and the
+/// trait impls below add one step: data written before particles had ids gets ids 0..n.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(remote = "Self")]
 pub struct Particles {
     /// Positions in metres.
     pub position: Vec<Vec3A>,
@@ -72,6 +76,33 @@ pub struct Particles {
     /// Per phase: erodible mass left on a solid particle (kg); sediment mass carried by a fluid
     /// particle (kg); on a sediment grain, how long it has rested on the bed (s).
     pub sediment: Vec<f32>,
+    /// A stable id per particle, its index in push order; the solver reorders particles along
+    /// the spatial sort, so the index changes while the id does not, and tools that follow a
+    /// particle from frame to frame (ParaView, Blender) key on it.
+    #[serde(default)]
+    pub id: Vec<u32>,
+}
+
+impl Serialize for Particles {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        Particles::serialize(self, s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Particles {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let mut p = Particles::deserialize(d)?;
+        if p.id.is_empty() {
+            p.id = (0..p.len() as u32).collect();
+        } else if p.id.len() != p.len() {
+            return Err(serde::de::Error::custom(format!(
+                "particles: {} ids for {} positions",
+                p.id.len(),
+                p.len()
+            )));
+        }
+        Ok(p)
+    }
 }
 
 impl Particles {
@@ -85,7 +116,7 @@ impl Particles {
         self.position.is_empty()
     }
 
-    /// Appends one particle at rest with the given mass and phase.
+    /// Appends one particle at rest with the given mass and phase; its id is its index now.
     pub fn push(&mut self, position: Vec3A, velocity: Vec3A, mass: f32, phase: Phase) {
         self.position.push(position);
         self.velocity.push(velocity);
@@ -98,6 +129,7 @@ impl Particles {
         self.psi.push(0.0);
         self.traction.push(Vec3A::ZERO);
         self.sediment.push(0.0);
+        self.id.push(self.id.len() as u32);
     }
 
     /// Reorders every array so that new index `i` holds old particle `order[i]`; used to keep
@@ -115,6 +147,7 @@ impl Particles {
         permute_vec(&mut self.psi, order, &mut scratch.f);
         permute_vec(&mut self.sediment, order, &mut scratch.f);
         permute_vec(&mut self.phase, order, &mut scratch.phase);
+        permute_vec(&mut self.id, order, &mut scratch.id);
     }
 
     /// Count of particles in `phase`.
@@ -160,6 +193,7 @@ pub struct PermuteScratch {
     v3: Vec<Vec3A>,
     f: Vec<f32>,
     phase: Vec<Phase>,
+    id: Vec<u32>,
 }
 
 fn permute_vec<T: Copy>(data: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {
@@ -184,5 +218,49 @@ mod tests {
         assert_eq!(p.mass, vec![3.0, 2.0, 1.0, 0.0]);
         assert_eq!(p.position[0], Vec3A::splat(3.0));
         assert_eq!(p.phase[0], Phase::Solid);
+    }
+
+    fn four() -> Particles {
+        let mut p = Particles::default();
+        for i in 0..4 {
+            p.push(Vec3A::splat(i as f32), Vec3A::ZERO, 1.0, Phase::Fluid);
+        }
+        p
+    }
+
+    #[test]
+    fn ids_follow_their_particles_through_permutes() {
+        let mut p = four();
+        assert_eq!(p.id, vec![0, 1, 2, 3]);
+        let mut s = PermuteScratch::default();
+        p.permute(&[2, 0, 3, 1], &mut s);
+        p.permute(&[1, 2, 3, 0], &mut s);
+        // Old particle k sat at position k: its id still names that position.
+        for i in 0..p.len() {
+            assert_eq!(p.position[i], Vec3A::splat(p.id[i] as f32), "{:?}", p.id);
+        }
+        assert_ne!(p.id, vec![0, 1, 2, 3], "the permutes moved something");
+        p.push(Vec3A::ZERO, Vec3A::ZERO, 1.0, Phase::Solid);
+        assert_eq!(p.id[4], 4, "a new particle takes the next id");
+    }
+
+    #[test]
+    fn data_without_ids_gets_ids_in_order_and_ids_round_trip() {
+        let mut p = four();
+        p.permute(&[3, 2, 1, 0], &mut PermuteScratch::default());
+        let text = ron::to_string(&p).unwrap();
+        let back: Particles = ron::from_str(&text).unwrap();
+        assert_eq!(back, p, "ids survive a round trip");
+
+        let without = text.replace(",id:[3,2,1,0]", "");
+        assert_ne!(without, text, "{text}");
+        let old: Particles = ron::from_str(&without).unwrap();
+        assert_eq!(old.id, vec![0, 1, 2, 3]);
+        assert_eq!(old.position, p.position);
+
+        let short = text.replace("id:[3,2,1,0]", "id:[3]");
+        assert_ne!(short, text, "{text}");
+        let e = ron::from_str::<Particles>(&short).unwrap_err().to_string();
+        assert!(e.contains("1 ids for 4"), "{e}");
     }
 }
