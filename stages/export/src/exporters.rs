@@ -1,6 +1,7 @@
 //! The registered frame exporters: `ply` and `vtk`.
 
 use crate::particles_ply::write_particles_ply;
+use crate::pvd::PvdSeries;
 use crate::vtk::write_particles_vtp;
 use spherode_core::registry::{parse_params, ExporterKind};
 use spherode_core::{Exporter, Frame, Registry, Result};
@@ -55,17 +56,33 @@ impl Exporter for PlyExporter {
     }
 }
 
-/// Writes `<dir>/vtk/frame_{index:05}.vtp` for ParaView.
-#[derive(Debug, Clone, Copy, Default)]
+/// Writes `<dir>/vtk/frame_{index:05}.vtp` for ParaView, and `<dir>/vtk/particles.pvd`, the
+/// collection that lists every frame so far with its simulated time.
+#[derive(Debug, Clone, Default)]
 pub struct VtkExporter {
     /// Settings (`ascii: false` is appended raw binary).
     pub params: SnapshotParams,
+    /// The collection, opened at the first frame (picking up a resumed run's earlier frames).
+    series: Option<PvdSeries>,
 }
 
 impl VtkExporter {
+    /// An exporter with these settings.
+    pub fn new(params: SnapshotParams) -> Self {
+        VtkExporter {
+            params,
+            series: None,
+        }
+    }
+
     /// Where frame `index` goes under `dir`.
     pub fn path(dir: &Path, index: usize) -> PathBuf {
         dir.join("vtk").join(format!("frame_{index:05}.vtp"))
+    }
+
+    /// The collection under `dir`: open this in ParaView to get the whole run.
+    pub fn series_path(dir: &Path) -> PathBuf {
+        dir.join("vtk").join("particles.pvd")
     }
 }
 
@@ -82,7 +99,14 @@ impl Exporter for VtkExporter {
             frame.time,
             self.params.ascii,
             self.params.skip_boundary,
-        )
+        )?;
+        let pvd = Self::series_path(dir);
+        let series = match &mut self.series {
+            Some(s) if s.path() == pvd => s,
+            slot => slot.insert(PvdSeries::open(&pvd)?),
+        };
+        let file = path.file_name().expect("frame paths have a file name");
+        series.add(frame.time, &file.to_string_lossy())
     }
 }
 
@@ -90,7 +114,7 @@ impl Exporter for VtkExporter {
 pub fn register_builtin(reg: &mut Registry) {
     reg.builtin::<ExporterKind>(
         "ply",
-        "particle snapshots as PLY (x y z vx vy vz density pressure phase) in particles/",
+        "particle snapshots as PLY (x y z vx vy vz density pressure phase id) in particles/",
         |params| {
             let params = parse_params::<SnapshotParams>("exporter", "ply", params)?;
             Ok(Box::new(PlyExporter { params }))
@@ -98,10 +122,10 @@ pub fn register_builtin(reg: &mut Registry) {
     );
     reg.builtin::<ExporterKind>(
         "vtk",
-        "particle snapshots as VTK XML PolyData (.vtp) for ParaView in vtk/",
+        "particle snapshots as VTK XML PolyData (.vtp) in vtk/, with a particles.pvd series for ParaView",
         |params| {
             let params = parse_params::<SnapshotParams>("exporter", "vtk", params)?;
-            Ok(Box::new(VtkExporter { params }))
+            Ok(Box::new(VtkExporter::new(params)))
         },
     );
 }

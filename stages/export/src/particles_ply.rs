@@ -1,5 +1,6 @@
-//! Particle snapshots as PLY: `x y z vx vy vz density pressure` floats and `phase` uchar,
-//! one file per output frame, readable by ParaView, Blender and Python alike.
+//! Particle snapshots as PLY: `x y z vx vy vz density pressure` floats, `phase` uchar and
+//! `id` uint, one file per output frame, readable by ParaView, Blender and Python alike. The
+//! id stays with a particle while the solver reorders them, so frames can be matched up.
 
 use crate::ply_common::{has_property, header, read_ply, write_ply};
 use glam::Vec3A;
@@ -11,6 +12,7 @@ use std::path::Path;
 struct ParticleRecord {
     f: [f32; 8],
     phase: u8,
+    id: u32,
 }
 
 const FLOATS: [&str; 8] = ["x", "y", "z", "vx", "vy", "vz", "density", "pressure"];
@@ -21,6 +23,15 @@ impl PropertyAccess for ParticleRecord {
     }
 
     fn set_property(&mut self, name: &str, property: Property) -> PropertyAccessResult {
+        if name == "id" {
+            return match property {
+                Property::UInt(v) => {
+                    self.id = v;
+                    PropertyAccessResult::Set
+                }
+                _ => PropertyAccessResult::UnsupportedType,
+            };
+        }
         if name == "phase" {
             return match property {
                 Property::UChar(v) => {
@@ -50,6 +61,10 @@ impl PropertyAccess for ParticleRecord {
     fn get_uchar(&self, name: &str) -> Option<u8> {
         (name == "phase").then_some(self.phase)
     }
+
+    fn get_uint(&self, name: &str) -> Option<u32> {
+        (name == "id").then_some(self.id)
+    }
 }
 
 /// Writes the particles to `path` (binary little-endian unless `ascii`), atomically; wall
@@ -66,12 +81,13 @@ pub fn write_particles_ply(
     let mut props: Vec<(&str, ScalarType)> =
         FLOATS.iter().map(|&n| (n, ScalarType::Float)).collect();
     props.push(("phase", ScalarType::UChar));
+    props.push(("id", ScalarType::UInt));
     let h = header(
         ascii,
         "vertex",
         keep.len(),
         &props,
-        "spherode particles: phase 0 fluid, 1 solid, 2 sediment, 3 boundary",
+        "spherode particles: phase 0 fluid, 1 solid, 2 sediment, 3 boundary; id stable across frames",
     );
     let items = keep.into_iter().map(|i| {
         let (p, v) = (particles.position[i], particles.velocity[i]);
@@ -87,13 +103,15 @@ pub fn write_particles_ply(
                 particles.pressure[i],
             ],
             phase: particles.phase[i].code(),
+            id: particles.id[i],
         }
     });
     write_ply(path, &h, "vertex", items)
 }
 
 /// Reads a particle snapshot written by [`write_particles_ply`] (masses and the other
-/// solver-internal fields are zero). Errors name the file.
+/// solver-internal fields are zero; files from before ids get ids in file order). Errors name
+/// the file.
 pub fn read_particles_ply(path: &Path) -> Result<Particles> {
     let (h, items) = read_ply::<ParticleRecord>(path, "vertex")?;
     for name in FLOATS.iter().chain(&["phase"]) {
@@ -104,6 +122,7 @@ pub fn read_particles_ply(path: &Path) -> Result<Particles> {
             ));
         }
     }
+    let has_id = has_property(&h, "vertex", "id");
     let mut out = Particles::default();
     for (i, r) in items.iter().enumerate() {
         let phase = Phase::from_code(r.phase).ok_or_else(|| {
@@ -117,6 +136,9 @@ pub fn read_particles_ply(path: &Path) -> Result<Particles> {
         let last = out.len() - 1;
         out.density[last] = density;
         out.pressure[last] = pressure;
+        if has_id {
+            out.id[last] = r.id;
+        }
     }
     Ok(out)
 }

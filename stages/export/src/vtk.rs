@@ -1,7 +1,7 @@
 //! Particle snapshots as VTK XML PolyData (`.vtp`) for ParaView.
 //!
 //! Each particle is a vertex cell so ParaView draws it with any representation; velocity,
-//! density, pressure and phase are point data and the simulated time is the `TimeValue`
+//! density, pressure, phase and the stable particle `id` are point data and the simulated time is the `TimeValue`
 //! field ParaView uses for animations. ASCII is readable by eye; the default "appended raw"
 //! encoding stores the arrays as little-endian binary after the XML, about 3× smaller and
 //! far faster to write.
@@ -23,6 +23,10 @@ enum Array<'a> {
         name: &'a str,
         data: Vec<u8>,
     },
+    U32 {
+        name: &'a str,
+        data: Vec<u32>,
+    },
     I64 {
         name: &'a str,
         data: Vec<i64>,
@@ -36,6 +40,7 @@ impl Array<'_> {
                 name, components, ..
             } => ("Float32", *name, *components),
             Array::U8 { name, .. } => ("UInt8", *name, 1),
+            Array::U32 { name, .. } => ("UInt32", *name, 1),
             Array::I64 { name, .. } => ("Int64", *name, 1),
         };
         let off = offset
@@ -48,6 +53,7 @@ impl Array<'_> {
         match self {
             Array::F32 { data, .. } => data.iter().flat_map(|v| v.to_le_bytes()).collect(),
             Array::U8 { data, .. } => data.clone(),
+            Array::U32 { data, .. } => data.iter().flat_map(|v| v.to_le_bytes()).collect(),
             Array::I64 { data, .. } => data.iter().flat_map(|v| v.to_le_bytes()).collect(),
         }
     }
@@ -56,6 +62,7 @@ impl Array<'_> {
         let items: Vec<String> = match self {
             Array::F32 { data, .. } => data.iter().map(|v| v.to_string()).collect(),
             Array::U8 { data, .. } => data.iter().map(|v| v.to_string()).collect(),
+            Array::U32 { data, .. } => data.iter().map(|v| v.to_string()).collect(),
             Array::I64 { data, .. } => data.iter().map(|v| v.to_string()).collect(),
         };
         items.join(" ")
@@ -95,6 +102,10 @@ pub fn write_particles_vtp(
         Array::U8 {
             name: "phase",
             data: keep.iter().map(|&i| particles.phase[i].code()).collect(),
+        },
+        Array::U32 {
+            name: "id",
+            data: keep.iter().map(|&i| particles.id[i]).collect(),
         },
     ];
     let points = Array::F32 {
@@ -227,6 +238,10 @@ pub fn read_particles_vtp(path: &Path) -> Result<Particles> {
                     .map(|c| f32::from_le_bytes(c.try_into().unwrap()) as f64)
                     .collect(),
                 "UInt8" => raw.iter().map(|&b| b as f64).collect(),
+                "UInt32" => raw
+                    .chunks_exact(4)
+                    .map(|c| u32::from_le_bytes(c.try_into().unwrap()) as f64)
+                    .collect(),
                 "Int64" => raw
                     .chunks_exact(8)
                     .map(|c| i64::from_le_bytes(c.try_into().unwrap()) as f64)
@@ -238,7 +253,19 @@ pub fn read_particles_vtp(path: &Path) -> Result<Particles> {
     let (pos, vel) = (array("Points")?, array("velocity")?);
     let (rho, p, phase) = (array("density")?, array("pressure")?, array("phase")?);
     let n = rho.len();
-    if pos.len() != 3 * n || vel.len() != 3 * n || p.len() != n || phase.len() != n {
+    // Frames from before particles had ids have no `id` array; they get ids in file order.
+    let id = match xml.contains("Name=\"id\"") {
+        true => array("id")?,
+        false => (0..n).map(|i| i as f64).collect(),
+    };
+    let lengths = [
+        pos.len(),
+        vel.len(),
+        3 * p.len(),
+        3 * phase.len(),
+        3 * id.len(),
+    ];
+    if lengths.iter().any(|&l| l != 3 * n) {
         return Err(bad("arrays differ in length".into()));
     }
     let mut out = Particles::default();
@@ -249,6 +276,7 @@ pub fn read_particles_vtp(path: &Path) -> Result<Particles> {
         out.push(v3(&pos), v3(&vel), 0.0, ph);
         out.density[i] = rho[i] as f32;
         out.pressure[i] = p[i] as f32;
+        out.id[i] = id[i] as u32;
     }
     Ok(out)
 }

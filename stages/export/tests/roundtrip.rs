@@ -1,6 +1,7 @@
 //! Files written by spherode-export read back to what was written.
 
 use glam::{Vec3, Vec3A};
+use spherode_core::particles::PermuteScratch;
 use spherode_core::registry::ExporterKind;
 use spherode_core::{Frame, Particles, Phase, PointCloud, Registry};
 use spherode_export::*;
@@ -96,6 +97,9 @@ fn particles() -> Particles {
         p.density[i] = 1000.0 + f;
         p.pressure[i] = -5.0 * f;
     }
+    // As the solver does along its spatial sort: ids no longer equal indices.
+    let order: Vec<u32> = (0..40).map(|i| (i * 7) % 40).collect();
+    p.permute(&order, &mut PermuteScratch::default());
     p
 }
 
@@ -106,6 +110,7 @@ fn without_walls(p: &Particles) -> Particles {
         let k = out.len() - 1;
         out.density[k] = p.density[i];
         out.pressure[k] = p.pressure[i];
+        out.id[k] = p.id[i];
     }
     out
 }
@@ -128,13 +133,19 @@ fn exporters_write_frames_that_read_back() {
         let params: ron::Value = ron::from_str(params).unwrap();
         let mut ply = reg.create::<ExporterKind>("ply", &params).unwrap();
         ply.write(&frame, &dir).unwrap();
-        let back = read_particles_ply(&dir.join("particles/frame_00007.ply")).unwrap();
+        let ply_path = dir.join("particles/frame_00007.ply");
+        let head = String::from_utf8_lossy(&std::fs::read(&ply_path).unwrap()[..600]).to_string();
+        assert!(head.contains("property uint id\n"), "{head}");
+        let back = read_particles_ply(&ply_path).unwrap();
         assert_eq!(back, expect);
+        assert_ne!(back.id, (0..back.len() as u32).collect::<Vec<_>>());
         let mut vtk = reg.create::<ExporterKind>("vtk", &params).unwrap();
         vtk.write(&frame, &dir).unwrap();
         let path = dir.join("vtk/frame_00007.vtp");
         let text = std::fs::read(&path).unwrap();
-        assert!(String::from_utf8_lossy(&text).contains("Name=\"TimeValue\""));
+        let text = String::from_utf8_lossy(&text);
+        assert!(text.contains("Name=\"TimeValue\""));
+        assert!(text.contains("type=\"UInt32\" Name=\"id\""), "{text}");
         assert_eq!(read_particles_vtp(&path).unwrap(), expect);
     }
     let all: ron::Value = ron::from_str("(skip_boundary: false)").unwrap();
@@ -150,5 +161,74 @@ fn exporters_write_frames_that_read_back() {
     );
     let typo: ron::Value = ron::from_str("(asci: true)").unwrap();
     assert!(reg.create::<ExporterKind>("ply", &typo).is_err());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn snapshots_from_before_ids_read_with_ids_in_file_order() {
+    let dir = temp_dir("old");
+    let path = dir.join("old.ply");
+    std::fs::write(
+        &path,
+        "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n\
+         property float z\nproperty float vx\nproperty float vy\nproperty float vz\n\
+         property float density\nproperty float pressure\nproperty uchar phase\nend_header\n\
+         0 0 0 0 0 0 1000 0 0\n1 0 0 0 0 0 1000 0 1\n",
+    )
+    .unwrap();
+    assert_eq!(read_particles_ply(&path).unwrap().id, vec![0, 1]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn vtk_frames_are_listed_with_their_times_in_a_pvd() {
+    let dir = temp_dir("pvd");
+    let _ = std::fs::remove_dir_all(dir.join("vtk"));
+    let mut reg = Registry::new();
+    register_builtin(&mut reg);
+    let mut vtk = reg
+        .create::<ExporterKind>("vtk", &ron::Value::Unit)
+        .unwrap();
+    let p = particles();
+    let times = [0.0, 0.0125, 0.05];
+    for (index, &time) in times.iter().enumerate() {
+        let frame = Frame {
+            index: index * 2,
+            time,
+            steps: 10 * index as u64,
+            particles: &p,
+            spacing: 0.01,
+        };
+        vtk.write(&frame, &dir).unwrap();
+        let listed = read_pvd(&VtkExporter::series_path(&dir)).unwrap();
+        assert_eq!(
+            listed.len(),
+            index + 1,
+            "every frame so far, after each frame"
+        );
+    }
+    let pvd = VtkExporter::series_path(&dir);
+    assert_eq!(pvd, dir.join("vtk/particles.pvd"));
+    let text = std::fs::read_to_string(&pvd).unwrap();
+    assert!(text.contains("<VTKFile type=\"Collection\""), "{text}");
+    assert_eq!(text.matches("<DataSet ").count(), 3, "{text}");
+    assert!(
+        text.contains("timestep=\"0.0125\"") && text.contains("file=\"frame_00002.vtp\""),
+        "{text}"
+    );
+    let listed = read_pvd(&pvd).unwrap();
+    let expect: Vec<PvdEntry> = times
+        .iter()
+        .enumerate()
+        .map(|(i, &time)| PvdEntry {
+            time,
+            file: format!("frame_{:05}.vtp", 2 * i),
+        })
+        .collect();
+    assert_eq!(listed, expect);
+    for e in &listed {
+        assert!(dir.join("vtk").join(&e.file).exists(), "{}", e.file);
+    }
+    assert!(!dir.join("vtk/particles.pvd.tmp").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
