@@ -6,12 +6,12 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use spherode_core::{Mesh, NormalSource, SampleRequest, Sampler};
-use spherode_sampling::{load_obj, PickMethod, PoissonDiskSampler, SurfaceSampler, VolumeSampler};
+use spherode_sampling::{load_mesh, PickMethod, PoissonDiskSampler, SurfaceSampler, VolumeSampler};
 use std::path::Path;
 use std::time::Duration;
 
 fn bunny() -> Mesh {
-    load_obj(Path::new(concat!(
+    load_mesh(Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../assets/bunny.obj"
     )))

@@ -5,7 +5,7 @@
 //! the code costs when the wall clock mostly shows the neighbours.
 
 use spherode_core::{NormalSource, SampleRequest, Sampler};
-use spherode_sampling::{load_obj, PickMethod, PoissonDiskSampler, SurfaceSampler, VolumeSampler};
+use spherode_sampling::{load_mesh, PickMethod, PoissonDiskSampler, SurfaceSampler, VolumeSampler};
 use std::path::Path;
 use std::time::Instant;
 
@@ -18,7 +18,7 @@ fn main() {
         .num_threads(threads)
         .build()
         .expect("thread pool");
-    let mesh = load_obj(Path::new(concat!(
+    let mesh = load_mesh(Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../assets/bunny.obj"
     )))

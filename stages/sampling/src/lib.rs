@@ -1,6 +1,8 @@
 //! spherode-sampling: triangle meshes in, point clouds out.
 //!
-//! [`load_obj`] reads OBJ files (through tobj) with errors that name file and line. Five
+//! [`load_mesh`] reads OBJ (through tobj), STL (binary or ASCII, through stl_io) and PLY
+//! (through ply-rs-bw) meshes, telling them apart by content and extension, with errors that
+//! name the file (and line, where the format has lines). Five
 //! samplers register under kind `sampler`: `seed_linear` (the original design's linear walk,
 //! kept for comparison), `cdf`, `alias` (the default), `poisson_disk` (Yuksel's sample
 //! elimination) and `volume` (a lattice inside a closed mesh, with a fast winding-number
@@ -9,24 +11,32 @@
 
 pub mod bvh;
 pub mod grid;
+mod mesh_format;
+mod mesh_load;
 mod obj_load;
 mod obj_scan;
 pub mod pickers;
 mod place;
+mod ply_load;
 pub mod poisson;
 mod rng;
 mod samplers;
 pub mod shapes;
+mod stl_load;
 pub mod surface;
 pub mod volume;
 pub mod weld;
 
-pub use obj_load::{drop_degenerate, load_obj, parse_obj};
+pub use mesh_format::{MeshFormat, SUPPORTED_MESH_FORMATS};
+pub use mesh_load::{drop_degenerate, load_mesh, parse_mesh};
+pub use obj_load::{load_obj, parse_obj};
 pub use place::{place_solid, transform_mesh};
+pub use ply_load::parse_ply_mesh;
 pub use samplers::{
     PickMethod, PoissonDiskSampler, PoissonParams, SurfaceSampler, VolumeSampler,
     VolumeSamplerParams,
 };
+pub use stl_load::parse_stl;
 
 use spherode_core::registry::{parse_params, SamplerKind};
 use spherode_core::Registry;

@@ -1,26 +1,26 @@
 //! OBJ files to [`Mesh`]es through tobj.
 //!
 //! tobj triangulates polygons and gives one index per distinct (position, normal) corner, so
-//! normals and colours line up with positions. Zero-area triangles would get no samples and
-//! break normals, so they are dropped here and counted.
+//! normals and colours line up with positions.
 
+use crate::mesh_load::{finish_mesh, load_mesh};
 use crate::obj_scan::scan_obj;
 use glam::Vec3;
 use spherode_core::{Error, Location, Mesh, Result};
 use std::path::Path;
 
-/// Loads an OBJ file as a triangle mesh.
+/// Loads a mesh file of any supported format: the same as [`load_mesh`], under the name
+/// callers used before STL and PLY were read, so they take every format without a change.
+pub fn load_obj(path: &Path) -> Result<Mesh> {
+    load_mesh(path)
+}
+
+/// Parses OBJ text; `file` names it in errors and becomes the mesh's `source`.
 ///
 /// Polygons are triangulated; a missing `.mtl` is ignored (samplers need no materials);
 /// vertex normals (`vn`) and vertex colours (`v x y z r g b`) are kept when every vertex has
 /// them. An empty file, a file without faces, a face naming a vertex that does not exist and
 /// a NaN or infinite coordinate are errors naming the file and line.
-pub fn load_obj(path: &Path) -> Result<Mesh> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    parse_obj(&text, path)
-}
-
-/// Parses OBJ text; `file` names it in errors and becomes the mesh's `source`.
 pub fn parse_obj(text: &str, file: &Path) -> Result<Mesh> {
     scan_obj(text, file)?;
     // tobj's `merging`/`reordering` features add fields; another crate may enable them.
@@ -81,32 +81,7 @@ pub fn parse_obj(text: &str, file: &Path) -> Result<Mesh> {
     if all_colors && !colors.is_empty() {
         mesh.colors = Some(colors);
     }
-    drop_degenerate(&mut mesh);
-    if mesh.triangles.is_empty() {
-        return Err(Error::parse(
-            Location::file(file),
-            format!(
-                "every one of the {} triangles has zero area",
-                mesh.skipped_degenerate
-            ),
-        ));
-    }
-    Ok(mesh)
-}
-
-/// Removes zero-area triangles (repeated corners or collinear ones) and counts them in
-/// `mesh.skipped_degenerate`. "Zero" is relative to the mesh size so units do not matter.
-pub fn drop_degenerate(mesh: &mut Mesh) {
-    let diag = mesh.bounds().size().length() as f64;
-    let tiny = 1e-14 * diag * diag;
-    let positions = &mesh.positions;
-    let before = mesh.triangles.len();
-    mesh.triangles.retain(|&[a, b, c]| {
-        let p = |i: u32| positions[i as usize].as_dvec3();
-        let (a, b, c) = (p(a), p(b), p(c));
-        0.5 * (b - a).cross(c - a).length() > tiny
-    });
-    mesh.skipped_degenerate += before - mesh.triangles.len();
+    finish_mesh(mesh, file)
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! Turning a pipeline's `SolidSpec` into world-space solid particles.
 
-use crate::obj_load::load_obj;
+use crate::mesh_load::load_mesh;
 use crate::samplers::PoissonDiskSampler;
 use crate::shapes::mesh_area;
 use crate::volume::{fill_volume, VolumeParams};
@@ -15,7 +15,7 @@ use spherode_core::{Error, Mesh, NormalSource, PointCloud, Result, SampleRequest
 /// lattice points closer than half a spacing to the surface are dropped to make room. The
 /// SPH and erosion stages build their solids with this.
 pub fn place_solid(spec: &SolidSpec, spacing: f32, seed: u64) -> Result<PointCloud> {
-    let mesh = load_obj(&spec.mesh)?;
+    let mesh = load_mesh(&spec.mesh)?;
     let placed = transform_mesh(&mesh, spec)?;
     let fill = fill_volume(&placed, spacing, seed, &VolumeParams::default())?;
     if !spec.surface_layer {

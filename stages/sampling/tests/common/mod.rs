@@ -2,11 +2,11 @@
 #![allow(dead_code)]
 
 use spherode_core::{Mesh, NormalSource, SampleRequest};
-use spherode_sampling::load_obj;
+use spherode_sampling::load_mesh;
 use std::path::{Path, PathBuf};
 
 pub fn bunny() -> Mesh {
-    load_obj(Path::new(concat!(
+    load_mesh(Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../assets/bunny.obj"
     )))
@@ -14,7 +14,7 @@ pub fn bunny() -> Mesh {
 }
 
 pub fn spot() -> Mesh {
-    load_obj(Path::new(concat!(
+    load_mesh(Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../assets/spot.obj"
     )))
