@@ -2,8 +2,9 @@
 //! with the split by phase, at one or more particle counts.
 
 use spherode_core::registry::NeighborSearchKind;
-use spherode_core::{Neighborhoods, Phase, PhaseTimes, Registry, Solver};
-use spherode_sph::{bench, build_world, CpuSolver};
+use spherode_core::{Neighborhoods, Phase, PhaseTimes, Registry};
+use spherode_run::Simulation;
+use spherode_sph::bench;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -52,17 +53,19 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                 // Another search: its own default params, not the pipeline's.
                 p.sph.neighbor_search = spherode_core::pipeline::StageSpec::named(search);
             }
-            let mut world = build_world(&p, &[])?;
-            let fluid = world.particles.count(Phase::Fluid);
-            let mut solver = CpuSolver::new(&p, registry, &world)?;
+            // The run's own set-up and step (frame schedule included), writing nothing, so
+            // these figures are what `spherode run` gets.
+            let mut sim = Simulation::without_outputs(p.clone(), registry)?;
+            let fluid = sim.world.particles.count(Phase::Fluid);
+            sim.start()?;
             for _ in 0..args.warmup {
-                solver.step(&mut world)?;
+                sim.step()?;
             }
             let mut times = PhaseTimes::default();
             let cpu0 = cpu_seconds();
             let start = Instant::now();
             for _ in 0..args.steps {
-                times.accumulate(&solver.step(&mut world)?.times);
+                times.accumulate(&sim.step()?.times);
             }
             let secs = start.elapsed().as_secs_f64();
             let cpu_ms = cpu_seconds()
@@ -71,11 +74,13 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
             let steps_per_s = args.steps as f64 / secs;
             let pps = steps_per_s * fluid as f64;
             let per = |x: f64| x / args.steps as f64;
-            let find_ms = time_find(registry, &p.sph.neighbor_search, &world, solver.h())?;
+            sim.sync()?;
+            let h = p.sph.support_ratio * p.scene.spacing;
+            let find_ms = time_find(registry, &p.sph.neighbor_search, &sim.world, h)?;
             println!(
                 "{:>9} {:>9} {:>13} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>9.2} | {:>8.2} | {:>12}",
                 fluid,
-                world.particles.len(),
+                sim.world.particles.len(),
                 search,
                 steps_per_s,
                 pps / 1e6,

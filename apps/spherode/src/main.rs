@@ -3,19 +3,16 @@
 mod bench_render;
 mod bench_sample;
 mod bench_sph;
-mod checkpoint;
 mod cmd_render;
 mod cmd_sample;
 mod cmd_stages;
 mod cmd_validate;
 mod compare;
-mod metrics;
 mod pipeline_input;
 mod progress;
 mod registry;
 mod run;
 mod sample_pipeline;
-mod simulation;
 mod view;
 
 use clap::{Parser, Subcommand};

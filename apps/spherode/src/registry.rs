@@ -6,11 +6,7 @@ use std::path::PathBuf;
 
 /// Builds the registry: built-ins from each stage crate, then `--plugin` libraries.
 pub fn build(plugins: &[PathBuf]) -> anyhow::Result<Registry> {
-    let mut reg = Registry::new();
-    spherode_sampling::register_builtin(&mut reg);
-    spherode_sph::register_builtin(&mut reg);
-    spherode_render::register_builtin(&mut reg);
-    spherode_export::register_builtin(&mut reg);
+    let mut reg = spherode_run::builtin_registry();
     for path in plugins {
         plugin_host::load_plugin(path, &mut reg)?;
     }

@@ -1,10 +1,10 @@
 //! PNG plots of a comparison: time per phase as bars, a metric against time, and a strip of
 //! each variant's last frame. Text uses the DejaVu Sans font shipped in `assets/fonts/`.
 
-use super::sim_variant::martin_moyce;
 use super::{Measured, VariantResult};
 use plotters::prelude::*;
 use spherode_core::Image;
+use spherode_run::dam_break::martin_moyce;
 use std::path::Path;
 use std::sync::Once;
 
@@ -159,7 +159,11 @@ fn metric(buf: &mut [u8], w: u32, h: u32, rows: &[VariantResult]) -> Plot<()> {
     let x1 = simulated.clone().map(|p| p.0).fold(1e-9, f64::max) * if dam { 1.1 } else { 1.0 };
     // The reference only over the simulated range.
     let reference: Vec<(f64, f64)> = if dam {
-        martin_moyce().into_iter().filter(|p| p.0 <= x1).collect()
+        martin_moyce()
+            .iter()
+            .copied()
+            .filter(|p| p.0 <= x1)
+            .collect()
     } else {
         Vec::new()
     };

@@ -3,9 +3,9 @@
 use super::sim_variant::median;
 use super::{CompareArgs, Measured, VariantResult};
 use crate::sample_pipeline::sample_job;
-use crate::simulation::initial_world;
 use spherode_core::registry::RendererKind;
 use spherode_core::{Frame, Image, Pipeline, Registry, SplatCloud};
+use spherode_run::initial_world;
 use std::time::Instant;
 
 /// What a renderer variant measured.

@@ -1,9 +1,10 @@
 //! A simulation variant: time per phase (median over repeats) and its end state.
 
 use super::{CompareArgs, Measured, VariantResult};
-use crate::metrics::density_error;
-use crate::simulation::{create_solver, initial_world};
-use spherode_core::{Frame, Image, Phase, PhaseTimes, Pipeline, Registry, World};
+use spherode_core::{Frame, Image, PhaseTimes, Pipeline, Registry, World};
+use spherode_run::dam_break::{reference_z, DamColumn};
+use spherode_run::metrics::fluid_center_of_mass;
+use spherode_run::Simulation;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// What a simulation variant measured.
@@ -45,7 +46,8 @@ pub struct DamBreak {
     pub reference_z: Option<f64>,
 }
 
-/// Runs `p` for `args.steps` steps `args.repeat` times; `None` when interrupted.
+/// Runs `p` for `args.steps` steps `args.repeat` times, as `spherode run` would but writing
+/// nothing; `None` when interrupted.
 pub fn measure(
     p: &Pipeline,
     reg: &Registry,
@@ -54,25 +56,25 @@ pub fn measure(
     interrupted: &AtomicBool,
 ) -> anyhow::Result<Option<VariantResult>> {
     let mut per_repeat: Vec<PhaseTimes> = Vec::new();
-    let mut end: Option<World> = None;
+    let mut end: Option<(spherode_run::Row, World)> = None;
     let mut series = Vec::new();
     let column = DamColumn::of(p);
     let record_every = (args.steps / 100).max(1);
     for r in 0..args.repeat.max(1) {
-        let mut world = initial_world(p)?;
-        let mut solver = create_solver(p, reg, &mut world)?;
+        let mut sim = Simulation::without_outputs(p.clone(), reg)?;
+        sim.start()?;
         let mut sum = PhaseTimes::default();
         for s in 0..args.steps {
             if interrupted.load(Ordering::SeqCst) {
                 return Ok(None);
             }
-            let stats = solver.step(&mut world)?;
+            let stats = sim.step()?;
             sum.accumulate(&stats.times);
             if r == 0 && s % record_every == 0 {
-                solver.sync(&mut world)?;
+                sim.sync()?;
                 series.push(match &column {
-                    Some(c) => c.point(&world),
-                    None => (world.time, world.particles.kinetic_energy()),
+                    Some(c) => c.point(&sim.world),
+                    None => (sim.world.time, sim.measure().kinetic_energy),
                 });
             }
         }
@@ -84,10 +86,12 @@ pub fn measure(
             integrate: sum.integrate / n,
             erosion: sum.erosion / n,
         });
-        solver.sync(&mut world)?;
-        end.get_or_insert(world);
+        sim.sync()?;
+        if end.is_none() {
+            end = Some((sim.measure(), sim.world));
+        }
     }
-    let world = end.expect("at least one repeat");
+    let (row, world) = end.expect("at least one repeat");
     let ms = PhaseTimes {
         neighbors: median(per_repeat.iter().map(|t| t.neighbors)),
         density: median(per_repeat.iter().map(|t| t.density)),
@@ -116,9 +120,9 @@ pub fn measure(
             ms,
             ms_total: median(per_repeat.iter().map(|t| t.total())),
             sim_time: world.time,
-            density_error: density_error(&world.particles, p.sph.rest_density),
-            kinetic_energy: world.particles.kinetic_energy(),
-            center_of_mass: fluid_center(&world),
+            density_error: row.density_error,
+            kinetic_energy: row.kinetic_energy,
+            center_of_mass: fluid_center_of_mass(&world.particles).to_array(),
             dam_break,
             series,
             series_name: if column.is_some() {
@@ -158,74 +162,4 @@ pub fn median(values: impl Iterator<Item = f64>) -> f64 {
         n if n % 2 == 1 => v[n / 2],
         n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
     }
-}
-
-fn fluid_center(w: &World) -> [f64; 3] {
-    let p = &w.particles;
-    let (mut c, mut m) = (glam::DVec3::ZERO, 0.0f64);
-    for i in 0..p.len() {
-        if p.phase[i] == Phase::Fluid {
-            c += p.position[i].as_dvec3() * p.mass[i] as f64;
-            m += p.mass[i] as f64;
-        }
-    }
-    let c = if m > 0.0 { c / m } else { c };
-    [c.x, c.y, c.z]
-}
-
-/// A dam-break column: the scene's one fluid block standing against the back wall.
-struct DamColumn {
-    x0: f64,
-    a: f64,
-    time_scale: f64,
-}
-
-impl DamColumn {
-    fn of(p: &Pipeline) -> Option<DamColumn> {
-        let [block] = p.scene.fluid.as_slice() else {
-            return None;
-        };
-        let x0 = p.scene.domain.min.x as f64;
-        let g = p.sph.gravity.length() as f64;
-        let a = block.max.x as f64 - x0;
-        let against_wall = (block.min.x as f64 - x0).abs() <= p.scene.spacing as f64;
-        (against_wall && a > 0.0 && g > 0.0 && p.scene.solids.is_empty()).then(|| DamColumn {
-            x0,
-            a,
-            time_scale: (2.0 * g / a).sqrt(),
-        })
-    }
-
-    /// (T, Z) now.
-    fn point(&self, w: &World) -> (f64, f64) {
-        let p = &w.particles;
-        let front = (0..p.len())
-            .filter(|&i| p.phase[i] == Phase::Fluid)
-            .map(|i| p.position[i].x as f64)
-            .fold(f64::NEG_INFINITY, f64::max);
-        (w.time * self.time_scale, (front - self.x0) / self.a)
-    }
-}
-
-/// The Martin & Moyce (1952) measurements, a = 2.25 in series, as (T, Z).
-pub fn martin_moyce() -> Vec<(f64, f64)> {
-    const CSV: &str = include_str!("../../../../data/martin_moyce_1952.csv");
-    CSV.lines()
-        .filter(|l| l.starts_with("a_2.25in,"))
-        .filter_map(|l| {
-            let mut f = l.split(',').skip(1).map(|x| x.trim().parse::<f64>());
-            Some((f.next()?.ok()?, f.next()?.ok()?))
-        })
-        .collect()
-}
-
-/// Martin & Moyce's Z at `t`, linearly interpolated, when `t` lies inside the data.
-fn reference_z(t: f64) -> Option<f64> {
-    martin_moyce()
-        .windows(2)
-        .find(|w| w[0].0 <= t && t <= w[1].0)
-        .map(|w| {
-            let s = (t - w[0].0) / (w[1].0 - w[0].0);
-            w[0].1 + s * (w[1].1 - w[0].1)
-        })
 }
