@@ -15,11 +15,6 @@ pub fn root_file(rel: &str) -> PathBuf {
     workspace_root().join(rel)
 }
 
-/// The reference data folder: `../shared/data` beside the checkout.
-pub fn shared_data(rel: &str) -> PathBuf {
-    workspace_root().join("../shared/data").join(rel)
-}
-
 /// True when the tests must fail rather than skip without a GPU adapter (CI sets it).
 pub fn gpu_required() -> bool {
     std::env::var("SPHERODE_REQUIRE_GPU").is_ok_and(|v| v == "1")

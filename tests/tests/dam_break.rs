@@ -1,0 +1,54 @@
+//! The Martin & Moyce (1952) dam break (`pipelines/dam_break.ron`), run the way `spherode
+//! run` runs it: the surge front Z = x/a against T = t·√(2g/a) stays within 10 % of the
+//! measured front up to T = 3.
+
+use spherode_run::dam_break::{martin_moyce, DamColumn};
+use spherode_run::Simulation;
+use std::sync::atomic::AtomicBool;
+
+#[test]
+fn front_follows_martin_moyce_up_to_t3() {
+    let path = spherode_tests::root_file("pipelines/dam_break.ron");
+    let mut p = spherode_core::pipeline::load_pipeline(&path).unwrap_or_else(|e| panic!("{e}"));
+    // Only the run's length and the far end of the tank, which the front does not reach by
+    // T = 3, are cut for speed; the physics is the pipeline's.
+    p.scene.domain.max.x = 0.24;
+    let column = DamColumn::of(&p).expect("dam_break.ron is a dam-break column");
+    assert!((column.a - 0.05715).abs() < 1e-6);
+    let data: Vec<(f64, f64)> = martin_moyce()
+        .iter()
+        .copied()
+        .filter(|&(t, _)| t <= 3.0)
+        .collect();
+    assert!(data.len() >= 4);
+    p.run.duration = data.last().unwrap().0 / column.time_scale + 0.01;
+    let reg = spherode_run::builtin_registry();
+    let mut sim = Simulation::without_outputs(p, &reg).expect("set-up");
+    let mut track = vec![column.point(&sim.world)];
+    let end = sim
+        .run(&AtomicBool::new(false), |sim, _| {
+            sim.sync()?;
+            track.push(column.point(&sim.world));
+            Ok(())
+        })
+        .expect("the run finishes");
+    assert!(end.completed);
+    let z_at = |t: f64| {
+        let k = track
+            .partition_point(|&(tt, _)| tt < t)
+            .clamp(1, track.len() - 1);
+        let ((t0, z0), (t1, z1)) = (track[k - 1], track[k]);
+        z0 + (z1 - z0) * (t - t0) / (t1 - t0)
+    };
+    let mut worst: f64 = 0.0;
+    for &(t, z) in &data {
+        let sim = z_at(t);
+        let err = (sim - z) / z;
+        println!(
+            "T = {t:.3}: Z measured {z:.3}, simulated {sim:.3} ({:+.1} %)",
+            100.0 * err
+        );
+        worst = worst.max(err.abs());
+    }
+    assert!(worst <= 0.10, "worst front error {:.1} %", 100.0 * worst);
+}
