@@ -90,9 +90,7 @@ fn create() -> Result<GpuContext> {
         )));
     }
     let desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-    // Instance::new panics only when no backend is compiled in, which is checked above.
-    let instance = wgpu::Instance::new(desc);
-    let adapter = request_adapter(&instance)?;
+    let (instance, adapter) = instance_and_adapter(desc)?;
     let info = adapter.get_info();
     let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
         label: Some("spherode"),
@@ -130,6 +128,67 @@ fn create() -> Result<GpuContext> {
         lost,
         uncaptured,
     })
+}
+
+/// The instance and adapter to use: Vulkan without Wayland presentation first where that
+/// matters (see [`vulkan_without_wayland`]), then every other backend `desc` allows.
+fn instance_and_adapter(
+    mut desc: wgpu::InstanceDescriptor,
+) -> Result<(wgpu::Instance, wgpu::Adapter)> {
+    if let Some(vulkan) = vulkan_without_wayland(&desc) {
+        if let Ok(adapter) = request_adapter(&vulkan) {
+            return Ok((vulkan, adapter));
+        }
+        // Vulkan was tried; asking it again would only repeat the failure (and the probe).
+        desc.backends.remove(wgpu::Backends::VULKAN);
+    }
+    // Instance::new panics only when no backend is compiled in, which `create` checks.
+    let instance = wgpu::Instance::new(desc);
+    let adapter = request_adapter(&instance)?;
+    Ok((instance, adapter))
+}
+
+/// A Vulkan-only instance without the `VK_KHR_wayland_surface` extension, when Vulkan is
+/// allowed and no Wayland compositor runs; `None` otherwise (or when Vulkan cannot start).
+///
+/// Mesa's implicit device-select layer takes that extension as a promise to present on
+/// Wayland and connects to the compositor while listing devices; on a headless machine
+/// libwayland then prints "error: XDG_RUNTIME_DIR is invalid or not set in the environment."
+/// to stderr, twice per run, for nothing. Nothing here presents to Wayland (renders go to
+/// textures and the viewer's window is X11), so the extension is simply not asked for.
+#[cfg(all(unix, not(target_vendor = "apple"), not(target_os = "android")))]
+fn vulkan_without_wayland(desc: &wgpu::InstanceDescriptor) -> Option<wgpu::Instance> {
+    use wgpu::hal::vulkan;
+    const WAYLAND_SURFACE: &std::ffi::CStr = c"VK_KHR_wayland_surface";
+    let wayland_session = std::env::var_os("WAYLAND_DISPLAY").is_some()
+        || std::env::var_os("WAYLAND_SOCKET").is_some();
+    if wayland_session || !desc.backends.contains(wgpu::Backends::VULKAN) {
+        return None;
+    }
+    let hal_desc = wgpu::hal::InstanceDescriptor {
+        name: "spherode",
+        flags: desc.flags,
+        memory_budget_thresholds: desc.memory_budget_thresholds,
+        backend_options: desc.backend_options.clone(),
+        telemetry: None,
+        display: None,
+    };
+    let drop_wayland: Box<vulkan::CreateInstanceCallback> = Box::new(|args| {
+        args.extensions.retain(|&e| e != WAYLAND_SURFACE);
+    });
+    // SAFETY: `init_with_callback` asks that the callback turn off nothing the instance
+    // relies on. The Wayland surface extension is used only by `create_surface_from_wayland`,
+    // which checks the enabled list and fails cleanly without it; no Wayland surface is ever
+    // made from this instance. `from_hal` takes a valid instance it then owns.
+    let hal =
+        unsafe { vulkan::Instance::init_with_callback(&hal_desc, Some(drop_wayland)) }.ok()?;
+    Some(unsafe { wgpu::Instance::from_hal::<wgpu::hal::api::Vulkan>(hal) })
+}
+
+/// Elsewhere there is no Wayland and no Mesa layer to avoid: the ordinary instance serves.
+#[cfg(not(all(unix, not(target_vendor = "apple"), not(target_os = "android"))))]
+fn vulkan_without_wayland(_desc: &wgpu::InstanceDescriptor) -> Option<wgpu::Instance> {
+    None
 }
 
 fn request_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter> {
