@@ -1,7 +1,7 @@
 //! Splats per second for every renderer: 1M splats on a sphere filling a 1280×720 frame
 //! (the figure the issue asks for; `spherode bench render` prints the same table).
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_main, Criterion, Throughput};
 use spherode_core::registry::RendererKind;
 use spherode_core::{Error, Lighting, Registry};
 use std::time::Duration;
@@ -36,5 +36,9 @@ fn renderers(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, renderers);
-criterion_main!(benches);
+/// criterion's entry point; in a private module because `criterion_group!` makes a `pub fn`
+/// that is no API of this bench.
+mod harness {
+    criterion::criterion_group!(benches, super::renderers);
+}
+criterion_main!(harness::benches);

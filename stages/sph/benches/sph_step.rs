@@ -1,7 +1,7 @@
 //! Criterion benchmark of whole solver steps on `bench_32k`, per neighbor search, plus the
 //! neighbor searches alone on the same 32,768 fluid positions.
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{criterion_main, BenchmarkId, Criterion, Throughput};
 use spherode_core::pipeline::StageSpec;
 use spherode_core::registry::NeighborSearchKind;
 use spherode_core::{Neighborhoods, Phase, Registry, Solver};
@@ -66,5 +66,9 @@ fn searches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, steps, searches);
-criterion_main!(benches);
+/// criterion's entry point; in a private module because `criterion_group!` makes a `pub fn`
+/// that is no API of this bench.
+mod harness {
+    criterion::criterion_group!(benches, super::steps, super::searches);
+}
+criterion_main!(harness::benches);
