@@ -23,35 +23,20 @@ impl PropertyAccess for ParticleRecord {
     }
 
     fn set_property(&mut self, name: &str, property: Property) -> PropertyAccessResult {
-        if name == "id" {
-            return match property {
-                Property::UInt(v) => {
-                    self.id = v;
-                    PropertyAccessResult::Set
+        match (name, property) {
+            ("phase", Property::UChar(v)) => self.phase = v,
+            ("id", Property::UInt(v)) => self.id = v,
+            ("phase" | "id", _) => return PropertyAccessResult::UnsupportedType,
+            (name, property) => {
+                let k = FLOATS.iter().position(|&f| f == name);
+                match (k, property.to_f32_lossy()) {
+                    (Some(k), Some(v)) => self.f[k] = v,
+                    (Some(_), None) => return PropertyAccessResult::UnsupportedType,
+                    (None, _) => return PropertyAccessResult::Ignored,
                 }
-                _ => PropertyAccessResult::UnsupportedType,
-            };
-        }
-        if name == "phase" {
-            return match property {
-                Property::UChar(v) => {
-                    self.phase = v;
-                    PropertyAccessResult::Set
-                }
-                _ => PropertyAccessResult::UnsupportedType,
-            };
-        }
-        match (
-            FLOATS.iter().position(|&f| f == name),
-            property.to_f32_lossy(),
-        ) {
-            (Some(k), Some(v)) => {
-                self.f[k] = v;
-                PropertyAccessResult::Set
             }
-            (Some(_), None) => PropertyAccessResult::UnsupportedType,
-            (None, _) => PropertyAccessResult::Ignored,
         }
+        PropertyAccessResult::Set
     }
 
     fn get_float(&self, name: &str) -> Option<f32> {
