@@ -91,6 +91,18 @@ pub enum Error {
         /// What serde or the stage said.
         message: String,
     },
+    /// A file the pipeline names cannot be read; names the key, so the user knows which
+    /// setting to fix, as well as the file.
+    #[error("`{key}`: cannot read {}: {source}", path.display())]
+    PipelineFile {
+        /// The key path, e.g. `scene.solids[0].mesh`.
+        key: String,
+        /// The file, as resolved against the pipeline's folder.
+        path: PathBuf,
+        /// What the OS said.
+        #[source]
+        source: std::io::Error,
+    },
     /// The pipeline is well formed but physically or logically wrong.
     #[error("invalid pipeline: {0}")]
     Invalid(String),

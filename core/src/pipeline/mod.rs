@@ -7,6 +7,7 @@
 mod erosion;
 mod load;
 mod overrides;
+mod paths;
 mod render;
 mod run;
 mod sample;
@@ -17,6 +18,7 @@ mod validate;
 pub use erosion::{ErosionSettings, Material};
 pub use load::{load_pipeline, parse_pipeline};
 pub use overrides::apply_overrides;
+pub use paths::{check_files, pipeline_dir, pipeline_files, resolve_paths};
 pub use render::{CameraSpec, ColorBy, PhaseColors, RenderSettings};
 pub use run::{ExportSettings, RunSettings};
 pub use sample::SampleSettings;

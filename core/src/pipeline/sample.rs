@@ -9,7 +9,8 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SampleSettings {
-    /// The OBJ file.
+    /// The mesh file (OBJ, STL or PLY); relative to the pipeline file's folder when loaded
+    /// from one.
     pub mesh: PathBuf,
     /// The sampler (kind `sampler`).
     pub sampler: StageSpec,

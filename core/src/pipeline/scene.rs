@@ -58,7 +58,7 @@ impl Default for FluidBlock {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SolidSpec {
-    /// OBJ file, relative to the working directory.
+    /// Mesh file (OBJ, STL or PLY); relative to the pipeline file's folder when loaded from one.
     pub mesh: PathBuf,
     /// Uniform scale applied first; the mesh's bounding box is also centred at the origin.
     pub scale: f32,

@@ -16,7 +16,9 @@ fn sample_bunny_pipeline_is_valid_and_samples() {
     let sampler = reg
         .create::<SamplerKind>(&s.sampler.kind, &s.sampler.params)
         .unwrap();
-    let mesh = spherode_sampling::load_obj(&root.join(&s.mesh)).unwrap();
+    // The mesh path is resolved against the pipeline's folder, not the test's working folder.
+    assert!(s.mesh.is_absolute(), "{}", s.mesh.display());
+    let mesh = spherode_sampling::load_mesh(&s.mesh).unwrap();
     assert_eq!(mesh.triangles.len(), 28_576);
     assert_eq!(s.normals, NormalSource::Vertex);
     // A smaller count than the file's keeps the test quick; the stage and params are the file's.
