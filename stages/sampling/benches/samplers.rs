@@ -4,7 +4,7 @@
 //! threads, `poisson_disk` 100k points in ≤ 1.5 s. `seed_linear` walks all triangles per
 //! sample, so it runs on fewer samples to keep the bench short; throughput is per sample.
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_main, Criterion, Throughput};
 use spherode_core::{Mesh, NormalSource, SampleRequest, Sampler};
 use spherode_sampling::{load_mesh, PickMethod, PoissonDiskSampler, SurfaceSampler, VolumeSampler};
 use std::path::Path;
@@ -88,5 +88,9 @@ fn blue_noise_and_volume(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, surface, blue_noise_and_volume);
-criterion_main!(benches);
+/// criterion's entry point; in a private module because `criterion_group!` makes a `pub fn`
+/// that is no API of this bench.
+mod harness {
+    criterion::criterion_group!(benches, super::surface, super::blue_noise_and_volume);
+}
+criterion_main!(harness::benches);
