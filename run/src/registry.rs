@@ -9,6 +9,7 @@ pub fn builtin_registry() -> Registry {
     let mut reg = Registry::new();
     spherode_sampling::register_builtin(&mut reg);
     spherode_sph::register_builtin(&mut reg);
+    spherode_gpu::sph::register(&mut reg);
     spherode_render::register_builtin(&mut reg);
     spherode_export::register_builtin(&mut reg);
     reg

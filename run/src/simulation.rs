@@ -15,6 +15,7 @@ use spherode_core::{
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+use spherode_sph::SphSetup;
 
 /// What a run writes, and where; absent for a simulation that only measures.
 struct Outputs {
@@ -99,10 +100,11 @@ impl Simulation {
     }
 
     fn build(pipeline: Pipeline, reg: &Registry, resume: Option<Checkpoint>) -> Result<Simulation> {
+        let setup = SphSetup::resolve(&pipeline, reg)?;
         let c = match resume {
             Some(c) => c,
             None => {
-                let world = crate::initial_world(&pipeline)?;
+                let world = crate::initial_world(&setup)?;
                 let p = &world.particles;
                 let initial_solid_mass = (0..p.len())
                     .filter(|&i| p.phase[i] == Phase::Solid)
@@ -119,7 +121,7 @@ impl Simulation {
             }
         };
         let mut world = c.world;
-        let solver = crate::create_solver(&pipeline, reg, &mut world)?;
+        let solver = crate::create_solver(setup, reg, &mut world)?;
         Ok(Simulation {
             pipeline,
             world,

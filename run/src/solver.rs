@@ -1,21 +1,14 @@
 //! The one place a solver is made for a run.
 
 use crate::Result;
-use spherode_core::pipeline::Backend;
-use spherode_core::{Pipeline, Registry, Solver, World};
+use spherode_core::{Registry, Solver, World};
+use spherode_sph::SphSetup;
 
-/// The solver the pipeline's `sph.backend` names.
+/// The solver `setup` names (`sph.backend`, a registry stage), with `world` settled and
+/// prepared for it.
 ///
-/// The wgpu solver starts from a world the CPU solver has prepared, so both use the same
-/// boundary weights ψ (computed with the pipeline's own density kernel, plugins included).
-/// Every run, comparison and benchmark comes through here, so they all time the same solver.
-pub fn create_solver(p: &Pipeline, reg: &Registry, world: &mut World) -> Result<Box<dyn Solver>> {
-    let mut cpu = spherode_sph::CpuSolver::new(p, reg, world)?;
-    if world.step == 0 {
-        cpu.prepare(world)?;
-    }
-    Ok(match p.sph.backend {
-        Backend::Cpu => Box::new(cpu),
-        Backend::Wgpu => Box::new(spherode_gpu::sph::WgpuSolver::new(p, reg, world)?),
-    })
+/// Every run, comparison and benchmark comes through here with a set-up resolved once, so
+/// they all time the same solver and no backend reads the pipeline on its own.
+pub fn create_solver(setup: SphSetup, reg: &Registry, world: &mut World) -> Result<Box<dyn Solver>> {
+    Ok(spherode_sph::create_solver(setup, reg, world)?)
 }

@@ -472,9 +472,7 @@ fn a_pipeline_using_wendland_c2_runs_on_the_cpu_solver() {
     spherode_sph::register_builtin(&mut reg);
     load_plugins(&p.plugins, &mut reg).unwrap();
     spherode_core::pipeline::validate_stages(&p, &reg).unwrap();
-    let mut world = spherode_sph::build_world(&p, &[]).unwrap();
-    let mut solver =
-        spherode_sph::CpuSolver::new(&p, &reg, &world).expect("solver with a plugin kernel");
+    let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
     let n = world.particles.len();
     // A tank at rest settles without blowing up, with the plugin's kernel doing the density
     // and pressure work. Wendland C2 at h = 2 spacings under-counts density by ~3 % on the

@@ -24,7 +24,7 @@ pub use run::{ExportSettings, RunSettings};
 pub use sample::SampleSettings;
 pub use scene::{FluidBlock, Scene, SolidSpec};
 pub use sph::{
-    Backend, BoundaryKind, BoundarySettings, KernelRoles, PressureForm, SphSettings,
+    Backend, BoundaryKind, BoundarySettings, KernelChoice, KernelRoles, PressureForm, SphSettings,
     SurfaceTension, TimeStep,
 };
 pub use validate::{validate_physics, validate_stages};

@@ -10,12 +10,18 @@ use std::path::PathBuf;
 pub struct Scene {
     /// The tank; walls are built on its faces (m).
     pub domain: Aabb,
-    /// Particle spacing (m); fluid mass per particle is ρ0·spacing³.
+    /// Particle spacing (m); a fluid particle's mass is ρ0 over the lattice's summed kernel,
+    /// about ρ0·spacing³.
     pub spacing: f32,
     /// Boxes filled with fluid on a regular lattice.
     pub fluid: Vec<FluidBlock>,
     /// Meshes placed in the domain and filled with solid particles.
     pub solids: Vec<SolidSpec>,
+    /// Seconds of damped settling before t = 0 (0: none). Fluid is placed hydrostatically
+    /// compressed already; settling also lets the free surface, the corners and the fluid
+    /// around solids find their discrete equilibrium, so a tank starts truly at rest (an
+    /// undamped scheme keeps ringing from any start that is not).
+    pub settle: f32,
 }
 
 impl Default for Scene {
@@ -25,6 +31,7 @@ impl Default for Scene {
             spacing: 0.02,
             fluid: Vec::new(),
             solids: Vec::new(),
+            settle: 0.0,
         }
     }
 }

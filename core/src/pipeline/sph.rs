@@ -77,28 +77,73 @@ crate::string_enum! {
     }
 }
 
-/// Kernel names per role.
+/// Kernel per role. The defaults use one kernel (Monaghan's cubic spline) for density and
+/// the pressure gradient: with a consistent pair the discrete pressure force of a lattice at
+/// rest balances gravity and conserves energy, which Müller's poly6/spiky pair (still there
+/// by name) does not. Each role is a name (`"spiky"`) or a stage with params
+/// (`(kind: "wendland.c2", params: (...))`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct KernelRoles {
-    /// Density summation (Müller: poly6).
-    pub density: String,
-    /// Pressure gradient (Müller: spiky).
-    pub pressure: String,
-    /// Viscosity Laplacian (Müller: viscosity).
-    pub viscosity: String,
+    /// Density summation.
+    pub density: KernelChoice,
+    /// Pressure gradient.
+    pub pressure: KernelChoice,
+    /// Viscosity Laplacian (Müller: viscosity, whose Laplacian is positive everywhere, so
+    /// the force only dissipates).
+    pub viscosity: KernelChoice,
     /// Colour field (Müller: poly6).
-    pub surface_tension: String,
+    pub surface_tension: KernelChoice,
 }
 
 impl Default for KernelRoles {
     fn default() -> Self {
         KernelRoles {
-            density: "poly6".into(),
-            pressure: "spiky".into(),
+            density: "cubic_spline".into(),
+            pressure: "cubic_spline".into(),
             viscosity: "viscosity".into(),
             surface_tension: "poly6".into(),
         }
+    }
+}
+
+/// A kernel named by a bare string, or a full stage spec when it takes params.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum KernelChoice {
+    /// A registered kernel with its default params.
+    Name(String),
+    /// A registered kernel with params of its own (plugin kernels).
+    Spec(StageSpec),
+}
+
+impl KernelChoice {
+    /// The registered name.
+    pub fn kind(&self) -> &str {
+        match self {
+            KernelChoice::Name(n) => n,
+            KernelChoice::Spec(s) => &s.kind,
+        }
+    }
+
+    /// The params (`()` for a bare name).
+    pub fn params(&self) -> ron::Value {
+        match self {
+            KernelChoice::Name(_) => ron::Value::Unit,
+            KernelChoice::Spec(s) => s.params.clone(),
+        }
+    }
+}
+
+impl From<&str> for KernelChoice {
+    fn from(name: &str) -> Self {
+        KernelChoice::Name(name.to_string())
+    }
+}
+
+impl std::fmt::Display for KernelChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.kind())
     }
 }
 

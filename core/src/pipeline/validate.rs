@@ -14,7 +14,7 @@ pub fn validate_stages(p: &Pipeline, registry: &Registry) -> Result<()> {
         &sph.kernels.viscosity,
         &sph.kernels.surface_tension,
     ] {
-        registry.check::<KernelKind>(k)?;
+        registry.check::<KernelKind>(k.kind())?;
     }
     if let Some(s) = &p.sample {
         registry.check::<SamplerKind>(&s.sampler.kind)?;

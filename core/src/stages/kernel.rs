@@ -22,4 +22,10 @@ pub trait Kernel: Send + Sync {
     fn wgsl(&self) -> Option<Cow<'static, str>> {
         None
     }
+    /// The concrete value behind the trait object, so a solver can recognize its own
+    /// built-in kernels and monomorphize over them instead of tabulating; `None` (the
+    /// default, and every plugin) means "use the trait methods".
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        None
+    }
 }

@@ -15,4 +15,10 @@ pub trait NeighborSearch: Send + Sync {
     fn reorder_hint(&self) -> Option<&[u32]> {
         None
     }
+    /// The concrete search behind the trait object, so the solver can take a built-in by
+    /// value (and skip wall particles' lists); `None` (the default, and every plugin) keeps
+    /// the trait object.
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        None
+    }
 }

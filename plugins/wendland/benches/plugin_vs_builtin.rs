@@ -92,8 +92,7 @@ fn bench(c: &mut Criterion) {
         .warm_up_time(Duration::from_secs(2))
         .measurement_time(Duration::from_secs(8));
     for (name, p) in &variants {
-        let mut world = build_world(p, &[]).expect("world");
-        let mut solver = CpuSolver::new(p, &reg, &world).expect("solver");
+        let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).expect("world");
         group.bench_function(*name, |b| b.iter(|| solver.step(&mut world).expect("step")));
     }
     group.finish();

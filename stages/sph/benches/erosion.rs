@@ -64,8 +64,7 @@ fn erosion_vs_step(c: &mut Criterion) {
     let mut reg = Registry::new();
     spherode_sph::register_builtin(&mut reg);
     let p = pipeline();
-    let mut world = build_world(&p, &[block()]).unwrap();
-    let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
+    let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[block()]).unwrap();
     // Let the water reach the block, so the update has exposed, loaded solid to work on.
     while world.time < 0.15 {
         solver.step(&mut world).unwrap();

@@ -6,7 +6,6 @@
 use spherode_core::pipeline::load_pipeline;
 use spherode_core::{Registry, Solver};
 use spherode_sph::validation::{front_position, mean_pressure_in_band, surface_height};
-use spherode_sph::{build_world, CpuSolver};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -21,8 +20,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let p = load_pipeline(path.as_ref())?;
     let mut reg = Registry::new();
     spherode_sph::register_builtin(&mut reg);
-    let mut world = build_world(&p, &[])?;
-    let mut solver = CpuSolver::new(&p, &reg, &world)?;
+    let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[])?;
     println!(
         "particles {}  c = {:.2} m/s  h = {}",
         world.particles.len(),
@@ -39,17 +37,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let s_ = p.scene.spacing;
             let floor = p.scene.domain.min.y;
             println!(
-                "t={:.4} step={} dt={:.2e} vmax={:.3} derr={:.4} front={:.4} top={:.4} p_bottom={:.1} ms/step={:.2}",
+                "t={:.4} step={} dt={:.2e} vmax={:.5} derr={:.4} E={:.6e} front={:.4} top={:.4} p_bottom={:.1} ms/step={:.2}",
                 world.time,
                 world.step,
                 s.dt,
                 s.max_speed,
                 s.density_error,
+                energy(&world, p.sph.gravity),
                 front_position(&world),
                 surface_height(&world),
                 mean_pressure_in_band(&world, floor, floor + s_).unwrap_or(0.0),
                 s.times.total()
             );
+            if std::env::var("FAST").is_ok() {
+                let pp = &world.particles;
+                let i = (0..pp.len()).filter(|&i| pp.phase[i].is_dynamic()).max_by(|&a, &b| pp.velocity[a].length().total_cmp(&pp.velocity[b].length())).unwrap();
+                println!("   fastest {i}: x={} v={} rho={} p={}", pp.position[i], pp.velocity[i], pp.density[i], pp.pressure[i]);
+            }
         }
     }
     println!(
@@ -79,12 +83,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
         if n > 0 {
+            let y = ys / n as f64;
+            let top = surface_height(&world) as f64 + 0.5 * s_ as f64;
+            let rho_g = p.sph.rest_density as f64 * p.sph.gravity.length() as f64;
+            let want = rho_g * (top - y);
             println!(
-                "layer {layer}: y={:.4} p={:.1} (n={n})",
-                ys / n as f64,
-                sum / n as f64
+                "layer {layer}: y={y:.4} p={:.1} want={want:.1} err/ρgH={:+.4} err/want={:+.4} (n={n})",
+                sum / n as f64,
+                (sum / n as f64 - want) / (rho_g * (top - d.min.y as f64)),
+                (sum / n as f64 - want) / want,
             );
         }
     }
     Ok(())
+}
+
+/// Kinetic plus potential energy of the dynamic particles (J).
+fn energy(w: &spherode_core::World, g: glam::Vec3) -> f64 {
+    let p = &w.particles;
+    (0..p.len())
+        .filter(|&i| p.phase[i].is_dynamic())
+        .map(|i| {
+            let m = p.mass[i] as f64;
+            0.5 * m * p.velocity[i].length_squared() as f64
+                - m * glam::Vec3::from(p.position[i]).dot(g) as f64
+        })
+        .sum()
 }

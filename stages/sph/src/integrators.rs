@@ -68,11 +68,14 @@ impl Integrator for Leapfrog {
 }
 
 /// Velocity Verlet with a predicted velocity for velocity-dependent forces:
-/// x ← x + v·dt + ½a·dt², forces at (x, v + a·dt), then v ← v + ½(a + a′)·dt.
+/// x ← x + v·dt + ½a·dt², v* ← v + a·dt, forces at (x, v*), then v ← v* + ½(a′ − a)·dt.
+/// Written from v* rather than from the start-of-step v, so whatever the force evaluation
+/// did to the predicted velocity (a clamp wall reflecting it) is kept, as in the other
+/// schemes; with nothing reflected it is the textbook v + ½(a + a′)·dt.
 #[derive(Debug, Default)]
 pub struct VelocityVerlet {
-    /// Start-of-step velocities and accelerations; reused, never carried across steps.
-    scratch: Mutex<(Vec<Vec3A>, Vec<Vec3A>)>,
+    /// Start-of-step accelerations; reused, never carried across steps.
+    scratch: Mutex<Vec<Vec3A>>,
 }
 
 impl Integrator for VelocityVerlet {
@@ -81,10 +84,7 @@ impl Integrator for VelocityVerlet {
     }
 
     fn step(&self, p: &mut Particles, dt: f32, forces: &mut dyn FnMut(&mut Particles)) {
-        let mut guard = self.scratch.lock().unwrap_or_else(|e| e.into_inner());
-        let (v0, a0) = &mut *guard;
-        v0.clear();
-        v0.extend_from_slice(&p.velocity);
+        let mut a0 = self.scratch.lock().unwrap_or_else(|e| e.into_inner());
         a0.clear();
         a0.extend_from_slice(&p.acceleration);
         for_dynamic(p, |_, x, v, a| {
@@ -92,8 +92,8 @@ impl Integrator for VelocityVerlet {
             *v += a * dt;
         });
         forces(p);
-        let (v0, a0) = (&*v0, &*a0);
-        for_dynamic(p, |i, _, v, a| *v = v0[i] + (a0[i] + a) * (0.5 * dt));
+        let a0 = &*a0;
+        for_dynamic(p, |i, _, v, a| *v += (a - a0[i]) * (0.5 * dt));
     }
 }
 

@@ -3,20 +3,25 @@
 //! Neighbor searches ([`neighbors`]), kernels ([`kernels`]), equations of state ([`eos`]),
 //! integrators ([`integrators`]), the rayon solver ([`CpuSolver`]) with its forces and
 //! boundaries, the world builder ([`build_world`]), and the erosion models ([`erosion`]).
-//! [`register_builtin`] puts every stage of this crate into a registry.
+//! [`SphSetup`] is a pipeline resolved once for every backend; [`register_builtin`] puts
+//! every stage of this crate (the `cpu` backend included) into a registry.
 
+pub mod backend;
 pub mod bench;
 pub mod eos;
 pub mod erosion;
 pub mod integrators;
 pub mod kernels;
 pub mod neighbors;
+pub mod setup;
 mod solver;
 pub mod validation;
 mod world_build;
 
 pub use kernels::{KernelImpl, SphKernel, TabulatedKernel};
-pub use solver::{expected_top_speed, phase_counts, CpuSolver};
+pub use backend::{cpu_start, create_solver, settle, Backend, BackendKind, CpuBackend};
+pub use setup::{expected_top_speed, SphSetup};
+pub use solver::{phase_counts, CpuSolver};
 pub use validation::front_position;
 pub use world_build::build_world;
 
@@ -30,4 +35,5 @@ pub fn register_builtin(reg: &mut Registry) {
     eos::register(reg);
     integrators::register(reg);
     erosion::register_builtin(reg);
+    backend::register(reg);
 }

@@ -1,19 +1,22 @@
-//! Builds the world at t = 0 from a pipeline: fluid blocks on a jittered lattice, the
-//! domain's wall particles, and the sampled solids; then the walls' volume weights ψ.
+//! Builds the world at t = 0 from a resolved set-up: fluid blocks on a jittered lattice
+//! (columns at rest already compressed as hydrostatics asks), the domain's wall particles,
+//! and the sampled solids; then the walls' volume weights ψ, all with the set-up's own
+//! density kernel.
 
-use crate::kernels::KernelImpl;
+use crate::setup::SphSetup;
 use glam::{Vec3, Vec3A};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use spherode_core::pipeline::{validate_physics, BoundaryKind};
-use spherode_core::{Aabb, Error, Particles, Phase, Pipeline, PointCloud, Result, World};
+use spherode_core::pipeline::{BoundaryKind, FluidBlock};
+use spherode_core::{Aabb, EquationOfState, Error, Particles, Phase, PointCloud, Result, World};
 use std::collections::HashSet;
 
-/// The world a pipeline starts from. `solids[i]` is the point cloud of
-/// `p.scene.solids[i]`, already in world space; its particles are `Phase::Solid` with mass
-/// `material.density·spacing³` and erodible mass `mass·erodible_fraction` (in `sediment`).
-pub fn build_world(p: &Pipeline, solids: &[PointCloud]) -> Result<World> {
-    validate_physics(p)?;
+/// The world a set-up starts from. `solids[i]` is the point cloud of
+/// `scene.solids[i]`, already in world space; its particles are `Phase::Solid` with mass
+/// `material.density` times the particle volume and erodible mass `mass·erodible_fraction`
+/// (in `sediment`).
+pub fn build_world(setup: &SphSetup, solids: &[PointCloud]) -> Result<World> {
+    let p = &setup.pipeline;
     if solids.len() != p.scene.solids.len() {
         return Err(Error::Input(format!(
             "build_world got {} solid point clouds for {} scene.solids",
@@ -23,11 +26,13 @@ pub fn build_world(p: &Pipeline, solids: &[PointCloud]) -> Result<World> {
     }
     let s = p.scene.spacing;
     let rho0 = p.sph.rest_density;
+    let volume = setup.particle_volume;
     let mut particles = Particles::default();
     let solid_cells = solid_cells(solids, s);
     let mut rng = Pcg64::seed_from_u64(p.seed);
     for block in &p.scene.fluid {
         let n = lattice_counts(block.min, block.max, s);
+        let column = HydrostaticColumn::new(setup, block);
         for k in 0..n[2] {
             for j in 0..n[1] {
                 for i in 0..n[0] {
@@ -41,22 +46,18 @@ pub fn build_world(p: &Pipeline, solids: &[PointCloud]) -> Result<World> {
                     } else {
                         Vec3::ZERO
                     };
-                    let x = base + jitter;
+                    let mut x = base + jitter;
+                    x.y = column.height_of(x.y);
                     if near_solid(&solid_cells, solids, x, s) {
                         continue;
                     }
-                    particles.push(
-                        x.into(),
-                        block.velocity.into(),
-                        rho0 * s * s * s,
-                        Phase::Fluid,
-                    );
+                    particles.push(x.into(), block.velocity.into(), rho0 * volume, Phase::Fluid);
                 }
             }
         }
     }
     for (cloud, spec) in solids.iter().zip(&p.scene.solids) {
-        let m = spec.material.density * s * s * s;
+        let m = spec.material.density * volume;
         for (i, &x) in cloud.positions.iter().enumerate() {
             particles.push(x.into(), Vec3A::ZERO, m, Phase::Solid);
             let last = particles.len() - 1;
@@ -66,29 +67,111 @@ pub fn build_world(p: &Pipeline, solids: &[PointCloud]) -> Result<World> {
             }
         }
     }
-    let h = p.sph.support_ratio * s;
-    let k = KernelImpl::builtin_or_poly6(&p.sph.kernels.density, h);
+    let k = &setup.kernels.density.kernel;
     if p.sph.boundary.kind == BoundaryKind::Particles {
-        let layers = p.sph.boundary.layers;
-        let gap = wall_gap(&k, s, layers);
         push_walls(
             &mut particles,
             &p.scene.domain,
             s,
-            gap,
-            layers,
+            setup.walls.gap,
+            p.sph.boundary.layers,
             p.sph.boundary.open_top,
         );
     }
-    crate::solver::compute_psi(&k, &mut particles, h, rho0);
+    crate::solver::compute_psi(k, &mut particles, setup.radius(), rho0 * setup.walls.weight);
     Ok(World {
         particles,
         time: 0.0,
         step: 0,
-        dt: p.sph.time_step.dt,
+        dt: setup.time_step.dt,
         domain: Some(p.scene.domain),
         spacing: s,
     })
+}
+
+/// A fluid block at rest on the floor under gravity, placed in hydrostatic equilibrium.
+///
+/// A lattice of uniform density under gravity is not at rest: its lower layers must
+/// compress until the pressure carries the weight above them, and without damping that
+/// fall rings for ever. The pressure at a material point is the weight above it,
+/// p = ρ0 g (H − y0) in the block's uncompressed coordinate y0, whatever the compression;
+/// the EOS gives the density ρ(p) there, and the layer sits at y = ∫ ρ0/ρ dy0 above the
+/// block's floor, so the summed density is the EOS density of its depth from the first step
+/// (what DualSPHysics does by setting each particle's density from the EOS at its depth).
+struct HydrostaticColumn {
+    /// (y0, y) pairs: uncompressed height → placed height, every `dy` from the floor.
+    table: Vec<f32>,
+    floor: f32,
+    dy: f32,
+}
+
+impl HydrostaticColumn {
+    const STEPS: usize = 512;
+
+    fn new(setup: &SphSetup, block: &FluidBlock) -> HydrostaticColumn {
+        let sph = &setup.pipeline.sph;
+        let g = -sph.gravity.y;
+        let floor = block.min.y;
+        let on_floor = floor <= setup.pipeline.scene.domain.min.y + 0.5 * setup.spacing;
+        let vertical = sph.gravity.x == 0.0 && sph.gravity.z == 0.0;
+        let at_rest = block.velocity == Vec3::ZERO && g > 0.0 && vertical && on_floor;
+        let height = block.max.y - block.min.y;
+        if !at_rest || height <= 0.0 {
+            return HydrostaticColumn {
+                table: Vec::new(),
+                floor,
+                dy: 1.0,
+            };
+        }
+        let rho0 = sph.rest_density;
+        let dy = height / Self::STEPS as f32;
+        let density_at = |y0: f32| {
+            let p = rho0 * g * (height - y0).max(0.0);
+            eos_density(setup.eos.as_ref(), p, rho0)
+        };
+        let mut table = Vec::with_capacity(Self::STEPS + 1);
+        let mut y = 0.0f64;
+        table.push(0.0);
+        for i in 0..Self::STEPS {
+            // Midpoint rule on ∫ ρ0/ρ(y0) dy0.
+            let mid = (i as f32 + 0.5) * dy;
+            y += (dy * rho0 / density_at(mid)) as f64;
+            table.push(y as f32);
+        }
+        HydrostaticColumn { table, floor, dy }
+    }
+
+    /// Where the particle of uncompressed height `y0` sits.
+    fn height_of(&self, y0: f32) -> f32 {
+        if self.table.is_empty() {
+            return y0;
+        }
+        let u = ((y0 - self.floor) / self.dy).clamp(0.0, Self::STEPS as f32);
+        let i = (u.floor() as usize).min(Self::STEPS - 1);
+        let f = u - i as f32;
+        self.floor + self.table[i] * (1.0 - f) + self.table[i + 1] * f
+    }
+}
+
+/// The density at which `eos` gives pressure `p` (bisection on the monotone law; ρ0 for
+/// p ≤ 0).
+fn eos_density(eos: &dyn EquationOfState, p: f32, rho0: f32) -> f32 {
+    if p <= 0.0 {
+        return rho0;
+    }
+    let (mut lo, mut hi) = (rho0, 2.0 * rho0);
+    if eos.pressure(hi, rho0) < p {
+        return hi;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if eos.pressure(mid, rho0) < p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 /// Lattice points per axis that fit in [min, max] at spacing s (at least one).
@@ -132,64 +215,6 @@ fn push_walls(p: &mut Particles, d: &Aabb, s: f32, gap: f32, layers: u32, open_t
     }
 }
 
-/// The distance between the outermost fluid layer and a wall of `layers` lattice planes at
-/// which fluid at rest has its interior density under Akinci's ψ weighting.
-///
-/// Akinci's ψ_b = ρ0/Σ_k W_bk over-weights a flat wall (its particles see static neighbors on
-/// one side only), so fluid one spacing from it starts several percent over-dense and is
-/// kicked off the wall. Solving, on the lattice, Σ_fluid W + Σ_b ψ_b W = Σ_full W for the
-/// gap puts the walls where the fluid is at rest from the first step. Falls back to one
-/// spacing if no gap in [s/2, h] balances.
-fn wall_gap(k: &KernelImpl, s: f32, layers: u32) -> f32 {
-    use crate::kernels::SphKernel;
-    let h = k.radius();
-    let m = (h / s).ceil() as i32 + 1;
-    let w = |x: f32, y: f32, z: f32| {
-        let r2 = x * x + y * y + z * z;
-        k.w(r2.sqrt(), r2) as f64
-    };
-    // Sum over one lattice plane at normal offset z.
-    let plane = |z: f32| -> f64 {
-        let mut t = 0.0;
-        for i in -m..=m {
-            for j in -m..=m {
-                t += w(i as f32 * s, j as f32 * s, z);
-            }
-        }
-        t
-    };
-    // In units of ρ0: a fluid particle weighs s³ W, a wall particle V_b W with V_b = 1/Σ W.
-    let vol = (s as f64).powi(3);
-    let full: f64 = vol * (-m..=m).map(|l| plane(l as f32 * s)).sum::<f64>();
-    let half: f64 = vol * (0..=m).map(|l| plane(l as f32 * s)).sum::<f64>();
-    let layers = layers.max(1) as usize;
-    let psi: Vec<f64> = (0..layers)
-        .map(|a| {
-            1.0 / (0..layers)
-                .map(|b| plane((a as f32 - b as f32).abs() * s))
-                .sum::<f64>()
-        })
-        .collect();
-    let density = |gap: f32| {
-        half + (0..layers)
-            .map(|a| psi[a] * plane(gap + a as f32 * s))
-            .sum::<f64>()
-    };
-    let (mut lo, mut hi) = (0.5 * s, h);
-    if !(density(lo) >= full && density(hi) <= full) {
-        return s;
-    }
-    for _ in 0..40 {
-        let mid = 0.5 * (lo + hi);
-        if density(mid) > full {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
 type Cell = (i64, i64, i64);
 
 fn cell_of(x: Vec3, s: f32) -> Cell {
@@ -229,7 +254,13 @@ fn near_solid(cells: &HashSet<Cell>, solids: &[PointCloud], x: Vec3, s: f32) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use spherode_core::pipeline::FluidBlock;
+    use spherode_core::{Pipeline, Registry};
+
+    fn setup(p: &Pipeline) -> SphSetup {
+        let mut reg = Registry::new();
+        crate::register_builtin(&mut reg);
+        SphSetup::resolve(p, &reg).unwrap()
+    }
 
     #[test]
     fn block_and_walls_have_the_expected_counts() {
@@ -243,7 +274,8 @@ mod tests {
         }];
         p.sph.boundary.layers = 2;
         p.sph.boundary.open_top = true;
-        let w = build_world(&p, &[]).unwrap();
+        let setup = setup(&p);
+        let w = build_world(&setup, &[]).unwrap();
         assert_eq!(w.particles.count(Phase::Fluid), 5 * 5 * 10);
         // Open-top box: 14×14 footprint below y = 0.1, minus the 10×10 inside, over 12 rows.
         assert_eq!(
@@ -251,17 +283,34 @@ mod tests {
             14 * 14 * 12 - 10 * 10 * 10
         );
         let m = w.particles.mass[0];
-        assert!((m - 1000.0 * 1e-6).abs() < 1e-9);
+        assert!((m - 1000.0 * setup.particle_volume).abs() < 1e-9);
         let psi = w.particles.psi[w.particles.len() - 1];
         assert!(psi > 0.0 && psi.is_finite());
     }
 
+    /// A column at rest is compressed as the EOS asks: each layer sits lower than on the
+    /// uniform lattice, more so near the floor, and the compression is below a percent.
     #[test]
-    fn wall_gap_balances_the_density() {
-        let s = 0.01;
-        let k = KernelImpl::builtin_or_poly6("cubic_spline", 2.0 * s);
-        let g = wall_gap(&k, s, 1);
-        assert!(g > s && g < 1.5 * s, "{g}");
+    fn a_column_at_rest_starts_hydrostatically_compressed() {
+        let mut p = Pipeline::default();
+        p.scene.domain = Aabb::new(Vec3::ZERO, Vec3::new(0.05, 0.3, 0.05));
+        p.scene.spacing = 0.01;
+        p.scene.fluid = vec![FluidBlock {
+            min: Vec3::ZERO,
+            max: Vec3::new(0.05, 0.2, 0.05),
+            ..Default::default()
+        }];
+        let w = build_world(&setup(&p), &[]).unwrap();
+        let mut ys: Vec<f32> = (0..w.particles.len())
+            .filter(|&i| w.particles.phase[i] == Phase::Fluid)
+            .map(|i| w.particles.position[i].y)
+            .collect();
+        ys.sort_by(f32::total_cmp);
+        ys.dedup();
+        assert_eq!(ys.len(), 20);
+        let gaps: Vec<f32> = ys.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(gaps.windows(2).all(|g| g[1] >= g[0]), "layers closer near the floor");
+        assert!(gaps[0] < 0.01 && gaps[0] > 0.0099 * 0.99, "{gaps:?}");
     }
 
     #[test]
@@ -283,7 +332,8 @@ mod tests {
             normals: vec![Vec3::Y],
             colors: None,
         };
-        let w = build_world(&p, &[cloud]).unwrap();
+        let setup = setup(&p);
+        let w = build_world(&setup, &[cloud]).unwrap();
         assert_eq!(w.particles.count(Phase::Solid), 1);
         assert!(w.particles.count(Phase::Fluid) < 1000);
         let i = w
@@ -292,8 +342,8 @@ mod tests {
             .iter()
             .position(|&ph| ph == Phase::Solid)
             .unwrap();
-        assert!((w.particles.mass[i] - 1600.0 * 1e-6).abs() < 1e-9);
+        assert!((w.particles.mass[i] - 1600.0 * setup.particle_volume).abs() < 1e-9);
         assert_eq!(w.particles.sediment[i], w.particles.mass[i]);
-        assert!(build_world(&p, &[]).is_err());
+        assert!(build_world(&setup, &[]).is_err());
     }
 }

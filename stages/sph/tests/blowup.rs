@@ -4,7 +4,6 @@
 mod common;
 
 use spherode_core::{Error, Solver};
-use spherode_sph::{build_world, CpuSolver};
 
 #[test]
 fn guard_fires_on_an_unstable_setting() {
@@ -19,8 +18,7 @@ fn guard_fires_on_an_unstable_setting() {
     p.sph.time_step.adaptive = false;
     p.sph.time_step.dt = 2e-3;
     let reg = common::registry();
-    let mut world = build_world(&p, &[]).unwrap();
-    let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
+    let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
     let mut err = None;
     for _ in 0..200 {
         if let Err(e) = solver.step(&mut world) {
@@ -62,8 +60,7 @@ fn a_stable_run_passes_the_guard() {
     let mut p = common::pipeline("dam_break");
     p.scene.domain.max.x = 0.12;
     let reg = common::registry();
-    let mut world = build_world(&p, &[]).unwrap();
-    let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
+    let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
     for _ in 0..30 {
         solver.step(&mut world).unwrap();
     }

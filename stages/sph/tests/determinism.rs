@@ -5,7 +5,7 @@ mod common;
 
 use glam::Vec3;
 use spherode_core::{Pipeline, Solver, World};
-use spherode_sph::{build_world, CpuSolver};
+use spherode_sph::CpuSolver;
 
 fn scene() -> Pipeline {
     let mut p = common::pipeline("dam_break");
@@ -21,8 +21,7 @@ fn run(p: &Pipeline, threads: usize, steps: u64) -> World {
         .unwrap();
     pool.install(|| {
         let reg = common::registry();
-        let mut world = build_world(p, &[]).unwrap();
-        let mut solver = CpuSolver::new(p, &reg, &world).unwrap();
+        let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
         for _ in 0..steps {
             solver.step(&mut world).unwrap();
         }
@@ -72,8 +71,7 @@ fn all_searches_and_integrators_give_identical_or_sane_runs() {
 fn resume_equals_uninterrupted() {
     let p = scene();
     let reg = common::registry();
-    let mut world = build_world(&p, &[]).unwrap();
-    let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
+    let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
     for _ in 0..20 {
         solver.step(&mut world).unwrap();
     }
@@ -81,7 +79,7 @@ fn resume_equals_uninterrupted() {
     let text = ron::to_string(&world).unwrap();
     let mut resumed: World = ron::from_str(&text).unwrap();
     assert_eq!(resumed, world, "World round-trips through RON exactly");
-    let mut fresh = CpuSolver::new(&p, &reg, &resumed).unwrap();
+    let mut fresh = CpuSolver::from_pipeline(&p, &reg).unwrap();
     for _ in 0..15 {
         solver.step(&mut world).unwrap();
         fresh.step(&mut resumed).unwrap();
@@ -97,8 +95,7 @@ fn resume_equals_uninterrupted() {
 fn prepare_fills_a_fresh_world_without_stepping_it() {
     let p = scene();
     let reg = common::registry();
-    let mut world = build_world(&p, &[]).unwrap();
-    let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
+    let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
     world.particles.psi.iter_mut().for_each(|x| *x = 0.0);
     solver.prepare(&mut world).unwrap();
     assert_eq!((world.step, world.time), (0, 0.0));

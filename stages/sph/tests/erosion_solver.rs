@@ -81,7 +81,12 @@ fn the_solid_material_sets_the_solver_model_critical_stress() {
 /// ρ0 / Σ_k W_bk over static neighbours with the density kernel `kernel`.
 fn psi_error(w: &World, kernel: &str) -> f32 {
     use spherode_sph::{KernelImpl, SphKernel};
-    let k = KernelImpl::builtin_or_poly6(kernel, 2.0 * SPACING);
+    let mut reg = spherode_core::Registry::new();
+    spherode_sph::register_builtin(&mut reg);
+    let stage = reg
+        .create::<spherode_core::registry::KernelKind>(kernel, &ron::Value::Unit)
+        .unwrap();
+    let k = KernelImpl::from_kernel(stage.as_ref(), 2.0 * SPACING);
     let q = &w.particles;
     let fixed: Vec<usize> = (0..q.len()).filter(|&i| !q.phase[i].is_dynamic()).collect();
     let mut worst = 0.0f32;

@@ -6,7 +6,6 @@
 mod common;
 
 use spherode_core::{Phase, Solver, World};
-use spherode_sph::{build_world, CpuSolver};
 
 /// A pressure gauge in the middle of the floor: the downward force the fluid exerts on the
 /// floor particles at least two spacings from the side walls, over their area (s² each).
@@ -53,8 +52,7 @@ fn interior_slope(w: &World, lo: glam::Vec3, hi: glam::Vec3, s: f32, top: f32) -
 fn tank_settles_to_hydrostatic_pressure() {
     let p = common::pipeline("hydrostatic");
     let reg = common::registry();
-    let mut world = build_world(&p, &[]).unwrap();
-    let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
+    let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
     let (d, s) = (p.scene.domain, p.scene.spacing);
     let block = &p.scene.fluid[0];
     let height = (block.max.y - block.min.y) as f64;

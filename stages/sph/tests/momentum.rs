@@ -6,20 +6,20 @@ mod common;
 use glam::Vec3;
 use spherode_core::{Phase, Solver};
 use spherode_sph::validation::momentum;
-use spherode_sph::{build_world, CpuSolver};
+use spherode_sph::CpuSolver;
 
 #[test]
 fn momentum_is_conserved_over_100_steps() {
     let p = common::free_blob(8, Vec3::new(0.3, -0.1, 0.2));
     let reg = common::registry();
-    let mut world = build_world(&p, &[]).unwrap();
+    let (mut world, _) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
     // Random-ish velocities on top of the drift, so the fluid actually works on itself.
     for i in 0..world.particles.len() {
         let s = (i as f32 * 0.618).fract() - 0.5;
         world.particles.velocity[i] += glam::Vec3A::new(s, -s * 0.5, s * 0.25);
     }
     assert_eq!(world.particles.count(Phase::Boundary), 0);
-    let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
+    let mut solver = CpuSolver::from_pipeline(&p, &reg).unwrap();
     let p0 = momentum(&world);
     let scale: f64 = (0..world.particles.len())
         .map(|i| world.particles.mass[i] as f64 * world.particles.velocity[i].length() as f64)

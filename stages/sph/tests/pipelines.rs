@@ -4,7 +4,6 @@ mod common;
 
 use spherode_core::pipeline::{validate_physics, validate_stages};
 use spherode_core::Phase;
-use spherode_sph::{build_world, CpuSolver};
 
 #[test]
 fn sph_pipelines_parse_validate_and_build() {
@@ -13,8 +12,7 @@ fn sph_pipelines_parse_validate_and_build() {
         let p = common::pipeline(name);
         validate_physics(&p).unwrap_or_else(|e| panic!("{name}: {e}"));
         validate_stages(&p, &reg).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let world = build_world(&p, &[]).unwrap();
-        CpuSolver::new(&p, &reg, &world).unwrap();
+        let (world, _) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
         if name == "bench_32k" {
             assert_eq!(world.particles.count(Phase::Fluid), 32_768);
             assert_eq!(p.sph.support_ratio * p.scene.spacing, 0.05);
@@ -33,8 +31,7 @@ fn surface_tension_rounds_the_drop() {
     use spherode_core::Solver;
     let p = common::pipeline("drop");
     let reg = common::registry();
-    let mut world = build_world(&p, &[]).unwrap();
-    let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
+    let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
     // Spread of the distance from the centre among surface particles: a cube's corners stick
     // out (√3 × the face distance); a sphere has one radius.
     let roundness = |w: &spherode_core::World| {

@@ -36,10 +36,9 @@ fn undamped_still_water_with_a_consistent_density_kernel_does_not_speed_up() {
     p.sph.artificial_viscosity = 0.0;
     p.sph.xsph = 0.0;
     p.sph.kernels.density = "cubic_spline".into();
-    let mut w = spherode_sph::build_world(&p, &[]).unwrap();
     let mut reg = spherode_core::Registry::new();
     spherode_sph::register_builtin(&mut reg);
-    let mut solver = spherode_sph::CpuSolver::new(&p, &reg, &w).unwrap();
+    let (mut w, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
     let mut early = None;
     while w.time < 0.4 {
         solver.step(&mut w).unwrap();

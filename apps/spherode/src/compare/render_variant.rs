@@ -72,7 +72,7 @@ fn scene_splats(p: &Pipeline, reg: &Registry) -> anyhow::Result<(SplatCloud, sph
         let bounds = cloud.bounds();
         return Ok((spherode_render::splats_from_cloud(&cloud, None), bounds));
     }
-    let world = initial_world(p)?;
+    let world = initial_world(&spherode_sph::SphSetup::resolve(p, reg)?)?;
     let frame = Frame {
         index: 0,
         time: 0.0,

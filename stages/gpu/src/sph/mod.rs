@@ -5,20 +5,21 @@
 //! Particle arrays stay on the device between steps; [`Solver::sync`] copies them back when
 //! a frame is written, and checks them for blow-ups then.
 
+mod backend;
 mod buffers;
 mod params;
 mod passes;
 mod shader;
+
+pub use backend::{register, WgpuBackend};
 
 use buffers::{download, Buffers};
 use params::Params;
 use passes::Passes;
 use shader::KernelSources;
 use spherode_core::pipeline::{BoundaryKind, PressureForm};
-use spherode_core::registry::EosKind;
-use spherode_core::{
-    Aabb, Error, PhaseTimes, Pipeline, Registry, Result, Solver, StepStats, Vec3, Vec3A, World,
-};
+use spherode_core::{Aabb, Error, PhaseTimes, Result, Solver, StepStats, Vec3, Vec3A, World};
+use spherode_sph::setup::{BlowUpGuard, SphSetup, TimeStepRule};
 use std::time::Instant;
 
 /// Entries in the equation-of-state table (pressure against density).
@@ -31,26 +32,31 @@ pub struct WgpuSolver {
     ctx: &'static crate::GpuContext,
     buffers: Buffers,
     passes: Passes,
+    params: Params,
     dt: f32,
     n: usize,
-    max_speed_limit: f32,
+    time_step: TimeStepRule,
+    guard: BlowUpGuard,
     rest_density: f32,
+    /// The fastest speed seen at the last read-back, which the time-step rule is fed.
+    last_max_speed: f32,
 }
 
 impl WgpuSolver {
-    /// Uploads `world` and builds the pipelines; refuses settings the GPU loop lacks.
-    pub fn new(p: &Pipeline, reg: &Registry, world: &World) -> Result<WgpuSolver> {
-        unsupported(p)?;
+    /// Uploads `world` and builds the pipelines from `setup`; refuses settings the GPU loop
+    /// lacks, naming their keys.
+    pub fn new(setup: SphSetup, world: &World) -> Result<WgpuSolver> {
+        unsupported(&setup)?;
         let ctx = crate::context()?;
+        let p = &setup.pipeline;
         let sph = &p.sph;
-        let h = sph.support_ratio * p.scene.spacing;
+        let h = setup.h;
         let rest = sph.rest_density;
-        let eos = reg.create::<EosKind>(&sph.eos.kind, &sph.eos.params)?;
         let (rho_lo, rho_hi) = (0.5 * rest, 2.0 * rest);
         let table: Vec<f32> = (0..EOS_TABLE_LEN)
             .map(|k| {
                 let rho = rho_lo + (rho_hi - rho_lo) * k as f32 / (EOS_TABLE_LEN - 1) as f32;
-                eos.pressure(rho, rest)
+                setup.eos.pressure(rho, rest)
             })
             .collect();
 
@@ -66,23 +72,11 @@ impl WgpuSolver {
         let dims = (size / cell).ceil().as_uvec3().max(glam::UVec3::ONE);
         let cells = (dims.x * dims.y * dims.z) as usize;
         let n = world.particles.len();
-
-        let c = eos.speed_of_sound(rest).max(1e-6);
-        let ts = &sph.time_step;
-        let mut dt = if ts.adaptive {
-            let mut dt = ts.cfl * h / c;
-            if sph.viscosity > 0.0 {
-                dt = dt.min(0.125 * h * h * rest / sph.viscosity);
-            }
-            let g = sph.gravity.length();
-            if g > 0.0 {
-                dt = dt.min(0.25 * (h / g).sqrt());
-            }
-            dt
+        let dt = if setup.time_step.adaptive {
+            world.dt.clamp(setup.time_step.min_dt, setup.time_step.max_dt)
         } else {
-            ts.dt
+            setup.time_step.dt
         };
-        dt = dt.clamp(ts.min_dt, ts.max_dt);
 
         let params = Params {
             origin: [bounds.min.x, bounds.min.y, bounds.min.z, cell],
@@ -97,18 +91,20 @@ impl WgpuSolver {
             fluid: [h, rest, sph.viscosity, sph.boundary.friction],
             eos: [rho_lo, rho_hi, EOS_TABLE_LEN as f32, 0.0],
         };
-        let k = &sph.kernels;
-        let kernels = KernelSources::new(reg, &k.density, &k.pressure, &k.viscosity)?;
+        let kernels = KernelSources::new(&setup.kernels)?;
         let buffers = Buffers::upload(ctx, world, cells, &table)?;
         let passes = Passes::new(ctx, &kernels, &buffers, &params)?;
         Ok(WgpuSolver {
             ctx,
             buffers,
             passes,
+            params,
             dt,
             n,
-            max_speed_limit: sph.max_speed,
+            time_step: setup.time_step,
+            guard: setup.guard,
             rest_density: rest,
+            last_max_speed: world.particles.max_speed(),
         })
     }
 
@@ -118,30 +114,38 @@ impl WgpuSolver {
     }
 }
 
-/// The GPU loop covers the core of the method; settings it would ignore are refused.
-fn unsupported(p: &Pipeline) -> Result<()> {
+/// The GPU loop covers the core of the method; settings it would ignore are refused, each
+/// by its pipeline key.
+fn unsupported(setup: &SphSetup) -> Result<()> {
+    let p = &setup.pipeline;
     let s = &p.sph;
     let mut missing = Vec::new();
     if s.surface_tension.coefficient > 0.0 {
-        missing.push("surface tension");
+        missing.push("sph.surface_tension.coefficient (surface tension)");
     }
     if s.xsph > 0.0 {
-        missing.push("XSPH");
+        missing.push("sph.xsph (XSPH)");
     }
     if s.artificial_viscosity > 0.0 {
-        missing.push("artificial viscosity");
+        missing.push("sph.artificial_viscosity");
     }
     if s.boundary.kind == BoundaryKind::Clamp {
-        missing.push("clamp boundaries");
+        missing.push("sph.boundary.kind \"clamp\"");
     }
     if p.erosion.is_some() {
         missing.push("erosion");
+    }
+    if setup.integrator.name() != "symplectic_euler" {
+        missing.push("sph.integrator (the GPU integrates with \"symplectic_euler\" only)");
+    }
+    if setup.search.name() != "sorted_grid" {
+        missing.push("sph.neighbor_search (the GPU builds its own counting-sort grid: use \"sorted_grid\")");
     }
     if missing.is_empty() {
         Ok(())
     } else {
         Err(Error::Invalid(format!(
-            "the wgpu backend does not support {}; use sph.backend \"cpu\" or switch them off",
+            "the wgpu backend does not support {}; use sph.backend \"cpu\" or change them",
             missing.join(", ")
         )))
     }
@@ -171,6 +175,7 @@ impl Solver for WgpuSolver {
         world.dt = self.dt;
         Ok(StepStats {
             dt: self.dt,
+            max_speed: self.last_max_speed,
             times,
             ..StepStats::default()
         })
@@ -194,27 +199,14 @@ impl Solver for WgpuSolver {
                 p.density[i] = self.rest_density;
             }
         }
-        for i in 0..self.n {
-            let (x, v) = (p.position[i], p.velocity[i]);
-            let reason = if !x.is_finite() || !v.is_finite() {
-                Some("non-finite position or velocity".to_string())
-            } else if v.length() > self.max_speed_limit {
-                Some(format!(
-                    "speed {:.3} m/s exceeds sph.max_speed {}",
-                    v.length(),
-                    self.max_speed_limit
-                ))
-            } else {
-                None
-            };
-            if let Some(reason) = reason {
-                return Err(Error::BlowUp {
-                    step: world.step,
-                    time: world.time,
-                    particle: i,
-                    reason,
-                });
-            }
+        self.guard.check(p, world.step, world.time)?;
+        // The time-step rule, fed the speed read back now; the next frame's steps use it.
+        self.last_max_speed = p.max_speed();
+        let dt = self.time_step.next(self.last_max_speed, 0.0, world.step, world.time)?;
+        if dt != self.dt {
+            self.dt = dt;
+            self.params.gravity[3] = dt;
+            self.passes.write_params(self.ctx, &self.params);
         }
         Ok(())
     }

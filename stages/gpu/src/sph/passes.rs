@@ -24,10 +24,15 @@ pub struct Passes {
     density: Pass,
     forces: Pass,
     integrate: Pass,
-    _params: wgpu::Buffer,
+    params: wgpu::Buffer,
 }
 
 impl Passes {
+    /// Replaces the constants every pass reads (a new dt); queued before the next step.
+    pub fn write_params(&self, ctx: &GpuContext, params: &Params) {
+        ctx.queue.write_buffer(&self.params, 0, bytemuck::bytes_of(params));
+    }
+
     /// Compiles every pass and binds it to the buffers.
     pub fn new(
         ctx: &GpuContext,
@@ -42,7 +47,7 @@ impl Passes {
             d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("sph params"),
                 contents: bytemuck::bytes_of(params),
-                usage: wgpu::BufferUsages::UNIFORM,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             })
         })?;
         let make = |name: &'static str, buffers: &[&wgpu::Buffer], workgroups: u32| {
@@ -102,7 +107,7 @@ impl Passes {
                 &[&b.pos, &b.vel, &b.phase, &b.acc],
                 per(n, 256),
             )?,
-            _params: uniform,
+            params: uniform,
         })
     }
 

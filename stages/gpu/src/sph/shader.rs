@@ -1,7 +1,7 @@
 //! Assembling each pass's WGSL: the shared header, the kernels the pipeline chose, the pass.
 
-use spherode_core::registry::KernelKind;
-use spherode_core::{Error, Kernel, Registry, Result};
+use spherode_core::{Error, Result};
+use spherode_sph::setup::{KernelSet, ResolvedKernel};
 
 /// The kernel functions each pass may call, by role.
 pub struct KernelSources {
@@ -9,32 +9,32 @@ pub struct KernelSources {
 }
 
 impl KernelSources {
-    /// Looks up the WGSL of the kernels chosen for density, pressure and viscosity, giving
-    /// each kernel's functions a prefix of its own so that two roles may share one kernel and
-    /// two kernels may not collide.
-    pub fn new(reg: &Registry, density: &str, pressure: &str, viscosity: &str) -> Result<Self> {
+    /// The WGSL of the kernels resolved for density, pressure and viscosity, each kernel's
+    /// functions given a prefix of its own so that two roles may share one kernel and two
+    /// kernels may not collide.
+    pub fn new(kernels: &KernelSet) -> Result<Self> {
         let mut wgsl = String::new();
         let mut included: Vec<String> = Vec::new();
-        let mut prefix_of = |name: &str, wgsl: &mut String| -> Result<String> {
+        let mut prefix_of = |k: &ResolvedKernel, wgsl: &mut String| -> Result<String> {
             let prefix = format!("k{}_", included.len());
-            if let Some(pos) = included.iter().position(|n| n == name) {
+            if let Some(pos) = included.iter().position(|n| *n == k.name) {
                 return Ok(format!("k{pos}_"));
             }
-            let kernel: Box<dyn Kernel> = reg.create::<KernelKind>(name, &ron::Value::Unit)?;
-            let src = kernel.wgsl().ok_or_else(|| {
+            let src = k.wgsl.as_deref().ok_or_else(|| {
                 Error::Invalid(format!(
-                    "kernel '{name}' has no WGSL, so the wgpu backend cannot use it; pick another kernel or backend \"cpu\""
+                    "kernel '{}' has no WGSL, so the wgpu backend cannot use it; pick another kernel or sph.backend \"cpu\"",
+                    k.name
                 ))
             })?;
-            wgsl.push_str(&format!("// kernel '{name}'\n"));
+            wgsl.push_str(&format!("// kernel '{}'\n", k.name));
             wgsl.push_str(&src.replace("kernel_", &prefix));
             wgsl.push('\n');
-            included.push(name.to_string());
+            included.push(k.name.clone());
             Ok(prefix)
         };
-        let d = prefix_of(density, &mut wgsl)?;
-        let p = prefix_of(pressure, &mut wgsl)?;
-        let v = prefix_of(viscosity, &mut wgsl)?;
+        let d = prefix_of(&kernels.density, &mut wgsl)?;
+        let p = prefix_of(&kernels.pressure, &mut wgsl)?;
+        let v = prefix_of(&kernels.viscosity, &mut wgsl)?;
         wgsl.push_str(&format!(
             "fn density_w(r: f32, h: f32) -> f32 {{ return {d}w(r, h); }}\n\
              fn pressure_grad_w(r: vec3<f32>, h: f32) -> vec3<f32> {{ return {p}grad_w(r, h); }}\n\

@@ -1,10 +1,11 @@
 //! The kernel chosen for a role, as a closed enum: static dispatch (a predictable match, no
 //! virtual call) for the roles the solver does not monomorphize over.
 
-use super::{CubicSpline, FixedKernel, Poly6, SphKernel, Spiky, TabulatedKernel, ViscosityKernel};
+use super::{
+    BuiltinKernel, CubicSpline, FixedKernel, Poly6, SphKernel, Spiky, TabulatedKernel,
+    ViscosityKernel,
+};
 use glam::Vec3A;
-use spherode_core::registry::KernelKind;
-use spherode_core::{Registry, Result};
 
 /// One of the built-in kernels at a fixed h, or a tabulated plugin kernel.
 #[derive(Debug, Clone)]
@@ -22,29 +23,25 @@ pub enum KernelImpl {
 }
 
 impl KernelImpl {
-    /// The kernel called `name` at support radius `h`: a built-in by name, anything else
-    /// created through the registry (a plugin) and tabulated.
-    pub fn resolve(name: &str, h: f32, registry: &Registry) -> Result<KernelImpl> {
-        Ok(match name {
-            Poly6::NAME => KernelImpl::Poly6(Poly6::new(h)),
-            Spiky::NAME => KernelImpl::Spiky(Spiky::new(h)),
-            ViscosityKernel::NAME => KernelImpl::Viscosity(ViscosityKernel::new(h)),
-            CubicSpline::NAME => KernelImpl::CubicSpline(CubicSpline::new(h)),
-            other => {
-                let k = registry.create::<KernelKind>(other, &ron::Value::Unit)?;
-                KernelImpl::Tabulated(TabulatedKernel::from_kernel(k.as_ref(), h))
+    /// `kernel` at support radius `h`: a built-in (recognized by its type, not its name) as
+    /// its fixed-h struct, so the solver monomorphizes over it; any other kernel (a plugin's)
+    /// sampled once into a table.
+    pub fn from_kernel(kernel: &dyn spherode_core::Kernel, h: f32) -> KernelImpl {
+        if let Some(any) = spherode_core::Kernel::as_any(kernel) {
+            if any.is::<BuiltinKernel<Poly6>>() {
+                return KernelImpl::Poly6(Poly6::new(h));
             }
-        })
-    }
-
-    /// A built-in kernel by name without a registry (set-up code); poly6 for other names.
-    pub fn builtin_or_poly6(name: &str, h: f32) -> KernelImpl {
-        match name {
-            Spiky::NAME => KernelImpl::Spiky(Spiky::new(h)),
-            ViscosityKernel::NAME => KernelImpl::Viscosity(ViscosityKernel::new(h)),
-            CubicSpline::NAME => KernelImpl::CubicSpline(CubicSpline::new(h)),
-            _ => KernelImpl::Poly6(Poly6::new(h)),
+            if any.is::<BuiltinKernel<Spiky>>() {
+                return KernelImpl::Spiky(Spiky::new(h));
+            }
+            if any.is::<BuiltinKernel<ViscosityKernel>>() {
+                return KernelImpl::Viscosity(ViscosityKernel::new(h));
+            }
+            if any.is::<BuiltinKernel<CubicSpline>>() {
+                return KernelImpl::CubicSpline(CubicSpline::new(h));
+            }
         }
+        KernelImpl::Tabulated(TabulatedKernel::from_kernel(kernel, h))
     }
 }
 

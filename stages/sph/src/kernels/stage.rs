@@ -38,6 +38,10 @@ impl<K: FixedKernel> Kernel for BuiltinKernel<K> {
     fn wgsl(&self) -> Option<Cow<'static, str>> {
         Some(Cow::Borrowed(K::WGSL))
     }
+
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
+    }
 }
 
 #[cfg(test)]

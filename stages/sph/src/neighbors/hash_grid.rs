@@ -200,4 +200,8 @@ impl NeighborSearch for HashGrid {
     fn find(&mut self, positions: &[Vec3A], radius: f32, out: &mut Neighborhoods) {
         self.find_where(positions, radius, &|_| true, out);
     }
+
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(self)
+    }
 }

@@ -1,10 +1,10 @@
 //! The neighbor search the solver runs: a built-in by value (so it can skip wall particles'
 //! lists), or a plugin's search as a trait object (one call per step, never per pair).
 
-use super::{BruteForce, GridParams, HashGrid, SortedGrid};
+use super::{BruteForce, HashGrid, SortedGrid};
 use glam::Vec3A;
 use spherode_core::pipeline::StageSpec;
-use spherode_core::registry::{parse_params, NeighborSearchKind};
+use spherode_core::registry::NeighborSearchKind;
 use spherode_core::{NeighborSearch, Neighborhoods, Registry, Result};
 
 /// One of the built-in searches, or any registered one.
@@ -20,18 +20,28 @@ pub enum SearchImpl {
 }
 
 impl SearchImpl {
-    /// The search a pipeline names.
+    /// The search a pipeline names, created through the registry; a built-in comes back by
+    /// value (so the solver can skip wall particles' lists), anything else stays boxed.
     pub fn from_spec(spec: &StageSpec, registry: &Registry) -> Result<SearchImpl> {
-        let grid = |name| parse_params::<GridParams>("neighbor_search", name, &spec.params);
-        Ok(match spec.kind.as_str() {
-            "brute_force" => {
-                registry.check::<NeighborSearchKind>("brute_force")?;
-                SearchImpl::BruteForce(BruteForce::default())
+        let boxed = registry.create::<NeighborSearchKind>(&spec.kind, &spec.params)?;
+        Ok(SearchImpl::from_boxed(boxed))
+    }
+
+    /// Takes a built-in search out of its box by value; any other search stays a trait
+    /// object.
+    pub fn from_boxed(mut boxed: Box<dyn NeighborSearch>) -> SearchImpl {
+        if let Some(any) = boxed.as_any_mut() {
+            if let Some(s) = any.downcast_mut::<SortedGrid>() {
+                return SearchImpl::SortedGrid(std::mem::take(s));
             }
-            "hash_grid" => SearchImpl::HashGrid(HashGrid::new(grid("hash_grid")?)?),
-            "sorted_grid" => SearchImpl::SortedGrid(SortedGrid::new(grid("sorted_grid")?)?),
-            other => SearchImpl::Other(registry.create::<NeighborSearchKind>(other, &spec.params)?),
-        })
+            if let Some(s) = any.downcast_mut::<HashGrid>() {
+                return SearchImpl::HashGrid(std::mem::take(s));
+            }
+            if let Some(s) = any.downcast_mut::<BruteForce>() {
+                return SearchImpl::BruteForce(std::mem::take(s));
+            }
+        }
+        SearchImpl::Other(boxed)
     }
 
     /// The registered name.

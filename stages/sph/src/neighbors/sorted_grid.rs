@@ -259,4 +259,8 @@ impl NeighborSearch for SortedGrid {
     fn reorder_hint(&self) -> Option<&[u32]> {
         self.has_hint.then_some(&self.order[..])
     }
+
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(self)
+    }
 }

@@ -1,10 +1,9 @@
 //! The solver's numbers, resolved once from the pipeline at set-up.
 
-use crate::eos::TaitParams;
+use crate::setup::{wall_viscosity, SphSetup};
 use glam::Vec3A;
-use spherode_core::pipeline::{BoundaryKind, PressureForm, StageSpec};
-use spherode_core::registry::EosKind;
-use spherode_core::{Aabb, EquationOfState, Phase, Pipeline, Registry, Result};
+use spherode_core::pipeline::{BoundaryKind, PressureForm};
+use spherode_core::{Aabb, Phase};
 
 /// Everything the per-particle loops read, by value (cheap to copy into closures).
 #[derive(Debug, Clone, Copy)]
@@ -15,7 +14,8 @@ pub(crate) struct Config {
     pub radius: f32,
     /// Fluid rest density ρ0.
     pub rho0: f32,
-    /// Particle volume spacing³ (m³): rest density of a particle is its mass over this.
+    /// Particle volume 1/Σ W on the rest lattice (m³): a particle's rest density is its
+    /// mass over this.
     pub volume: f32,
     /// Dynamic viscosity μ.
     pub mu: f32,
@@ -43,6 +43,8 @@ pub(crate) struct Config {
     pub open_top: bool,
     /// Clamp restitution.
     pub restitution: f32,
+    /// κ of the wall weights ψ_b = κ ρ0 / Σ W.
+    pub wall_weight: f32,
 }
 
 impl Config {
@@ -58,31 +60,32 @@ impl Config {
     }
 }
 
-/// The speed the scene can reach by falling: √(2 g H) over the tallest fluid column, plus
-/// the fastest initial block velocity (at least 1 m/s, for scenes without gravity).
-pub fn expected_top_speed(p: &Pipeline) -> f32 {
-    let g = p.sph.gravity.length();
-    let floor = p.scene.domain.min.y;
-    let mut v: f32 = 0.0;
-    for b in &p.scene.fluid {
-        let fall = (b.max.y - floor).max(0.0);
-        v = v.max((2.0 * g * fall).sqrt() + b.velocity.length());
-    }
-    v.max(1.0)
-}
-
-/// Builds the pipeline's EOS; a `tait` without a speed of sound gets 10× the expected top
-/// speed.
-pub fn create_eos(p: &Pipeline, registry: &Registry) -> Result<Box<dyn EquationOfState>> {
-    let spec: &StageSpec = &p.sph.eos;
-    if spec.kind == "tait" {
-        let mut params: TaitParams =
-            spherode_core::registry::parse_params("eos", "tait", &spec.params)?;
-        if params.speed_of_sound.is_none() {
-            params.speed_of_sound = Some(10.0 * expected_top_speed(p));
-            registry.check::<EosKind>("tait")?;
-            return Ok(Box::new(crate::eos::Tait::new(params)?));
+impl Config {
+    /// The numbers of `setup`, as the per-particle loops read them.
+    pub fn from_setup(setup: &SphSetup) -> Config {
+        let p = &setup.pipeline;
+        let sph = &p.sph;
+        let b = &sph.boundary;
+        let c = setup.speed_of_sound;
+        Config {
+            h: setup.h,
+            radius: setup.radius(),
+            rho0: sph.rest_density,
+            volume: setup.particle_volume,
+            mu: sph.viscosity,
+            wall_mu: wall_viscosity(p, setup.h, c),
+            alpha: sph.artificial_viscosity,
+            c,
+            sigma: sph.surface_tension.coefficient,
+            threshold: sph.surface_tension.threshold,
+            gravity: sph.gravity.into(),
+            xsph: sph.xsph,
+            form: sph.pressure_form,
+            boundary: b.kind,
+            domain: p.scene.domain,
+            open_top: b.open_top,
+            restitution: b.restitution,
+            wall_weight: setup.walls.weight,
         }
     }
-    registry.create::<EosKind>(&spec.kind, &spec.params)
 }

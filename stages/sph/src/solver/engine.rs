@@ -95,14 +95,15 @@ impl Engine {
             &self.density_k,
             p,
             self.cfg.radius,
-            self.cfg.rho0,
+            self.cfg.rho0 * self.cfg.wall_weight,
             &mut self.psi_grid,
             &mut self.psi_nbrs,
         );
     }
 }
 
-/// ψ_b = ρ0 / Σ_k W(x_b − x_k) over static neighbors, with a search of its own (set-up only).
+/// ψ_b = `rho0` / Σ_k W(x_b − x_k) over static neighbors (pass κ ρ0 for calibrated walls), with
+/// a search of its own (set-up only).
 pub(crate) fn compute_psi(k: &KernelImpl, p: &mut Particles, radius: f32, rho0: f32) {
     let mut grid = SortedGrid::default();
     let mut nb = Neighborhoods::default();

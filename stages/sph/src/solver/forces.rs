@@ -14,9 +14,11 @@ use spherode_core::pipeline::PressureForm;
 use spherode_core::{Neighborhoods, Particles};
 
 /// Acceleration of dynamic particle i from static particle b at offset `d` = x_i − x_b:
-/// −(ρ0_i/ρ0) ψ_b (p_i/ρ_i²) ∇W_ib (Akinci's boundary pressure) plus wall friction in the
-/// form of eq. 14 with the wall's volume ψ_b/ρ0 and zero wall velocity. The same function
-/// gives the reaction on b, so the two cancel exactly.
+/// −(ρ0_i/ρ0) ψ_b (p_i/ρ_i²) ∇W_ib, Akinci et al. 2012's boundary pressure (the gradient of
+/// the wall's share of the summed density, so with it the scheme conserves energy; ψ_b is
+/// calibrated, [`crate::setup::WallModel`], so a flat wall pushes as the fluid it replaces),
+/// plus wall friction in the form of eq. 14 with the wall's volume ψ_b/ρ0 and zero wall
+/// velocity. The same function gives the reaction on b, so the two cancel exactly.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn wall_accel<P: SphKernel, V: SphKernel>(
@@ -155,21 +157,32 @@ pub(crate) fn traction_pass<P: SphKernel, V: SphKernel>(
                 continue;
             }
             let d = xi - p.position[b];
-            let a = wall_accel(kp, kv, cfg, d, d.length(), p.psi[b], pi, ri, rest_i, vi);
+            let a = wall_accel(
+                kp,
+                kv,
+                cfg,
+                d,
+                d.length(),
+                p.psi[b],
+                pi,
+                ri,
+                rest_i,
+                vi,
+            );
             p.traction[b] -= a * mi;
         }
     }
 }
 
-/// XSPH (Monaghan 1989): v_i += ε Σ_j (m_j / ρ̄_ij)(v_j − v_i) W_ij, computed into `out`
-/// and then added, so every particle sees the old velocities. Only pairs of one phase are
+/// XSPH (Monaghan 1989): the velocity correction ε Σ_j (m_j / ρ̄_ij)(v_j − v_i) W_ij of each
+/// particle, into `out`; the solver moves positions by it and leaves velocities alone. Only pairs of one phase are
 /// smoothed: XSPH keeps a continuum's particles moving together, but the slip of sediment
 /// grains through water is physical (resisted by viscosity, not erased); applied across
 /// phases, ε = 0.5 would halve a sinking grain's velocity relative to the water every step.
 pub(crate) fn xsph_pass<D: SphKernel>(
     k: &D,
     nb: &Neighborhoods,
-    p: &mut Particles,
+    p: &Particles,
     eps: f32,
     out: &mut Vec<Vec3A>,
 ) {
@@ -194,10 +207,6 @@ pub(crate) fn xsph_pass<D: SphKernel>(
             }
             *o *= eps;
         });
-    p.velocity
-        .par_iter_mut()
-        .zip(out.par_iter())
-        .for_each(|(v, o)| *v += *o);
 }
 
 #[cfg(test)]
@@ -223,9 +232,9 @@ mod tests {
         }
         nb.offsets = vec![0, 3, 6, 9];
         let mut buf = Vec::new();
-        xsph_pass(&Poly6::new(2.0 * s), &nb, &mut p, 0.5, &mut buf);
-        assert!(p.velocity[0].x < 1.0 && p.velocity[1].x > 0.0);
-        assert!((p.velocity[0].x + p.velocity[1].x - 1.0).abs() < 1e-6);
-        assert_eq!(p.velocity[2], -Vec3A::Y);
+        xsph_pass(&Poly6::new(2.0 * s), &nb, &p, 0.5, &mut buf);
+        assert!(buf[0].x < 0.0 && buf[1].x > 0.0);
+        assert!((buf[0].x + buf[1].x).abs() < 1e-6, "the pair's mean is kept");
+        assert_eq!(buf[2], Vec3A::ZERO);
     }
 }

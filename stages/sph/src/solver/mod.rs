@@ -11,34 +11,31 @@ mod config;
 mod density;
 mod engine;
 mod forces;
+mod settle;
 mod timestep;
 
-pub use config::expected_top_speed;
 pub(crate) use engine::compute_psi;
 
-use crate::kernels::{KernelImpl, SphKernel};
-use crate::neighbors::SearchImpl;
+use crate::setup::{BlowUpGuard, SphSetup, TimeStepRule};
 use crate::with_kernel;
 use config::Config;
 use engine::Engine;
 use glam::Vec3A;
 use spherode_core::particles::PermuteScratch;
-use spherode_core::pipeline::{SphSettings, TimeStep};
-use spherode_core::registry::IntegratorKind;
 use spherode_core::{
-    Aabb, ErosionContext, ErosionModel, Error, Integrator, Phase, Pipeline, Registry, Result,
-    Solver, StepStats, World,
+    ErosionContext, ErosionModel, Error, Integrator, Phase, Registry, Result, Solver, StepStats,
+    World,
 };
 use std::time::Instant;
 
-/// The rayon SPH solver, built from a pipeline and a registry.
+/// The rayon SPH solver, built from a resolved [`SphSetup`].
 pub struct CpuSolver {
     engine: Engine,
     integrator: Box<dyn Integrator>,
     erosion: Option<Box<dyn ErosionModel>>,
     erosion_ctx: ErosionContext,
-    time_step: TimeStep,
-    max_speed: f32,
+    time_step: TimeStepRule,
+    guard: BlowUpGuard,
     reorder_every: u32,
     xsph: Vec<Vec3A>,
     permute: PermuteScratch,
@@ -48,92 +45,54 @@ pub struct CpuSolver {
 }
 
 impl CpuSolver {
-    /// Builds the solver the pipeline describes: kernels per role (built-ins monomorphized,
-    /// others tabulated), the neighbor search, EOS, integrator and erosion model.
-    pub fn new(p: &Pipeline, registry: &Registry, world: &World) -> Result<CpuSolver> {
-        let sph: &SphSettings = &p.sph;
-        let spacing = if world.spacing > 0.0 {
-            world.spacing
-        } else {
-            p.scene.spacing
+    /// The solver for `setup`: its kernels (built-ins monomorphized, others tabulated),
+    /// search, EOS, integrator, erosion model and time-step rule, as resolved.
+    pub fn new(setup: SphSetup) -> CpuSolver {
+        let cfg = Config::from_setup(&setup);
+        let sph = &setup.pipeline.sph;
+        let erosion_ctx = ErosionContext {
+            h: setup.h,
+            spacing: setup.spacing,
+            rest_density: sph.rest_density,
+            viscosity: sph.viscosity,
+            gravity: sph.gravity,
         };
-        let h = sph.support_ratio * spacing;
-        let k = &sph.kernels;
-        let density_k = KernelImpl::resolve(&k.density, h, registry)?;
-        let pressure_k = KernelImpl::resolve(&k.pressure, h, registry)?;
-        let viscosity_k = KernelImpl::resolve(&k.viscosity, h, registry)?;
-        let tension_k = KernelImpl::resolve(&k.surface_tension, h, registry)?;
-        let radius = [&density_k, &pressure_k, &viscosity_k, &tension_k]
-            .iter()
-            .map(|k| k.radius())
-            .fold(h, f32::max);
-        let eos = config::create_eos(p, registry)?;
-        let domain: Aabb = world.domain.unwrap_or(p.scene.domain);
-        let b = &sph.boundary;
-        let c = eos.speed_of_sound(sph.rest_density);
-        // Monaghan's artificial viscosity acts like a kinematic viscosity α ℓ c / 10 in 3D
-        // (ℓ = h/2); wall friction scales the fluid's whole effective viscosity, so
-        // friction = 1 is a no-slip wall as viscous as the bulk.
-        let effective_mu =
-            sph.viscosity + sph.rest_density * sph.artificial_viscosity * 0.5 * h * c / 10.0;
-        let cfg = Config {
-            h,
-            radius,
-            rho0: sph.rest_density,
-            volume: spacing * spacing * spacing,
-            mu: sph.viscosity,
-            wall_mu: b.friction * effective_mu,
-            alpha: sph.artificial_viscosity,
-            c,
-            sigma: sph.surface_tension.coefficient,
-            threshold: sph.surface_tension.threshold,
-            gravity: sph.gravity.into(),
-            xsph: sph.xsph,
-            form: sph.pressure_form,
-            boundary: b.kind,
-            domain,
-            open_top: b.open_top,
-            restitution: b.restitution,
-        };
-        let integrator =
-            registry.create::<IntegratorKind>(&sph.integrator.kind, &sph.integrator.params)?;
-        // Through `create_model`, so the scene's solid material (critical stress,
-        // erodibility) reaches the model where its params leave them out.
-        let erosion = crate::erosion::create_model(registry, p)?;
+        let reorder_every = sph.reorder_every;
+        let k = setup.kernels;
         let engine = Engine {
             cfg,
-            search: SearchImpl::from_spec(&sph.neighbor_search, registry)?,
+            search: setup.search,
             nbrs: Default::default(),
-            density_k,
-            pressure_k,
-            viscosity_k,
-            tension_k,
-            eos,
+            density_k: k.density.kernel,
+            pressure_k: k.pressure.kernel,
+            viscosity_k: k.viscosity.kernel,
+            tension_k: k.surface_tension.kernel,
+            eos: setup.eos,
             touches: Vec::new(),
             aux: Vec::new(),
             times: Default::default(),
             psi_grid: Default::default(),
             psi_nbrs: Default::default(),
         };
-        Ok(CpuSolver {
+        CpuSolver {
             engine,
-            integrator,
-            erosion,
-            erosion_ctx: ErosionContext {
-                h,
-                spacing,
-                rest_density: sph.rest_density,
-                viscosity: sph.viscosity,
-                gravity: sph.gravity,
-            },
-            time_step: sph.time_step,
-            max_speed: sph.max_speed,
-            reorder_every: sph.reorder_every,
+            integrator: setup.integrator,
+            erosion: setup.erosion,
+            erosion_ctx,
+            time_step: setup.time_step,
+            guard: setup.guard,
+            reorder_every,
             xsph: Vec::new(),
             permute: PermuteScratch::default(),
             stats_buf: Vec::new(),
             primed: false,
-        })
+        }
+    }
+
+    /// Resolves `p` through `registry` and builds the solver: the one-call form for tests
+    /// and tools that need no other backend.
+    pub fn from_pipeline(p: &spherode_core::Pipeline, registry: &Registry) -> Result<CpuSolver> {
+        Ok(CpuSolver::new(SphSetup::resolve(p, registry)?))
     }
 
     /// The neighbor lists of the last force evaluation (wall particles' lists are empty).
@@ -151,6 +110,11 @@ impl CpuSolver {
         self.engine.cfg.h
     }
 
+    /// The time-step rule this solver follows.
+    pub fn time_step_rule(&self) -> &TimeStepRule {
+        &self.time_step
+    }
+
     /// Computes densities, pressures and forces for `world` as it is, without stepping
     /// (what the first step does for a fresh world); useful to inspect a state.
     pub fn evaluate(&mut self, world: &mut World) {
@@ -166,8 +130,10 @@ impl CpuSolver {
         }
         if world.step == 0 {
             self.engine.compute_psi(&mut world.particles);
-            self.engine.evaluate(&mut world.particles);
         }
+        // A checkpointed world carries its forces; evaluating it again gives the same bits
+        // and rebuilds the neighbor lists the next step's XSPH drift reads.
+        self.engine.evaluate(&mut world.particles);
         self.primed = true;
         Ok(())
     }
@@ -189,6 +155,30 @@ impl CpuSolver {
         }
         self.engine.times.neighbors += t.elapsed().as_secs_f64() * 1e3;
     }
+
+    /// Monaghan's XSPH as he wrote it: the position update moves with the smoothed velocity
+    /// v + ε Σ (m_j/ρ̄_ij)(v_j − v_i) W_ij while the momentum equation keeps v itself, so it
+    /// regularizes particle motion without damping the flow (and its effect per simulated
+    /// second does not grow as the step shrinks). Uses the lists of the last evaluation,
+    /// which belong to the current positions.
+    fn xsph_drift(&mut self, world: &mut World, dt: f32) {
+        let engine = &mut self.engine;
+        if engine.cfg.xsph <= 0.0 || engine.nbrs.len() != world.particles.len() {
+            return;
+        }
+        let t = Instant::now();
+        let (nb, eps) = (&engine.nbrs, engine.cfg.xsph);
+        let (p, buf) = (&mut world.particles, &mut self.xsph);
+        with_kernel!(&engine.density_k, |k| forces::xsph_pass(k, nb, p, eps, buf));
+        let phase = &p.phase;
+        p.position
+            .iter_mut()
+            .zip(buf.iter())
+            .zip(phase.iter())
+            .filter(|(_, ph)| ph.is_dynamic())
+            .for_each(|((x, dv), _)| *x += *dv * dt);
+        engine.times.forces += t.elapsed().as_secs_f64() * 1e3;
+    }
 }
 
 impl Solver for CpuSolver {
@@ -206,17 +196,6 @@ impl Solver for CpuSolver {
         if world.particles.is_empty() {
             return Err(Error::Input("the world has no particles".into()));
         }
-        if world.step.checked_rem(self.reorder_every as u64) == Some(0) {
-            self.reorder(world);
-        }
-        if !self.primed {
-            // A fresh world (step 0) has no forces yet; a checkpointed one carries them.
-            if world.step == 0 {
-                self.engine.compute_psi(&mut world.particles);
-                self.engine.evaluate(&mut world.particles);
-            }
-            self.primed = true;
-        }
         let dt = if self.time_step.adaptive {
             world.dt
         } else {
@@ -225,19 +204,25 @@ impl Solver for CpuSolver {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(Error::Invalid(format!("time step {dt} is not positive")));
         }
+        if !self.primed {
+            // A fresh world (step 0) has no ψ or forces yet; a checkpointed one carries them,
+            // and evaluating it again rebuilds the neighbor lists bit for bit.
+            if world.step == 0 {
+                self.engine.compute_psi(&mut world.particles);
+            }
+            self.engine.evaluate(&mut world.particles);
+            self.primed = true;
+        }
+        self.xsph_drift(world, dt);
+        if world.step.checked_rem(self.reorder_every as u64) == Some(0) {
+            self.reorder(world);
+        }
         let engine = &mut self.engine;
         self.integrator
             .step(&mut world.particles, dt, &mut |p| engine.evaluate(p));
-        if engine.cfg.xsph > 0.0 {
-            let t = Instant::now();
-            let (nb, eps) = (&engine.nbrs, engine.cfg.xsph);
-            let (p, buf) = (&mut world.particles, &mut self.xsph);
-            with_kernel!(&engine.density_k, |k| forces_xsph(k, nb, p, eps, buf));
-            engine.times.forces += t.elapsed().as_secs_f64() * 1e3;
-        }
         world.time += dt as f64;
         world.step += 1;
-        timestep::guard(&world.particles, self.max_speed, world.step, world.time)?;
+        self.guard.check(&world.particles, world.step, world.time)?;
 
         let mut stats = StepStats {
             dt,
@@ -256,14 +241,7 @@ impl Solver for CpuSolver {
             self.engine.times.erosion += t.elapsed().as_secs_f64() * 1e3;
         }
         let (v_max, a_max) = timestep::extremes(&world.particles);
-        world.dt = timestep::next_dt(
-            &self.time_step,
-            &self.engine.cfg,
-            v_max,
-            a_max,
-            world.step,
-            world.time,
-        )?;
+        world.dt = self.time_step.next(v_max, a_max, world.step, world.time)?;
         stats.max_speed = v_max;
         stats.density_error =
             timestep::density_error(&world.particles, &self.engine.cfg, &mut self.stats_buf);
@@ -274,16 +252,6 @@ impl Solver for CpuSolver {
         stats.times = times;
         Ok(stats)
     }
-}
-
-fn forces_xsph<K: SphKernel>(
-    k: &K,
-    nb: &spherode_core::Neighborhoods,
-    p: &mut spherode_core::Particles,
-    eps: f32,
-    buf: &mut Vec<Vec3A>,
-) {
-    forces::xsph_pass(k, nb, p, eps, buf);
 }
 
 /// Counts particles of each phase (fluid, solid, sediment, boundary).

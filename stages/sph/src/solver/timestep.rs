@@ -1,45 +1,8 @@
-//! After a step: the blow-up guard, the statistics, and the next adaptive time step.
+//! After a step: the extremes the time-step rule needs, and the density error.
 
 use super::config::Config;
 use rayon::prelude::*;
-use spherode_core::pipeline::TimeStep;
-use spherode_core::{Error, Particles, Phase, Result};
-
-/// Fails with [`Error::BlowUp`] naming the first dynamic particle whose position or velocity
-/// is not finite or whose speed exceeds `max_speed`.
-pub(crate) fn guard(p: &Particles, max_speed: f32, step: u64, time: f64) -> Result<()> {
-    let bad = (0..p.len())
-        .into_par_iter()
-        .with_min_len(2048)
-        .find_first(|&i| {
-            p.phase[i].is_dynamic()
-                && !(p.position[i].is_finite()
-                    && p.velocity[i].is_finite()
-                    && p.velocity[i].length_squared() <= max_speed * max_speed)
-        });
-    match bad {
-        None => Ok(()),
-        Some(i) => {
-            let (x, v) = (p.position[i], p.velocity[i]);
-            let reason = if !x.is_finite() {
-                format!("position is not finite ({x})")
-            } else if !v.is_finite() {
-                format!("velocity is not finite ({v})")
-            } else {
-                format!(
-                    "speed {:.3} m/s exceeds sph.max_speed = {max_speed} m/s",
-                    v.length()
-                )
-            };
-            Err(Error::BlowUp {
-                step,
-                time,
-                particle: i,
-                reason,
-            })
-        }
-    }
-}
+use spherode_core::{Particles, Phase};
 
 /// Largest speed and acceleration among dynamic particles (exact, order independent).
 pub(crate) fn extremes(p: &Particles) -> (f32, f32) {
@@ -83,41 +46,4 @@ pub(crate) fn density_error(p: &Particles, cfg: &Config, buf: &mut Vec<(f64, u32
     } else {
         (s / k as f64) as f32
     }
-}
-
-/// The next step: CFL λ·ℓ/max(c, v_max) with ℓ = h/2 the smoothing length, the force limit
-/// 0.25·√(ℓ/a_max) and the viscous limit 0.125·ℓ²ρ0/μ, clamped to `max_dt`; a step below
-/// `min_dt` means the run has become unstable.
-pub(crate) fn next_dt(
-    ts: &TimeStep,
-    cfg: &Config,
-    v_max: f32,
-    a_max: f32,
-    step: u64,
-    time: f64,
-) -> Result<f32> {
-    if !ts.adaptive {
-        return Ok(ts.dt);
-    }
-    let l = 0.5 * cfg.h;
-    let mut dt = ts.cfl * l / cfg.c.max(v_max).max(1e-6);
-    if a_max > 0.0 {
-        dt = dt.min(0.25 * (l / a_max).sqrt());
-    }
-    let nu = (cfg.mu.max(cfg.wall_mu)) / cfg.rho0;
-    if nu > 0.0 {
-        dt = dt.min(0.125 * l * l / nu);
-    }
-    if dt.is_nan() || dt < ts.min_dt {
-        return Err(Error::BlowUp {
-            step,
-            time,
-            particle: 0,
-            reason: format!(
-                "adaptive time step {dt:e} s fell below min_dt = {:e} s",
-                ts.min_dt
-            ),
-        });
-    }
-    Ok(dt.min(ts.max_dt))
 }

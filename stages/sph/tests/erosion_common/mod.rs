@@ -222,11 +222,9 @@ pub fn bed_cloud() -> spherode_core::PointCloud {
 
 /// The world and solver for `p` with the bed of [`bed_cloud`].
 pub fn solver_for(p: &spherode_core::Pipeline) -> (World, spherode_sph::CpuSolver) {
-    let world = spherode_sph::build_world(p, &[bed_cloud()]).unwrap();
     let mut reg = spherode_core::Registry::new();
     spherode_sph::register_builtin(&mut reg);
-    let solver = spherode_sph::CpuSolver::new(p, &reg, &world).unwrap();
-    (world, solver)
+    spherode_sph::cpu_start(p, &reg, &[bed_cloud()]).unwrap()
 }
 
 /// Steps until `t` simulated seconds, summing the erosion the steps report.

@@ -66,7 +66,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                         }
                         a = a + mu * pj.w * (vj - vi) / (rpj.x * rpi.x) * lap;
                     } else {
-                        // Static particle: mirrored pressure and wall friction (Akinci 2012).
+                        // Static particle of (calibrated) mass ψ: Akinci 2012's boundary
+                        // pressure, the gradient of the wall's share of the density, and
+                        // wall friction.
                         a = a - pj.w * pi_term * grad;
                         a = a + friction * mu * pj.w * (vj - vi) / (rest * rpi.x) * lap;
                     }
