@@ -1,5 +1,6 @@
 //! `spherode bench render`: splats per second for every renderer on the same scene.
 
+use crate::out::outln;
 use spherode_core::pipeline::StageSpec;
 use spherode_core::registry::RendererKind;
 use spherode_core::{Error, Lighting, Registry};
@@ -55,16 +56,18 @@ pub fn run(args: &BenchRenderArgs, registry: &Registry) -> anyhow::Result<()> {
         Ok(c) => c.describe(),
         Err(e) => format!("none ({e})"),
     };
-    println!(
+    outln!(
         "render bench: {} splats at {}x{}, GPU adapter: {adapter}",
-        args.splats, args.width, args.height
-    );
+        args.splats,
+        args.width,
+        args.height
+    )?;
     for name in names {
         let spec = StageSpec::named(&name);
         let mut renderer = match registry.create::<RendererKind>(&spec.kind, &spec.params) {
             Ok(r) => r,
             Err(Error::Gpu(msg)) => {
-                println!("{name:>16}: skipped ({msg})");
+                outln!("{name:>16}: skipped ({msg})")?;
                 continue;
             }
             Err(e) => return Err(e.into()),
@@ -85,12 +88,12 @@ pub fn run(args: &BenchRenderArgs, registry: &Registry) -> anyhow::Result<()> {
         let cpu_note = cpu
             .map(|c| format!(", {:.0} ms CPU/frame", c * 1e3))
             .unwrap_or_default();
-        println!(
+        outln!(
             "{name:>16}: {:8.1} ms/frame (mean {:.1}{cpu_note}), {:8.2} M splats/s",
             best * 1e3,
             mean * 1e3,
             args.splats as f64 / best / 1e6
-        );
+        )?;
     }
     Ok(())
 }

@@ -1,5 +1,6 @@
 //! `spherode bench sample`: samples per second of every registered sampler on one mesh.
 
+use crate::out::outln;
 use spherode_core::registry::SamplerKind;
 use spherode_core::{NormalSource, Registry, SampleRequest};
 use std::path::PathBuf;
@@ -53,17 +54,20 @@ pub fn run(args: &BenchSampleArgs, registry: &Registry) -> anyhow::Result<()> {
     } else {
         args.only.clone()
     };
-    println!(
+    outln!(
         "{}: {} triangles, {} threads, best of {}",
         args.mesh.display(),
         mesh.triangles.len(),
         pool.current_num_threads(),
         args.repeat.max(1)
-    );
-    println!(
+    )?;
+    outln!(
         "{:<14} {:>10} {:>10} {:>14}",
-        "sampler", "points", "seconds", "M samples/s"
-    );
+        "sampler",
+        "points",
+        "seconds",
+        "M samples/s"
+    )?;
     for name in names {
         let sampler = registry.create::<SamplerKind>(&name, &ron::Value::Unit)?;
         let count = match name.as_str() {
@@ -85,10 +89,10 @@ pub fn run(args: &BenchSampleArgs, registry: &Registry) -> anyhow::Result<()> {
             best = best.min(t0.elapsed().as_secs_f64());
             points = s.cloud.len();
         }
-        println!(
+        outln!(
             "{name:<14} {points:>10} {best:>10.4} {:>14.2}",
             points as f64 / best / 1e6
-        );
+        )?;
     }
     Ok(())
 }

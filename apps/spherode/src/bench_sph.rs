@@ -1,6 +1,7 @@
 //! `spherode bench sph`: solver throughput on the benchmark scene for each neighbor search,
 //! with the split by phase, at one or more particle counts.
 
+use crate::out::outln;
 use spherode_core::registry::NeighborSearchKind;
 use spherode_core::{Neighborhoods, Phase, PhaseTimes, Registry};
 use spherode_run::Simulation;
@@ -34,17 +35,17 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
         Some(path) => spherode_core::pipeline::load_pipeline(path)?,
         None => bench::bench_32k()?,
     };
-    println!(
+    outln!(
         "{} rayon threads; {} timed steps after {} warm-up steps",
         rayon::current_num_threads(),
         args.steps,
         args.warmup
-    );
-    println!(
+    )?;
+    outln!(
         "{:>9} {:>9} {:>13} {:>9} {:>12} {:>10} | ms/step: {:>9} {:>8} {:>8} {:>9} | {:>8} | {:>12}",
         "fluid", "total", "search", "steps/s", "Mpart-st/s", "ns/pt-st", "neighbors", "density", "forces", "integrate",
         "find ms", "cpu ms/step"
-    );
+    )?;
     for &n in &args.particles {
         let p0 = bench::scaled(&base, n);
         for search in &args.neighbor_search {
@@ -77,7 +78,7 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
             sim.sync()?;
             let h = p.sph.support_ratio * p.scene.spacing;
             let find_ms = time_find(registry, &p.sph.neighbor_search, &sim.world, h)?;
-            println!(
+            outln!(
                 "{:>9} {:>9} {:>13} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>9.2} | {:>8.2} | {:>12}",
                 fluid,
                 sim.world.particles.len(),
@@ -91,7 +92,7 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                 per(times.integrate + times.erosion),
                 find_ms,
                 cpu_ms.map(|c| format!("{c:.2}")).unwrap_or_else(|| "n/a".into()),
-            );
+            )?;
         }
     }
     Ok(())

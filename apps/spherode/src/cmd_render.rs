@@ -1,6 +1,7 @@
 //! `spherode render CLOUD.ply`: draw any PLY point cloud to a PNG.
 
-use anyhow::Context;
+use crate::out::outln;
+use crate::output_path;
 use glam::Vec3;
 use spherode_core::pipeline::{CameraSpec, RenderSettings, StageSpec};
 use spherode_core::Registry;
@@ -60,6 +61,11 @@ fn parse_vec3(s: &str) -> Result<Vec3, String> {
 /// Reads the cloud, makes splats, renders with the chosen renderer (falling back to
 /// `cpu_splat` without a GPU, with a warning) and writes the PNG.
 pub fn run(args: &RenderArgs, registry: &Registry, quiet: bool) -> anyhow::Result<()> {
+    let out = args
+        .output
+        .clone()
+        .unwrap_or_else(|| args.cloud.with_extension("png"));
+    output_path::check(&out, &args.cloud)?;
     let cloud = spherode_export::read_cloud_ply(&args.cloud)?;
     if cloud.is_empty() {
         anyhow::bail!("{}: the cloud has no points", args.cloud.display());
@@ -102,14 +108,9 @@ pub fn run(args: &RenderArgs, registry: &Registry, quiet: bool) -> anyhow::Resul
     let start = Instant::now();
     let image = renderer.render(&splats, &camera, &settings.lighting)?;
     let took = start.elapsed();
-    let out = args
-        .output
-        .clone()
-        .unwrap_or_else(|| args.cloud.with_extension("png"));
-    spherode_render::write_png(&out, &image)
-        .with_context(|| format!("writing {}", out.display()))?;
+    spherode_render::write_png(&out, &image)?;
     if !quiet {
-        println!(
+        outln!(
             "{}: {} splats{} with {} at {}x{} in {:.1} ms",
             out.display(),
             splats.len(),
@@ -118,7 +119,7 @@ pub fn run(args: &RenderArgs, registry: &Registry, quiet: bool) -> anyhow::Resul
             image.width,
             image.height,
             took.as_secs_f64() * 1e3
-        );
+        )?;
     }
     Ok(())
 }

@@ -1,5 +1,7 @@
 //! `spherode sample MESH.obj -n N [--sampler NAME] ... -o OUT.ply`: a mesh to a point cloud.
 
+use crate::out::outln;
+use crate::output_path;
 use anyhow::Context;
 use indicatif::ProgressBar;
 use spherode_core::registry::SamplerKind;
@@ -44,6 +46,15 @@ fn parse_normals(s: &str) -> Result<NormalSource, String> {
 
 /// Samples `args.mesh`, writes the PLY and prints a one-line summary.
 pub fn run(args: &SampleArgs, registry: &Registry, quiet: bool) -> anyhow::Result<()> {
+    let output = args.output.clone().unwrap_or_else(|| {
+        let stem = args
+            .mesh
+            .file_stem()
+            .map(|s| s.to_os_string())
+            .unwrap_or_else(|| "cloud".into());
+        PathBuf::from(stem).with_extension("ply")
+    });
+    output_path::check(&output, &args.mesh)?;
     let params: ron::Value = ron::from_str(&args.params)
         .with_context(|| format!("--params is not RON: {}", args.params))?;
     let sampler = registry.create::<SamplerKind>(&args.sampler, &params)?;
@@ -54,14 +65,6 @@ pub fn run(args: &SampleArgs, registry: &Registry, quiet: bool) -> anyhow::Resul
         seed: args.seed,
         normals: args.normals,
     };
-    let output = args.output.clone().unwrap_or_else(|| {
-        let stem = args
-            .mesh
-            .file_stem()
-            .map(|s| s.to_os_string())
-            .unwrap_or_else(|| "cloud".into());
-        PathBuf::from(stem).with_extension("ply")
-    });
 
     // Sampling is one call, so long runs get a spinner rather than a bar.
     let long = args.count >= 2_000_000
@@ -93,7 +96,7 @@ pub fn run(args: &SampleArgs, registry: &Registry, quiet: bool) -> anyhow::Resul
         .min_distance
         .map(|d| format!(", min distance {d:.6}"))
         .unwrap_or_default();
-    println!(
+    outln!(
         "{}: {} points with {} from {} triangles ({} used, {} skipped) in {:.3} s ({:.2} M points/s){min}; wrote {}",
         args.mesh.display(),
         sampled.cloud.len(),
@@ -104,6 +107,6 @@ pub fn run(args: &SampleArgs, registry: &Registry, quiet: bool) -> anyhow::Resul
         secs,
         sampled.cloud.len() as f64 / secs.max(1e-9) / 1e6,
         output.display()
-    );
+    )?;
     Ok(())
 }

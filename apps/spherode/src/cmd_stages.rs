@@ -1,5 +1,6 @@
 //! `spherode stages`: what the registry holds, so users know the names a pipeline may use.
 
+use crate::out::outln;
 use spherode_core::{Origin, Registry};
 
 /// Prints every stage by kind, with its origin for plugin stages.
@@ -8,13 +9,13 @@ pub fn run(reg: &Registry) -> anyhow::Result<()> {
     for info in reg.list() {
         if info.kind != kind {
             kind = info.kind;
-            println!("{kind}:");
+            outln!("{kind}:")?;
         }
         let origin = match &info.origin {
             Origin::Builtin => String::new(),
             Origin::Plugin(p) => format!("  [plugin {}]", p.display()),
         };
-        println!("  {:<22} {}{}", info.name, info.summary, origin);
+        outln!("  {:<22} {}{}", info.name, info.summary, origin)?;
     }
     Ok(())
 }

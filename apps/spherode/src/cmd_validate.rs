@@ -1,5 +1,6 @@
 //! `spherode validate`: fail fast on a broken pipeline before a long run.
 
+use crate::out::outln;
 use crate::pipeline_input::load_checked;
 use spherode_core::Registry;
 use std::path::PathBuf;
@@ -17,7 +18,7 @@ pub struct ValidateArgs {
 /// Loads, resolves and checks the pipeline, then prints it with every default filled in.
 pub fn run(args: &ValidateArgs, reg: &mut Registry) -> anyhow::Result<()> {
     let p = load_checked(&args.pipeline, &args.sets, reg)?;
-    println!("{}", p.to_ron());
+    outln!("{}", p.to_ron())?;
     eprintln!("{}: ok", args.pipeline.display());
     Ok(())
 }

@@ -8,6 +8,10 @@ mod cmd_sample;
 mod cmd_stages;
 mod cmd_validate;
 mod compare;
+mod exit;
+mod out;
+mod out_dir;
+mod output_path;
 mod pipeline_input;
 mod progress;
 mod registry;
@@ -72,13 +76,7 @@ fn main() -> ExitCode {
         }));
     }
     let cli = Cli::parse();
-    match dispatch(cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::FAILURE
-        }
-    }
+    exit::report(dispatch(cli))
 }
 
 fn dispatch(cli: Cli) -> anyhow::Result<()> {

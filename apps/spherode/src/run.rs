@@ -1,5 +1,7 @@
 //! `spherode run`: a pipeline from t = 0 (or a checkpoint) to its end, with outputs on disk.
 
+use crate::exit::Interrupted;
+use crate::out_dir;
 use crate::pipeline_input::load_checked;
 use crate::progress;
 use crate::sample_pipeline;
@@ -27,25 +29,30 @@ pub struct RunArgs {
     /// Continue the run in DIR from its last checkpoint.
     #[arg(long, value_name = "DIR", conflicts_with = "pipeline")]
     pub resume: Option<PathBuf>,
+    /// Empty the output folder first when it holds anything other than a run of this same
+    /// pipeline (without it such a folder is refused).
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
 }
 
-/// Runs the pipeline; Ctrl-C writes a checkpoint and stops cleanly.
+/// Runs the pipeline; Ctrl-C writes a checkpoint and stops with [`Interrupted`] (exit 130).
 pub fn run(args: &RunArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()> {
     let (pipeline, out, resume) = match &args.resume {
         Some(dir) => {
-            let p = load_checked(&dir.join("pipeline.ron"), &args.sets, reg)?;
+            let p = load_checked(&dir.join(out_dir::PIPELINE_FILE), &args.sets, reg)?;
             let c = checkpoint::load(dir)?;
             (p, dir.clone(), Some(c))
         }
         None => {
             let path = args.pipeline.as_ref().expect("clap requires a pipeline");
             let p = load_checked(path, &args.sets, reg)?;
-            let out = args
-                .out
-                .clone()
-                .unwrap_or_else(|| PathBuf::from("out").join(&p.name));
-            std::fs::create_dir_all(&out).with_context(|| format!("{}", out.display()))?;
-            write_bytes_atomic(&out.join("pipeline.ron"), p.to_ron().as_bytes())?;
+            let out = match &args.out {
+                Some(dir) => dir.clone(),
+                None => out_dir::default_for(&p)?,
+            };
+            let ron = p.to_ron();
+            out_dir::prepare(&out, &ron, path, &p, args.force, quiet)?;
+            write_bytes_atomic(&out.join(out_dir::PIPELINE_FILE), ron.as_bytes())?;
             (p, out, None)
         }
     };
@@ -108,13 +115,13 @@ pub fn run(args: &RunArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()
         )
     })?;
     if !end.completed {
-        eprintln!(
+        return Err(Interrupted(format!(
             "interrupted at t = {:.4} s (step {}); checkpoint written. Continue with: spherode run --resume {}",
             sim.world.time,
             sim.world.step,
             out.display()
-        );
-        return Ok(());
+        ))
+        .into());
     }
     if let (Some(msg), false) = (&end.video, quiet) {
         eprintln!("{msg}");

@@ -1,5 +1,7 @@
 //! The CLI as a user meets it: exit codes, messages, and every shipped pipeline validating.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -180,4 +182,107 @@ fn missing_file_is_an_error_not_a_panic() {
     let (_, err) = text(&o);
     assert!(err.contains("does_not_exist.ron"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
+}
+
+/// Runs spherode with its stdout on a pipe whose reader is already gone, so the first write
+/// fails with a broken pipe, every time.
+fn spherode_into_closed_pipe(args: &[&str]) -> Output {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    Command::new(env!("CARGO_BIN_EXE_spherode"))
+        .args(args)
+        .current_dir(root())
+        .stdout(writer)
+        .output()
+        .expect("spherode runs")
+}
+
+/// `spherode ARGS | head -1`, as a shell runs it; returns spherode's output (stderr) and
+/// status, and head's one line.
+fn spherode_into_head(args: &[&str]) -> (Output, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_spherode"))
+        .args(args)
+        .current_dir(root())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let head = Command::new("head")
+        .arg("-1")
+        .stdin(child.stdout.take().unwrap())
+        .output()
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    (o, String::from_utf8_lossy(&head.stdout).into())
+}
+
+#[test]
+fn a_closed_stdout_pipe_ends_quietly_with_exit_0() {
+    for args in [
+        &["stages"][..],
+        &["validate", "pipelines/dam_break.ron"][..],
+    ] {
+        let o = spherode_into_closed_pipe(args);
+        let (_, err) = text(&o);
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(!err.contains("Broken pipe"), "{args:?}: {err}");
+        assert!(!err.contains("error"), "{args:?}: {err}");
+
+        let (o, first) = spherode_into_head(args);
+        let (_, err) = text(&o);
+        assert_eq!(o.status.code(), Some(0), "{args:?} | head -1: {err}");
+        assert!(
+            !err.contains("panicked") && !err.contains("Broken pipe"),
+            "{err}"
+        );
+        assert!(!first.is_empty(), "{args:?} | head -1 printed nothing");
+    }
+}
+
+#[test]
+fn a_full_stdout_is_an_error_naming_stdout() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        eprintln!("no /dev/full here; skipped");
+        return;
+    };
+    let o = Command::new(env!("CARGO_BIN_EXE_spherode"))
+        .arg("stages")
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = common::refused(&o);
+    let named = err.contains("stdout") && err.contains("No space left on device");
+    assert!(named, "{err}");
+}
+
+#[test]
+fn an_os_error_is_printed_once() {
+    let o = spherode(&["validate", "pipelines/does_not_exist.ron"]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("does_not_exist.ron"), "{err}");
+    assert_eq!(err.matches("os error 2").count(), 1, "{err}");
+    assert_eq!(err.matches("No such file or directory").count(), 1, "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+}
+
+#[test]
+fn validate_names_the_key_of_a_missing_mesh() {
+    let p = temp_file(
+        "missing_mesh.ron",
+        &common::solid_pipeline("no_such_mesh.obj"),
+    );
+    let o = spherode(&["validate", p.to_str().unwrap()]);
+    let (out, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("scene.solids[0].mesh") && err.contains("no_such_mesh.obj"),
+        "{err}"
+    );
+    assert_eq!(err.matches("os error 2").count(), 1, "{err}");
+    assert!(
+        out.is_empty(),
+        "nothing printed for a refused pipeline: {out}"
+    );
 }

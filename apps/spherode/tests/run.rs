@@ -1,5 +1,9 @@
-//! `spherode run` end to end on a small dam break: outputs, resume, Ctrl-C, blow-up guard.
+//! `spherode run` end to end on a small dam break: outputs, resume, Ctrl-C, blow-up guard,
+//! output folders and the files a pipeline names.
 
+mod common;
+
+use common::{names, refused, solid_pipeline, spherode_in};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -124,7 +128,7 @@ fn resume_equals_an_uninterrupted_run() {
 }
 
 #[test]
-fn ctrl_c_writes_a_checkpoint_and_exits_cleanly() {
+fn ctrl_c_writes_a_checkpoint_and_exits_130() {
     let d = dir("ctrlc");
     let pipeline = write_pipeline(&d);
     let out = d.join("out");
@@ -155,8 +159,9 @@ fn ctrl_c_writes_a_checkpoint_and_exits_cleanly() {
         .unwrap()
         .success());
     let status = child.wait().unwrap();
-    assert!(status.success(), "Ctrl-C exits cleanly, got {status}");
+    assert_eq!(status.code(), Some(130), "Ctrl-C exits 130, got {status}");
     assert!(out.join("checkpoint.json").exists());
+    assert!(!out.join("checkpoint.json.tmp").exists());
 }
 
 #[test]
@@ -197,22 +202,7 @@ fn a_solid_mesh_that_is_not_closed_is_refused() {
     let mesh = d.join("open_box.obj");
     std::fs::write(&mesh, obj).unwrap();
     let pipeline = d.join("open.ron");
-    std::fs::write(
-        &pipeline,
-        format!(
-            r#"(
-    scene: (
-        domain: (min: (0.0, 0.0, 0.0), max: (0.3, 0.2, 0.1)),
-        spacing: 0.01,
-        fluid: [(min: (0.0, 0.0, 0.0), max: (0.05, 0.1, 0.1))],
-        solids: [(mesh: "{}", scale: 0.05, translation: (0.2, 0.03, 0.05))],
-    ),
-    erosion: Some((model: (kind: "shear_threshold"))),
-)"#,
-            mesh.display()
-        ),
-    )
-    .unwrap();
+    std::fs::write(&pipeline, solid_pipeline(mesh.to_str().unwrap())).unwrap();
     let o = spherode(&[
         "-q",
         "run",
@@ -227,4 +217,91 @@ fn a_solid_mesh_that_is_not_closed_is_refused() {
         "{err}"
     );
     assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn a_non_empty_out_folder_is_refused_unless_force() {
+    let d = dir("force");
+    let pipeline = write_pipeline(&d);
+    let out = d.join("out");
+    std::fs::create_dir_all(out.join("mine")).unwrap();
+    std::fs::write(out.join("notes.txt"), "keep me").unwrap();
+    let o = out.to_str().unwrap();
+    let err = refused(&spherode(&["-q", "run", &pipeline, "--out", o]));
+    assert!(
+        err.contains("not empty") && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(names(&out), ["mine", "notes.txt"], "nothing written");
+
+    ok(&spherode(&["-q", "run", &pipeline, "--out", o, "--force"]));
+    assert!(!out.join("notes.txt").exists() && !out.join("mine").exists());
+    assert!(out.join("summary.json").exists());
+
+    // The same pipeline again into its own run folder is a rerun, not a clash.
+    ok(&spherode(&["-q", "run", &pipeline, "--out", o]));
+    // Another pipeline (here another duration) is not.
+    let other = [
+        "-q",
+        "run",
+        &pipeline,
+        "--out",
+        o,
+        "--set",
+        "run.duration=0.03",
+    ];
+    let err = refused(&spherode(&other));
+    assert!(err.contains("no run of this pipeline"), "{err}");
+    let resolved = std::fs::read_to_string(out.join("pipeline.ron")).unwrap();
+    assert!(resolved.contains("duration: 0.06"), "{resolved}");
+}
+
+#[test]
+fn force_does_not_empty_the_folder_it_runs_in() {
+    let d = dir("force_cwd");
+    let pipeline = write_pipeline(&d);
+    let err = refused(&spherode_in(
+        &d,
+        &["-q", "run", &pipeline, "--out", ".", "--force"],
+    ));
+    assert!(err.contains("--force would delete"), "{err}");
+    assert_eq!(names(&d), ["tiny.ron"]);
+}
+
+#[test]
+fn a_pipeline_name_cannot_leave_out() {
+    let d = dir("escape");
+    let cwd = d.join("a").join("b");
+    std::fs::create_dir_all(&cwd).unwrap();
+    let pipeline = write_pipeline(&d);
+    for name in ["../../escaped", "/tmp/escaped", "x/../..", ".."] {
+        let set = format!("name={name:?}");
+        let err = refused(&spherode_in(&cwd, &["-q", "run", &pipeline, "--set", &set]));
+        assert!(
+            err.contains("pipeline name") && err.contains("--out"),
+            "{err}"
+        );
+    }
+    assert!(!d.join("escaped").exists());
+    assert!(names(&cwd).is_empty(), "nothing written: {:?}", names(&cwd));
+}
+
+#[test]
+fn run_refuses_a_pipeline_whose_mesh_is_missing_before_writing() {
+    let d = dir("missing_mesh");
+    let pipeline = d.join("missing.ron");
+    std::fs::write(&pipeline, solid_pipeline("gone.obj")).unwrap();
+    let out = d.join("out");
+    let err = refused(&spherode(&[
+        "-q",
+        "run",
+        pipeline.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    assert!(
+        err.contains("scene.solids[0].mesh") && err.contains("gone.obj"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing written for a refused pipeline");
 }

@@ -14,6 +14,8 @@ mod sample_variant;
 mod sim_variant;
 mod variants;
 
+use crate::exit::Interrupted;
+use crate::out::outln;
 use crate::pipeline_input::load_checked;
 use crate::progress;
 use anyhow::Context;
@@ -125,11 +127,10 @@ pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Resul
         }
         pipelines.push(p);
     }
-    let out = args.out.clone().unwrap_or_else(|| {
-        PathBuf::from("out")
-            .join(&pipelines[0].name)
-            .join("compare")
-    });
+    let out = match &args.out {
+        Some(dir) => dir.clone(),
+        None => crate::out_dir::default_for(&pipelines[0])?.join("compare"),
+    };
     std::fs::create_dir_all(&out).with_context(|| format!("{}", out.display()))?;
 
     let interrupted = Arc::new(AtomicBool::new(false));
@@ -160,16 +161,30 @@ pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Resul
         pb.inc(1);
     }
     pb.finish_and_clear();
+    let stopped = interrupted.load(Ordering::SeqCst);
     if results.is_empty() {
-        anyhow::bail!("interrupted before the first variant finished");
+        let msg = "interrupted before the first variant finished";
+        if stopped {
+            return Err(Interrupted(msg.into()).into());
+        }
+        anyhow::bail!(msg);
     }
     plots::write(&out, &results)?;
     if !quiet {
-        println!("{}", report::table(&results));
+        outln!("{}", report::table(&results))?;
         eprintln!(
             "wrote summary.csv, report.md and plots to {}",
             out.display()
         );
+    }
+    if stopped && results.len() < combos.len() {
+        return Err(Interrupted(format!(
+            "interrupted after {} of {} variants; the report in {} covers those",
+            results.len(),
+            combos.len(),
+            out.display()
+        ))
+        .into());
     }
     Ok(())
 }
