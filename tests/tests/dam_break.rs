@@ -1,15 +1,16 @@
 //! The Martin & Moyce (1952) dam break (`pipelines/dam_break.ron`), run the way `spherode
-//! run` runs it: the surge front Z = x/a against T = t·√(2g/a) stays within 10 % of the
-//! measured front up to T = 3.
+//! run` runs it: the surge front Z = x/a against T = t·√(2g/a) stays within 5 % of the
+//! measured front up to T = 3, at the shipped spacing and at half of it.
 
 use spherode_run::dam_break::{martin_moyce, DamColumn};
 use spherode_run::Simulation;
 use std::sync::atomic::AtomicBool;
 
-#[test]
-fn front_follows_martin_moyce_up_to_t3() {
+/// The worst relative front error up to T = 3 at `spacing_factor` times the shipped spacing.
+fn worst_front_error(spacing_factor: f32) -> f64 {
     let path = spherode_tests::root_file("pipelines/dam_break.ron");
     let mut p = spherode_core::pipeline::load_pipeline(&path).unwrap_or_else(|e| panic!("{e}"));
+    p.scene.spacing *= spacing_factor;
     // Only the run's length and the far end of the tank, which the front does not reach by
     // T = 3, are cut for speed; the physics is the pipeline's.
     p.scene.domain.max.x = 0.24;
@@ -45,10 +46,22 @@ fn front_follows_martin_moyce_up_to_t3() {
         let sim = z_at(t);
         let err = (sim - z) / z;
         println!(
-            "T = {t:.3}: Z measured {z:.3}, simulated {sim:.3} ({:+.1} %)",
+            "spacing ×{spacing_factor}: T = {t:.3}: Z measured {z:.3}, simulated {sim:.3} ({:+.1} %)",
             100.0 * err
         );
         worst = worst.max(err.abs());
     }
-    assert!(worst <= 0.10, "worst front error {:.1} %", 100.0 * worst);
+    worst
+}
+
+#[test]
+fn front_follows_martin_moyce_up_to_t3_at_the_shipped_spacing() {
+    let worst = worst_front_error(1.0);
+    assert!(worst <= 0.05, "worst front error {:.1} %", 100.0 * worst);
+}
+
+#[test]
+fn front_follows_martin_moyce_up_to_t3_at_half_the_spacing() {
+    let worst = worst_front_error(0.5);
+    assert!(worst <= 0.05, "worst front error {:.1} %", 100.0 * worst);
 }

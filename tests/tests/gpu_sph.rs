@@ -4,7 +4,7 @@
 use spherode_core::pipeline::parse_pipeline;
 use spherode_core::{Phase, Pipeline, Registry, Solver, World};
 use spherode_gpu::sph::WgpuSolver;
-use spherode_sph::{build_world, CpuSolver};
+use spherode_sph::{build_world, CpuSolver, SphSetup};
 use std::path::Path;
 
 const SCENE: &str = r#"(
@@ -67,7 +67,8 @@ fn run(solver: &mut dyn Solver, world: &mut World, steps: usize) -> Summary {
 fn wgpu_and_cpu_agree_on_a_dam_break() {
     let pipeline: Pipeline = parse_pipeline(SCENE, Path::new("gpu_vs_cpu.ron")).unwrap();
     let reg = registry();
-    let start = build_world(&pipeline, &[]).unwrap();
+    let setup = SphSetup::resolve(&pipeline, &reg).unwrap();
+    let start = build_world(&setup, &[]).unwrap();
     let adapter = spherode_gpu::context().err().map(|e| e.to_string());
     if !spherode_tests::gpu_available_or_skip(
         "wgpu_and_cpu_agree_on_a_dam_break",
@@ -76,10 +77,10 @@ fn wgpu_and_cpu_agree_on_a_dam_break() {
         return;
     }
     let mut gpu_world = start.clone();
-    let mut gpu = WgpuSolver::new(&pipeline, &reg, &gpu_world).expect("wgpu solver");
+    let mut gpu = WgpuSolver::new(setup, &gpu_world).expect("wgpu solver");
     eprintln!("wgpu solver on {}", gpu.adapter());
     let mut cpu_world = start.clone();
-    let mut cpu = CpuSolver::new(&pipeline, &reg, &cpu_world).unwrap();
+    let mut cpu = CpuSolver::from_pipeline(&pipeline, &reg).unwrap();
     let a = 0.08;
     // Early on the flow is smooth and the two must agree closely; later the free surface is
     // chaotic (tiny differences in summation order grow), so the check loosens.
@@ -115,13 +116,43 @@ fn wgpu_refuses_what_it_does_not_simulate() {
     let mut pipeline: Pipeline = parse_pipeline(SCENE, Path::new("x.ron")).unwrap();
     pipeline.sph.surface_tension.coefficient = 0.07;
     let reg = registry();
-    let world = build_world(&pipeline, &[]).unwrap();
-    let err = WgpuSolver::new(&pipeline, &reg, &world)
+    let setup = SphSetup::resolve(&pipeline, &reg).unwrap();
+    let world = build_world(&setup, &[]).unwrap();
+    let err = WgpuSolver::new(setup, &world)
         .err()
         .expect("refused")
         .to_string();
     assert!(
-        err.contains("surface tension") && err.contains("cpu"),
+        err.contains("sph.surface_tension.coefficient") && err.contains("cpu"),
         "{err}"
     );
+}
+
+/// Both backends take the speed of sound and the time-step rule from the one resolved
+/// set-up, so they agree exactly (they once used 10·√(2gH) against 20 m/s, and λh/2/max(c, v)
+/// against a fixed λh/c).
+#[test]
+fn cpu_and_wgpu_resolve_the_same_speed_of_sound_and_time_step_rule() {
+    let pipeline: Pipeline = parse_pipeline(SCENE, Path::new("gpu_vs_cpu.ron")).unwrap();
+    let mut pipeline = pipeline;
+    pipeline.sph.time_step.adaptive = true;
+    let reg = registry();
+    let cpu = CpuSolver::from_pipeline(&pipeline, &reg).unwrap();
+    let setup = SphSetup::resolve(&pipeline, &reg).unwrap();
+    let expected = 10.0 * spherode_sph::expected_top_speed(&pipeline);
+    assert_eq!(setup.speed_of_sound, expected);
+    assert_eq!(cpu.speed_of_sound(), expected);
+    assert_eq!(cpu.time_step_rule(), &setup.time_step);
+    let adapter = spherode_gpu::context().err().map(|e| e.to_string());
+    if !spherode_tests::gpu_available_or_skip(
+        "cpu_and_wgpu_resolve_the_same_speed_of_sound_and_time_step_rule",
+        adapter.as_deref(),
+    ) {
+        return;
+    }
+    let world = build_world(&setup, &[]).unwrap();
+    let rule = setup.time_step;
+    let gpu = WgpuSolver::new(setup, &world).expect("wgpu solver");
+    assert_eq!(gpu.time_step_rule(), &rule);
+    assert_eq!(gpu.time_step_rule(), cpu.time_step_rule());
 }

@@ -455,7 +455,7 @@ fn a_pipeline_names_its_plugins_and_their_stages() {
     let mut reg = Registry::new();
     let loaded = load_plugins(&p.plugins, &mut reg).unwrap();
     assert_eq!(loaded[0].path, path);
-    assert!(reg.check::<KernelKind>(&p.sph.kernels.density).is_ok());
+    assert!(reg.check::<KernelKind>(p.sph.kernels.density.kind()).is_ok());
 }
 
 #[test]
@@ -540,10 +540,11 @@ type Backends = (
 );
 
 fn backends(p: &spherode_core::Pipeline, reg: &Registry) -> Backends {
-    let start = spherode_sph::build_world(p, &[]).unwrap();
+    let setup = spherode_sph::SphSetup::resolve(p, reg).unwrap();
+    let start = spherode_sph::build_world(&setup, &[]).unwrap();
     let gpu =
-        spherode_gpu::sph::WgpuSolver::new(p, reg, &start).expect("wgpu solver with wendland.c2");
-    let cpu = spherode_sph::CpuSolver::new(p, reg, &start).unwrap();
+        spherode_gpu::sph::WgpuSolver::new(setup, &start).expect("wgpu solver with wendland.c2");
+    let cpu = spherode_sph::CpuSolver::from_pipeline(p, reg).unwrap();
     (gpu, start.clone(), cpu, start)
 }
 
@@ -629,7 +630,8 @@ fn wendland_c2_runs_on_wgpu_through_its_wgsl_and_agrees_with_the_cpu() {
         (gr - cr).abs() < 0.01 * 1000.0,
         "mean densities differ: {cr} vs {gr}"
     );
-    let start_com = fluid_summary(&spherode_sph::build_world(&p, &[]).unwrap()).0;
+    let setup = spherode_sph::SphSetup::resolve(&p, &reg).unwrap();
+    let start_com = fluid_summary(&spherode_sph::build_world(&setup, &[]).unwrap()).0;
     assert!(
         cc.y < start_com.y,
         "the column falls: {} → {}",

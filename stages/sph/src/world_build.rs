@@ -3,6 +3,7 @@
 //! and the sampled solids; then the walls' volume weights ψ, all with the set-up's own
 //! density kernel.
 
+use crate::kernels::{KernelImpl, SphKernel};
 use crate::setup::SphSetup;
 use glam::{Vec3, Vec3A};
 use rand::{Rng, SeedableRng};
@@ -28,6 +29,8 @@ pub fn build_world(setup: &SphSetup, solids: &[PointCloud]) -> Result<World> {
     let rho0 = p.sph.rest_density;
     let volume = setup.particle_volume;
     let mut particles = Particles::default();
+    // The density each fluid particle should start at (the EOS density of its depth).
+    let mut targets: Vec<f32> = Vec::new();
     let solid_cells = solid_cells(solids, s);
     let mut rng = Pcg64::seed_from_u64(p.seed);
     for block in &p.scene.fluid {
@@ -52,6 +55,7 @@ pub fn build_world(setup: &SphSetup, solids: &[PointCloud]) -> Result<World> {
                         continue;
                     }
                     particles.push(x.into(), block.velocity.into(), rho0 * volume, Phase::Fluid);
+                    targets.push(column.density_of(base.y));
                 }
             }
         }
@@ -78,7 +82,8 @@ pub fn build_world(setup: &SphSetup, solids: &[PointCloud]) -> Result<World> {
             p.sph.boundary.open_top,
         );
     }
-    crate::solver::compute_psi(k, &mut particles, setup.radius(), rho0 * setup.walls.weight);
+    crate::solver::compute_psi(k, &mut particles, setup.radius(), rho0, setup.walls.weight);
+    relieve_overcompression(k, setup.radius(), &mut particles, &targets);
     Ok(World {
         particles,
         time: 0.0,
@@ -98,17 +103,22 @@ pub fn build_world(setup: &SphSetup, solids: &[PointCloud]) -> Result<World> {
 /// the EOS gives the density ρ(p) there, and the layer sits at y = ∫ ρ0/ρ dy0 above the
 /// block's floor, so the summed density is the EOS density of its depth from the first step
 /// (what DualSPHysics does by setting each particle's density from the EOS at its depth).
-struct HydrostaticColumn {
-    /// (y0, y) pairs: uncompressed height → placed height, every `dy` from the floor.
+struct HydrostaticColumn<'a> {
+    /// Placed heights above the floor of the uncompressed heights 0, dy, 2dy, …
     table: Vec<f32>,
     floor: f32,
     dy: f32,
+    eos: &'a dyn EquationOfState,
+    rho0: f32,
+    g: f32,
+    /// The block's top (m): the free surface.
+    top: f32,
 }
 
-impl HydrostaticColumn {
+impl<'a> HydrostaticColumn<'a> {
     const STEPS: usize = 512;
 
-    fn new(setup: &SphSetup, block: &FluidBlock) -> HydrostaticColumn {
+    fn new(setup: &'a SphSetup, block: &FluidBlock) -> HydrostaticColumn<'a> {
         let sph = &setup.pipeline.sph;
         let g = -sph.gravity.y;
         let floor = block.min.y;
@@ -121,6 +131,10 @@ impl HydrostaticColumn {
                 table: Vec::new(),
                 floor,
                 dy: 1.0,
+                eos: setup.eos.as_ref(),
+                rho0: sph.rest_density,
+                g,
+                top: block.max.y,
             };
         }
         let rho0 = sph.rest_density;
@@ -138,7 +152,24 @@ impl HydrostaticColumn {
             y += (dy * rho0 / density_at(mid)) as f64;
             table.push(y as f32);
         }
-        HydrostaticColumn { table, floor, dy }
+        HydrostaticColumn {
+            table,
+            floor,
+            dy,
+            eos: setup.eos.as_ref(),
+            rho0,
+            g,
+            top: block.max.y,
+        }
+    }
+
+    /// The EOS density at uncompressed height `y0` (ρ0 for a block not at rest).
+    fn density_of(&self, y0: f32) -> f32 {
+        if self.table.is_empty() {
+            return self.rho0;
+        }
+        let p = self.rho0 * self.g * (self.top - y0).max(0.0);
+        eos_density(self.eos, p, self.rho0)
     }
 
     /// Where the particle of uncompressed height `y0` sits.
@@ -150,6 +181,38 @@ impl HydrostaticColumn {
         let i = (u.floor() as usize).min(Self::STEPS - 1);
         let f = u - i as f32;
         self.floor + self.table[i] * (1.0 - f) + self.table[i + 1] * f
+    }
+}
+
+/// Lightens the fluid particles that start denser than their target: fluid packed into a
+/// corner of the walls, or against a solid, sums more wall weight than a flat wall gives, and
+/// that stored compression would be released as kinetic energy the scene never had. Only
+/// ever lightens (a particle at the free surface is under-dense by nature and stays so), and
+/// only changes the particle's own density (the summation weighs neighbours by count).
+fn relieve_overcompression(k: &KernelImpl, radius: f32, p: &mut Particles, targets: &[f32]) {
+    let mut grid = crate::neighbors::SortedGrid::default();
+    let mut nb = spherode_core::Neighborhoods::default();
+    let phase = &p.phase;
+    grid.find_where(&p.position, radius, &|i| i < targets.len(), &mut nb);
+    for (i, &target) in targets.iter().enumerate() {
+        let (mut fluid, mut wall) = (0.0f32, 0.0f32);
+        for &j in nb.of(i) {
+            let j = j as usize;
+            let r2 = (p.position[i] - p.position[j]).length_squared();
+            let w = k.w(r2.sqrt(), r2);
+            if phase[j].is_dynamic() {
+                fluid += w;
+            } else {
+                wall += p.psi[j] * w;
+            }
+        }
+        let m = p.mass[i];
+        if m * fluid + wall > target && fluid > 0.0 {
+            // Never below half: a particle that light would be flung, and no wall corner
+            // doubles the density.
+            let lighter = (target - wall) / fluid;
+            p.mass[i] = lighter.clamp(0.5 * m, m);
+        }
     }
 }
 
@@ -282,8 +345,14 @@ mod tests {
             w.particles.count(Phase::Boundary),
             14 * 14 * 12 - 10 * 10 * 10
         );
-        let m = w.particles.mass[0];
-        assert!((m - 1000.0 * setup.particle_volume).abs() < 1e-9);
+        // Lattice mass, lightened (never below half) where walls meet at the corners.
+        let m0 = 1000.0 * setup.particle_volume;
+        let interior = (0..w.particles.len())
+            .filter(|&i| w.particles.phase[i] == Phase::Fluid)
+            .filter(|&i| (w.particles.mass[i] - m0).abs() < 1e-9)
+            .count();
+        assert!(interior > 0);
+        assert!(w.particles.mass.iter().zip(&w.particles.phase).all(|(&m, &ph)| ph != Phase::Fluid || (m <= m0 && m >= 0.5 * m0)));
         let psi = w.particles.psi[w.particles.len() - 1];
         assert!(psi > 0.0 && psi.is_finite());
     }

@@ -90,7 +90,8 @@ fn psi_error(w: &World, kernel: &str) -> f32 {
     let q = &w.particles;
     let fixed: Vec<usize> = (0..q.len()).filter(|&i| !q.phase[i].is_dynamic()).collect();
     let mut worst = 0.0f32;
-    for &b in &fixed {
+    // Solids carry Akinci's own ψ; the domain's wall layers carry the calibrated weight.
+    for &b in fixed.iter().filter(|&&b| q.phase[b] == Phase::Solid) {
         let sum: f32 = fixed
             .iter()
             .map(|&j| {

@@ -108,6 +108,11 @@ impl WgpuSolver {
         })
     }
 
+    /// The time-step rule this solver follows (the set-up's, as the CPU solver's is).
+    pub fn time_step_rule(&self) -> &TimeStepRule {
+        &self.time_step
+    }
+
     /// The adapter the solver runs on.
     pub fn adapter(&self) -> String {
         self.ctx.describe()

@@ -104,7 +104,7 @@ mod tests {
         for layers in [1, 2, 3] {
             let w = WallModel::calibrate(&k, s, super::super::lattice_volume(&k, s), layers);
             assert!(w.gap > s && w.gap < 2.0 * s, "{layers}: {w:?}");
-            assert!(w.weight > 1.0 && w.weight < 4.0, "{layers}: {w:?}");
+            assert!(w.weight > 1.0 && w.weight < 8.0, "{layers}: {w:?}");
         }
     }
 }

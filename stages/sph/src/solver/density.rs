@@ -75,7 +75,13 @@ pub(crate) fn density_pass<D: SphKernel>(
 /// ψ_b = ρ0 / Σ_k W(x_b − x_k) over static neighbors k (Akinci et al. 2012): the fluid mass a
 /// wall particle stands in for, smaller where walls are dense. `nb` must hold the lists of
 /// static particles.
-pub(crate) fn psi_pass<D: SphKernel>(k: &D, nb: &Neighborhoods, p: &mut Particles, rho0: f32) {
+pub(crate) fn psi_pass<D: SphKernel>(
+    k: &D,
+    nb: &Neighborhoods,
+    p: &mut Particles,
+    rho0: f32,
+    wall_weight: f32,
+) {
     let (pos, phase) = (&p.position, &p.phase);
     p.psi
         .par_iter_mut()
@@ -95,6 +101,13 @@ pub(crate) fn psi_pass<D: SphKernel>(k: &D, nb: &Neighborhoods, p: &mut Particle
                     sum += k.w(r2.sqrt(), r2);
                 }
             }
-            *psi = if sum > 0.0 { rho0 / sum } else { 0.0 };
+            // The calibrated weight is for the flat wall layers it was solved on; a solid's
+            // surface keeps Akinci's own (its fluid starts one spacing away).
+            let kappa = if phase[b] == spherode_core::Phase::Boundary {
+                wall_weight
+            } else {
+                1.0
+            };
+            *psi = if sum > 0.0 { kappa * rho0 / sum } else { 0.0 };
         });
 }

@@ -86,6 +86,19 @@ impl Engine {
         self.times.forces += ms(t);
     }
 
+    /// Rebuilds the neighbor lists for the particles as they are, leaving every derived
+    /// quantity alone: a checkpointed world carries its forces (computed inside the last
+    /// step, with that step's intermediate velocities), and only the lists are missing.
+    pub fn rebuild_lists(&mut self, p: &Particles) {
+        let phase = &p.phase;
+        self.search.find_where(
+            &p.position,
+            self.cfg.radius,
+            &|i| phase[i] != Phase::Boundary,
+            &mut self.nbrs,
+        );
+    }
+
     /// Recomputes ψ of every static particle with the solver's density kernel: at the
     /// start, and after an erosion step that detached or deposited particles (a changed
     /// particle changes the ψ of its static neighbours, and a deposited grain needs a ψ of
@@ -95,19 +108,26 @@ impl Engine {
             &self.density_k,
             p,
             self.cfg.radius,
-            self.cfg.rho0 * self.cfg.wall_weight,
+            self.cfg.rho0,
+            self.cfg.wall_weight,
             &mut self.psi_grid,
             &mut self.psi_nbrs,
         );
     }
 }
 
-/// ψ_b = `rho0` / Σ_k W(x_b − x_k) over static neighbors (pass κ ρ0 for calibrated walls), with
-/// a search of its own (set-up only).
-pub(crate) fn compute_psi(k: &KernelImpl, p: &mut Particles, radius: f32, rho0: f32) {
+/// ψ_b = κ ρ0 / Σ_k W(x_b − x_k) over static neighbors (κ = `wall_weight` for the domain's
+/// wall layers, 1 for solids), with a search of its own (set-up only).
+pub(crate) fn compute_psi(
+    k: &KernelImpl,
+    p: &mut Particles,
+    radius: f32,
+    rho0: f32,
+    wall_weight: f32,
+) {
     let mut grid = SortedGrid::default();
     let mut nb = Neighborhoods::default();
-    psi_with(k, p, radius, rho0, &mut grid, &mut nb);
+    psi_with(k, p, radius, rho0, wall_weight, &mut grid, &mut nb);
 }
 
 /// [`compute_psi`] with caller-owned search buffers.
@@ -116,10 +136,11 @@ fn psi_with(
     p: &mut Particles,
     radius: f32,
     rho0: f32,
+    wall_weight: f32,
     grid: &mut SortedGrid,
     nb: &mut Neighborhoods,
 ) {
     let phase = &p.phase;
     grid.find_where(&p.position, radius, &|i| !phase[i].is_dynamic(), nb);
-    with_kernel!(k, |kk| psi_pass(kk, nb, p, rho0));
+    with_kernel!(k, |kk| psi_pass(kk, nb, p, rho0, wall_weight));
 }

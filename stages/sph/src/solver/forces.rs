@@ -11,7 +11,7 @@ use crate::kernels::SphKernel;
 use glam::Vec3A;
 use rayon::prelude::*;
 use spherode_core::pipeline::PressureForm;
-use spherode_core::{Neighborhoods, Particles};
+use spherode_core::{Neighborhoods, Particles, Phase};
 
 /// Acceleration of dynamic particle i from static particle b at offset `d` = x_i − x_b:
 /// −(ρ0_i/ρ0) ψ_b (p_i/ρ_i²) ∇W_ib, Akinci et al. 2012's boundary pressure (the gradient of
@@ -28,13 +28,17 @@ pub(crate) fn wall_accel<P: SphKernel, V: SphKernel>(
     d: Vec3A,
     r: f32,
     psi_b: f32,
+    wall: bool,
     p_i: f32,
     rho_i: f32,
     rest_i: f32,
     v_i: Vec3A,
 ) -> Vec3A {
     let pressure = kp.grad(d, r) * (-(rest_i / cfg.rho0) * psi_b * p_i / (rho_i * rho_i));
-    let friction = v_i * (-cfg.wall_mu * psi_b / (cfg.rho0 * rho_i) * kv.lap(r));
+    // Friction acts through the wall's own Akinci volume: the calibrated weight is a
+    // pressure correction, not more wall.
+    let volume_b = if wall { psi_b / cfg.wall_weight } else { psi_b };
+    let friction = v_i * (-cfg.wall_mu * volume_b / (cfg.rho0 * rho_i) * kv.lap(r));
     pressure + friction
 }
 
@@ -92,7 +96,8 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                 let r = d.length();
                 if !phase[j].is_dynamic() {
                     wall = true;
-                    a_w += wall_accel(kp, kv, cfg, d, r, psi[j], pi, ri, rest_i, vi);
+                    let wall_j = phase[j] == Phase::Boundary;
+                    a_w += wall_accel(kp, kv, cfg, d, r, psi[j], wall_j, pi, ri, rest_i, vi);
                     continue;
                 }
                 let (mj, aj) = (mass[j], aux[j]);
@@ -164,6 +169,7 @@ pub(crate) fn traction_pass<P: SphKernel, V: SphKernel>(
                 d,
                 d.length(),
                 p.psi[b],
+                p.phase[b] == Phase::Boundary,
                 pi,
                 ri,
                 rest_i,

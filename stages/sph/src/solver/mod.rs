@@ -130,10 +130,11 @@ impl CpuSolver {
         }
         if world.step == 0 {
             self.engine.compute_psi(&mut world.particles);
+            self.engine.evaluate(&mut world.particles);
+        } else {
+            // A checkpointed world carries its forces; only the lists are rebuilt.
+            self.engine.rebuild_lists(&world.particles);
         }
-        // A checkpointed world carries its forces; evaluating it again gives the same bits
-        // and rebuilds the neighbor lists the next step's XSPH drift reads.
-        self.engine.evaluate(&mut world.particles);
         self.primed = true;
         Ok(())
     }
@@ -205,12 +206,14 @@ impl Solver for CpuSolver {
             return Err(Error::Invalid(format!("time step {dt} is not positive")));
         }
         if !self.primed {
-            // A fresh world (step 0) has no ψ or forces yet; a checkpointed one carries them,
-            // and evaluating it again rebuilds the neighbor lists bit for bit.
+            // A fresh world (step 0) has no ψ or forces yet; a checkpointed one carries them
+            // and needs only its neighbor lists back.
             if world.step == 0 {
                 self.engine.compute_psi(&mut world.particles);
+                self.engine.evaluate(&mut world.particles);
+            } else {
+                self.engine.rebuild_lists(&world.particles);
             }
-            self.engine.evaluate(&mut world.particles);
             self.primed = true;
         }
         self.xsph_drift(world, dt);
