@@ -12,10 +12,10 @@ use spherode_core::registry::ExporterKind;
 use spherode_core::{
     Exporter, Frame, Phase, PhaseTimes, Pipeline, Registry, Renderer, Solver, StepStats, World,
 };
+use spherode_sph::SphSetup;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
-use spherode_sph::SphSetup;
 
 /// What a run writes, and where; absent for a simulation that only measures.
 struct Outputs {

@@ -9,6 +9,10 @@ use spherode_sph::SphSetup;
 ///
 /// Every run, comparison and benchmark comes through here with a set-up resolved once, so
 /// they all time the same solver and no backend reads the pipeline on its own.
-pub fn create_solver(setup: SphSetup, reg: &Registry, world: &mut World) -> Result<Box<dyn Solver>> {
+pub fn create_solver(
+    setup: SphSetup,
+    reg: &Registry,
+    world: &mut World,
+) -> Result<Box<dyn Solver>> {
     Ok(spherode_sph::create_solver(setup, reg, world)?)
 }

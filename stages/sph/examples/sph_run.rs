@@ -51,8 +51,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             );
             if std::env::var("FAST").is_ok() {
                 let pp = &world.particles;
-                let i = (0..pp.len()).filter(|&i| pp.phase[i].is_dynamic()).max_by(|&a, &b| pp.velocity[a].length().total_cmp(&pp.velocity[b].length())).unwrap();
-                println!("   fastest {i}: x={} v={} rho={} p={}", pp.position[i], pp.velocity[i], pp.density[i], pp.pressure[i]);
+                let i = (0..pp.len())
+                    .filter(|&i| pp.phase[i].is_dynamic())
+                    .max_by(|&a, &b| pp.velocity[a].length().total_cmp(&pp.velocity[b].length()))
+                    .unwrap();
+                println!(
+                    "   fastest {i}: x={} v={} rho={} p={}",
+                    pp.position[i], pp.velocity[i], pp.density[i], pp.pressure[i]
+                );
             }
         }
     }

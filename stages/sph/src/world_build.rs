@@ -352,7 +352,12 @@ mod tests {
             .filter(|&i| (w.particles.mass[i] - m0).abs() < 1e-9)
             .count();
         assert!(interior > 0);
-        assert!(w.particles.mass.iter().zip(&w.particles.phase).all(|(&m, &ph)| ph != Phase::Fluid || (m <= m0 && m >= 0.5 * m0)));
+        assert!(w
+            .particles
+            .mass
+            .iter()
+            .zip(&w.particles.phase)
+            .all(|(&m, &ph)| ph != Phase::Fluid || (m <= m0 && m >= 0.5 * m0)));
         let psi = w.particles.psi[w.particles.len() - 1];
         assert!(psi > 0.0 && psi.is_finite());
     }
@@ -378,7 +383,10 @@ mod tests {
         ys.dedup();
         assert_eq!(ys.len(), 20);
         let gaps: Vec<f32> = ys.windows(2).map(|w| w[1] - w[0]).collect();
-        assert!(gaps.windows(2).all(|g| g[1] >= g[0]), "layers closer near the floor");
+        assert!(
+            gaps.windows(2).all(|g| g[1] >= g[0]),
+            "layers closer near the floor"
+        );
         assert!(gaps[0] < 0.01 && gaps[0] > 0.0099 * 0.99, "{gaps:?}");
     }
 

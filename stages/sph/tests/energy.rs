@@ -48,10 +48,20 @@ fn sloshing_with_every_default_never_gains_energy() {
         }
     }
     for (t, e) in &curve {
-        println!("t = {t:.3} s: E = {e:.6} J ({:+.3} %)", 100.0 * (e - e0) / e0);
+        println!(
+            "t = {t:.3} s: E = {e:.6} J ({:+.3} %)",
+            100.0 * (e - e0) / e0
+        );
     }
-    println!("start {e0:.6} J, highest {e_max:.6} J ({:+.4} %)", 100.0 * (e_max - e0) / e0);
-    assert!(e_max <= e0 * 1.005, "energy rose {:.3} %", 100.0 * (e_max - e0) / e0);
+    println!(
+        "start {e0:.6} J, highest {e_max:.6} J ({:+.4} %)",
+        100.0 * (e_max - e0) / e0
+    );
+    assert!(
+        e_max <= e0 * 1.005,
+        "energy rose {:.3} %",
+        100.0 * (e_max - e0) / e0
+    );
     let moved = curve.iter().any(|&(_, e)| e < e0 * 0.99);
     assert!(moved, "the column collapsed and dissipated energy");
 }

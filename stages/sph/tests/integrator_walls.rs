@@ -45,6 +45,9 @@ fn every_integrator_keeps_a_clamp_box_at_rest() {
     // walls: every scheme stays in the leapfrog's range.
     let leapfrog = speeds[1].1;
     for (integrator, vmax) in speeds {
-        assert!(vmax < 0.5 && vmax < 1.5 * leapfrog, "{integrator}: {vmax} m/s");
+        assert!(
+            vmax < 0.5 && vmax < 1.5 * leapfrog,
+            "{integrator}: {vmax} m/s"
+        );
     }
 }

@@ -31,8 +31,12 @@ struct NoParams {}
 
 /// Registers `wgpu` (kind `backend`).
 pub fn register(reg: &mut Registry) {
-    reg.builtin::<BackendKind>("wgpu", "wgpu compute shaders (any Vulkan, Metal or DX12 adapter)", |p| {
-        parse_params::<NoParams>("backend", "wgpu", p)?;
-        Ok(Box::new(WgpuBackend))
-    });
+    reg.builtin::<BackendKind>(
+        "wgpu",
+        "wgpu compute shaders (any Vulkan, Metal or DX12 adapter)",
+        |p| {
+            parse_params::<NoParams>("backend", "wgpu", p)?;
+            Ok(Box::new(WgpuBackend))
+        },
+    );
 }

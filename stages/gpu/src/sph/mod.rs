@@ -73,7 +73,9 @@ impl WgpuSolver {
         let cells = (dims.x * dims.y * dims.z) as usize;
         let n = world.particles.len();
         let dt = if setup.time_step.adaptive {
-            world.dt.clamp(setup.time_step.min_dt, setup.time_step.max_dt)
+            world
+                .dt
+                .clamp(setup.time_step.min_dt, setup.time_step.max_dt)
         } else {
             setup.time_step.dt
         };
@@ -144,7 +146,9 @@ fn unsupported(setup: &SphSetup) -> Result<()> {
         missing.push("sph.integrator (the GPU integrates with \"symplectic_euler\" only)");
     }
     if setup.search.name() != "sorted_grid" {
-        missing.push("sph.neighbor_search (the GPU builds its own counting-sort grid: use \"sorted_grid\")");
+        missing.push(
+            "sph.neighbor_search (the GPU builds its own counting-sort grid: use \"sorted_grid\")",
+        );
     }
     if missing.is_empty() {
         Ok(())
@@ -207,7 +211,9 @@ impl Solver for WgpuSolver {
         self.guard.check(p, world.step, world.time)?;
         // The time-step rule, fed the speed read back now; the next frame's steps use it.
         self.last_max_speed = p.max_speed();
-        let dt = self.time_step.next(self.last_max_speed, 0.0, world.step, world.time)?;
+        let dt = self
+            .time_step
+            .next(self.last_max_speed, 0.0, world.step, world.time)?;
         if dt != self.dt {
             self.dt = dt;
             self.params.gravity[3] = dt;

@@ -30,7 +30,8 @@ pub struct Passes {
 impl Passes {
     /// Replaces the constants every pass reads (a new dt); queued before the next step.
     pub fn write_params(&self, ctx: &GpuContext, params: &Params) {
-        ctx.queue.write_buffer(&self.params, 0, bytemuck::bytes_of(params));
+        ctx.queue
+            .write_buffer(&self.params, 0, bytemuck::bytes_of(params));
     }
 
     /// Compiles every pass and binds it to the buffers.

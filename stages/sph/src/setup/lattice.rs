@@ -39,6 +39,10 @@ mod tests {
             assert!((v / (s * s * s) - 1.0).abs() < 0.03, "{v}");
         }
         let poly6 = lattice_volume(&KernelImpl::Poly6(Poly6::new(2.0 * s)), s);
-        assert!((s * s * s / poly6 - 1.0098).abs() < 1e-3, "{}", s * s * s / poly6);
+        assert!(
+            (s * s * s / poly6 - 1.0098).abs() < 1e-3,
+            "{}",
+            s * s * s / poly6
+        );
     }
 }

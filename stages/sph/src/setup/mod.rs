@@ -68,7 +68,10 @@ impl std::fmt::Debug for SphSetup {
             .field("speed_of_sound", &self.speed_of_sound)
             .field("search", &self.search.name())
             .field("integrator", &self.integrator.name())
-            .field("erosion", &self.erosion.as_ref().map(|e| e.name().to_string()))
+            .field(
+                "erosion",
+                &self.erosion.as_ref().map(|e| e.name().to_string()),
+            )
             .field("time_step", &self.time_step)
             .field("guard", &self.guard)
             .field("backend", &self.backend)
@@ -131,7 +134,8 @@ impl SphSetup {
 /// friction = 1 is a no-slip wall as viscous as the bulk.
 pub fn wall_viscosity(p: &Pipeline, h: f32, c: f32) -> f32 {
     let sph = &p.sph;
-    let effective = sph.viscosity + sph.rest_density * sph.artificial_viscosity * 0.5 * h * c / 10.0;
+    let effective =
+        sph.viscosity + sph.rest_density * sph.artificial_viscosity * 0.5 * h * c / 10.0;
     sph.boundary.friction * effective
 }
 

@@ -79,9 +79,21 @@ mod tests {
         let sph = SphSettings::default();
         let mut ts = sph.time_step;
         ts.max_dt = 1.0;
-        let r = TimeStepRule::new(&ts, 0.02, 20.0, 0.0, &SphSettings { viscosity: 0.0, ..sph });
+        let r = TimeStepRule::new(
+            &ts,
+            0.02,
+            20.0,
+            0.0,
+            &SphSettings {
+                viscosity: 0.0,
+                ..sph
+            },
+        );
         let dt = r.next(5.0, 0.0, 1, 0.0).unwrap();
         assert!((dt - ts.cfl * 0.01 / 25.0).abs() < 1e-9, "{dt}");
-        assert!(r.next(0.0, 1e12, 1, 0.0).is_err(), "a runaway force is a blow-up");
+        assert!(
+            r.next(0.0, 1e12, 1, 0.0).is_err(),
+            "a runaway force is a blow-up"
+        );
     }
 }

@@ -240,7 +240,10 @@ mod tests {
         let mut buf = Vec::new();
         xsph_pass(&Poly6::new(2.0 * s), &nb, &p, 0.5, &mut buf);
         assert!(buf[0].x < 0.0 && buf[1].x > 0.0);
-        assert!((buf[0].x + buf[1].x).abs() < 1e-6, "the pair's mean is kept");
+        assert!(
+            (buf[0].x + buf[1].x).abs() < 1e-6,
+            "the pair's mean is kept"
+        );
         assert_eq!(buf[2], Vec3A::ZERO);
     }
 }

@@ -31,7 +31,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let h2 = h * h;
     let xi = pos[i].xyz;
     let ci = cell_coord(xi);
-    var rho = 0.0;
+    // ρ_i = m_i Σ_fluid W + Σ_static ψ_b W, as on the CPU: a particle's own mass times the
+    // number density, so a lightened particle does not change its neighbours' density.
+    var fluid = 0.0;
+    var wall = 0.0;
     for (var dz = -1; dz <= 1; dz = dz + 1) {
         for (var dy = -1; dy <= 1; dy = dy + 1) {
             for (var dx = -1; dx <= 1; dx = dx + 1) {
@@ -43,15 +46,22 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                 let s = cell_start[id];
                 let e = s + cell_count[id];
                 for (var k = s; k < e; k = k + 1u) {
-                    let pj = pos[sorted[k]];
+                    let j = sorted[k];
+                    let pj = pos[j];
                     let d = xi - pj.xyz;
                     let r2 = dot(d, d);
                     if (r2 < h2) {
-                        rho = rho + pj.w * density_w(sqrt(r2), h);
+                        let w = density_w(sqrt(r2), h);
+                        if (is_dynamic(phase[j])) {
+                            fluid = fluid + w;
+                        } else {
+                            wall = wall + pj.w * w;
+                        }
                     }
                 }
             }
         }
     }
+    let rho = pos[i].w * fluid + wall;
     rho_p[i] = vec2<f32>(rho, eos_pressure(rho));
 }
