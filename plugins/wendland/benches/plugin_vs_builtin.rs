@@ -9,11 +9,10 @@
 //!
 //! `cargo bench -p spherode-plugin-wendland` (builds the cdylib it loads).
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_main, Criterion};
 use spherode_core::pipeline::load_pipeline;
 use spherode_core::plugin_host::load_plugin;
 use spherode_core::{Pipeline, Registry, Solver};
-use spherode_sph::{build_world, CpuSolver};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -92,11 +91,15 @@ fn bench(c: &mut Criterion) {
         .warm_up_time(Duration::from_secs(2))
         .measurement_time(Duration::from_secs(8));
     for (name, p) in &variants {
-        let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).expect("world");
+        let (mut world, mut solver) = spherode_sph::cpu_start(p, &reg, &[]).expect("world");
         group.bench_function(*name, |b| b.iter(|| solver.step(&mut world).expect("step")));
     }
     group.finish();
 }
 
-criterion_group!(benches, bench);
-criterion_main!(benches);
+/// criterion's entry point; in a private module because `criterion_group!` makes a `pub fn`
+/// that is no API of this bench.
+mod harness {
+    criterion::criterion_group!(benches, super::bench);
+}
+criterion_main!(harness::benches);

@@ -2,11 +2,10 @@
 //! `spot_erosion` demo: ~13k water particles flowing at 1.5 m/s onto a ~2k-particle solid
 //! block in a walled tank (spacing 0.0125 m). The budget is erosion ≤ 15 % of a step.
 
-use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use criterion::{criterion_main, BatchSize, Criterion};
 use spherode_core::pipeline::{ErosionSettings, FluidBlock, SolidSpec, StageSpec};
 use spherode_core::registry::ErosionKind;
 use spherode_core::{Aabb, ErosionContext, Pipeline, PointCloud, Registry, Solver, Vec3};
-use spherode_sph::{build_world, CpuSolver};
 
 const SPACING: f32 = 0.0125;
 const PARAMS: &str = "(critical_stress: 5.0, erodibility: 20.0)";
@@ -95,5 +94,9 @@ fn erosion_vs_step(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, erosion_vs_step);
-criterion_main!(benches);
+/// criterion's entry point; in a private module because `criterion_group!` makes a `pub fn`
+/// that is no API of this bench.
+mod harness {
+    criterion::criterion_group!(benches, super::erosion_vs_step);
+}
+criterion_main!(harness::benches);

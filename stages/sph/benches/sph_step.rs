@@ -5,7 +5,7 @@ use criterion::{criterion_main, BenchmarkId, Criterion, Throughput};
 use spherode_core::pipeline::StageSpec;
 use spherode_core::registry::NeighborSearchKind;
 use spherode_core::{Neighborhoods, Phase, Registry, Solver};
-use spherode_sph::{bench, build_world, CpuSolver};
+use spherode_sph::bench;
 
 fn registry() -> Registry {
     let mut r = Registry::new();
@@ -24,9 +24,8 @@ fn steps(c: &mut Criterion) {
             // Another search: its own default params, not the pipeline's.
             p.sph.neighbor_search = StageSpec::named(search);
         }
-        let mut world = build_world(&p, &[]).unwrap();
+        let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
         let fluid = world.particles.count(Phase::Fluid) as u64;
-        let mut solver = CpuSolver::new(&p, &reg, &world).unwrap();
         for _ in 0..5 {
             solver.step(&mut world).unwrap();
         }
@@ -41,7 +40,7 @@ fn steps(c: &mut Criterion) {
 fn searches(c: &mut Criterion) {
     let reg = registry();
     let p = bench::bench_32k().unwrap();
-    let world = build_world(&p, &[]).unwrap();
+    let (world, _) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
     let pos: Vec<_> = (0..world.particles.len())
         .filter(|&i| world.particles.phase[i] == Phase::Fluid)
         .map(|i| world.particles.position[i])

@@ -21,7 +21,7 @@ fn run(p: &Pipeline, threads: usize, steps: u64) -> World {
         .unwrap();
     pool.install(|| {
         let reg = common::registry();
-        let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
+        let (mut world, mut solver) = spherode_sph::cpu_start(p, &reg, &[]).unwrap();
         for _ in 0..steps {
             solver.step(&mut world).unwrap();
         }
