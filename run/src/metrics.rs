@@ -165,11 +165,7 @@ pub fn compression(p: &Particles, rest_density: f32) -> Compression {
 /// Gravitational potential energy Σ −m g·x of the dynamic particles (J), zero at the
 /// origin; with [`Particles::kinetic_energy`] it makes the energy balance of a run.
 pub fn potential_energy(p: &Particles, gravity: Vec3) -> f64 {
-    let g = gravity.as_dvec3();
-    (0..p.len())
-        .filter(|&i| p.phase[i].is_dynamic())
-        .map(|i| -(p.mass[i] as f64) * g.dot(p.position[i].as_dvec3()))
-        .sum()
+    spherode_sph::validation::potential_energy(p, gravity)
 }
 
 /// Mass-weighted centre of the fluid (m): where the fluid went, comparable across variants

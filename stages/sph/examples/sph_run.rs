@@ -43,7 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 s.dt,
                 s.max_speed,
                 s.density_error,
-                energy(&world, p.sph.gravity),
+                spherode_sph::validation::mechanical_energy(&world, p.sph.gravity),
                 front_position(&world),
                 surface_height(&world),
                 mean_pressure_in_band(&world, floor, floor + s_).unwrap_or(0.0),
@@ -102,17 +102,4 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     Ok(())
-}
-
-/// Kinetic plus potential energy of the dynamic particles (J).
-fn energy(w: &spherode_core::World, g: glam::Vec3) -> f64 {
-    let p = &w.particles;
-    (0..p.len())
-        .filter(|&i| p.phase[i].is_dynamic())
-        .map(|i| {
-            let m = p.mass[i] as f64;
-            0.5 * m * p.velocity[i].length_squared() as f64
-                - m * glam::Vec3::from(p.position[i]).dot(g) as f64
-        })
-        .sum()
 }

@@ -47,3 +47,18 @@ pub fn momentum(world: &World) -> [f64; 3] {
     }
     m
 }
+
+/// Potential energy −Σ m g·x of the dynamic particles (J), in f64: with the kinetic energy,
+/// the figure a scheme that conserves energy keeps (and viscosity only lowers).
+pub fn potential_energy(p: &spherode_core::Particles, gravity: glam::Vec3) -> f64 {
+    let g = gravity.as_dvec3();
+    (0..p.len())
+        .filter(|&i| p.phase[i].is_dynamic())
+        .map(|i| -(p.mass[i] as f64) * g.dot(p.position[i].as_dvec3()))
+        .sum()
+}
+
+/// Kinetic plus potential energy of the dynamic particles (J).
+pub fn mechanical_energy(world: &World, gravity: glam::Vec3) -> f64 {
+    world.particles.kinetic_energy() + potential_energy(&world.particles, gravity)
+}

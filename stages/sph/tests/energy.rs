@@ -19,15 +19,7 @@ const SLOSH: &str = r#"(
 )"#;
 
 fn energy(w: &World, g: glam::Vec3) -> f64 {
-    let p = &w.particles;
-    (0..p.len())
-        .filter(|&i| p.phase[i].is_dynamic())
-        .map(|i| {
-            let m = p.mass[i] as f64;
-            0.5 * m * p.velocity[i].length_squared() as f64
-                - m * glam::Vec3::from(p.position[i]).dot(g) as f64
-        })
-        .sum()
+    spherode_sph::validation::mechanical_energy(w, g)
 }
 
 #[test]

@@ -47,15 +47,7 @@ impl Engine {
                 clamp(p, &self.cfg.domain, self.cfg.restitution, self.cfg.open_top)
             }
         }
-        let phase = &p.phase;
-        // Wall particles need no lists of their own: their traction is scattered from the
-        // fluid side. Solid particles keep theirs (erosion reads them).
-        self.search.find_where(
-            &p.position,
-            self.cfg.radius,
-            &|i| phase[i] != Phase::Boundary,
-            &mut self.nbrs,
-        );
+        self.rebuild_lists(p);
         self.times.neighbors += ms(t);
 
         let t = Instant::now();
@@ -87,8 +79,10 @@ impl Engine {
     }
 
     /// Rebuilds the neighbor lists for the particles as they are, leaving every derived
-    /// quantity alone: a checkpointed world carries its forces (computed inside the last
-    /// step, with that step's intermediate velocities), and only the lists are missing.
+    /// quantity alone (a checkpointed world carries its forces, computed inside the last step
+    /// with that step's intermediate velocities, and only the lists are missing). Wall
+    /// particles need no lists of their own: their traction is scattered from the fluid side.
+    /// Solid particles keep theirs (erosion reads them).
     pub fn rebuild_lists(&mut self, p: &Particles) {
         let phase = &p.phase;
         self.search.find_where(
