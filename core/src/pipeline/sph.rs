@@ -34,6 +34,9 @@ pub struct SphSettings {
     pub boundary: BoundarySettings,
     /// Time integrator (kind `integrator`).
     pub integrator: StageSpec,
+    /// How pressure is found (kind `pressure_solver`): `wcsph` (the equation of state) or
+    /// `dfsph` (Bender & Koschier's implicit divergence-free SPH).
+    pub pressure_solver: StageSpec,
     /// Time step control.
     pub time_step: TimeStep,
     /// Blow-up guard: a speed above this stops the run (m/s).
@@ -59,6 +62,7 @@ impl Default for SphSettings {
             xsph: 0.0,
             boundary: BoundarySettings::default(),
             integrator: StageSpec::named("leapfrog"),
+            pressure_solver: StageSpec::named("wcsph"),
             time_step: TimeStep::default(),
             max_speed: 100.0,
             reorder_every: 25,

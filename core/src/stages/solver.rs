@@ -47,6 +47,10 @@ pub struct StepStats {
     pub eroded_mass: f64,
     /// Mass deposited in this step (kg).
     pub deposited_mass: f64,
+    /// Iterations of an implicit pressure solver's density solve this step (0 for WCSPH).
+    pub pressure_iterations: u32,
+    /// Iterations of its divergence solve this step (0 for WCSPH).
+    pub divergence_iterations: u32,
 }
 
 /// Runs the simulation loop on some backend (`cpu` with rayon, `wgpu` compute).

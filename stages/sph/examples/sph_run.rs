@@ -37,10 +37,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let s_ = p.scene.spacing;
             let floor = p.scene.domain.min.y;
             println!(
-                "t={:.4} step={} dt={:.2e} vmax={:.5} derr={:.4} E={:.6e} front={:.4} top={:.4} p_bottom={:.1} ms/step={:.2}",
+                "t={:.4} step={} dt={:.2e} it={}/{} vmax={:.5} derr={:.4} E={:.6e} front={:.4} top={:.4} p_bottom={:.1} ms/step={:.2}",
                 world.time,
                 world.step,
                 s.dt,
+                s.pressure_iterations,
+                s.divergence_iterations,
                 s.max_speed,
                 s.density_error,
                 spherode_sph::validation::mechanical_energy(&world, p.sph.gravity),

@@ -13,6 +13,7 @@ pub mod erosion;
 pub mod integrators;
 pub mod kernels;
 pub mod neighbors;
+pub mod pressure;
 pub mod setup;
 mod solver;
 pub mod validation;
@@ -36,4 +37,5 @@ pub fn register_builtin(reg: &mut Registry) {
     integrators::register(reg);
     erosion::register_builtin(reg);
     backend::register(reg);
+    pressure::register(reg);
 }

@@ -124,7 +124,10 @@ impl<'a> HydrostaticColumn<'a> {
         let floor = block.min.y;
         let on_floor = floor <= setup.pipeline.scene.domain.min.y + 0.5 * setup.spacing;
         let vertical = sph.gravity.x == 0.0 && sph.gravity.z == 0.0;
-        let at_rest = block.velocity == Vec3::ZERO && g > 0.0 && vertical && on_floor;
+        // An implicit pressure solver holds every particle at ρ0: nothing to compress.
+        let weakly_compressible = !setup.pressure_solver.implicit();
+        let at_rest =
+            block.velocity == Vec3::ZERO && g > 0.0 && vertical && on_floor && weakly_compressible;
         let height = block.max.y - block.min.y;
         if !at_rest || height <= 0.0 {
             return HydrostaticColumn {

@@ -145,6 +145,9 @@ fn unsupported(setup: &SphSetup) -> Result<()> {
     if setup.integrator.name() != "symplectic_euler" {
         missing.push("sph.integrator (the GPU integrates with \"symplectic_euler\" only)");
     }
+    if setup.pressure_solver.name() != "wcsph" {
+        missing.push("sph.pressure_solver (the GPU solves pressure with \"wcsph\" only)");
+    }
     if setup.search.name() != "sorted_grid" {
         missing.push(
             "sph.neighbor_search (the GPU builds its own counting-sort grid: use \"sorted_grid\")",

@@ -18,6 +18,7 @@ pub use walls::WallModel;
 
 use crate::eos::TaitParams;
 use crate::neighbors::SearchImpl;
+use crate::pressure::{PressureSolver, PressureSolverKind};
 use spherode_core::pipeline::{validate_physics, validate_stages};
 use spherode_core::registry::{parse_params, EosKind, IntegratorKind};
 use spherode_core::{EquationOfState, ErosionModel, Integrator, Pipeline, Registry, Result};
@@ -46,6 +47,8 @@ pub struct SphSetup {
     pub search: SearchImpl,
     /// The time integrator.
     pub integrator: Box<dyn Integrator>,
+    /// How pressure is found.
+    pub pressure_solver: Box<dyn PressureSolver>,
     /// The erosion model, if the pipeline has one.
     pub erosion: Option<Box<dyn ErosionModel>>,
     /// How the time step is chosen.
@@ -68,6 +71,7 @@ impl std::fmt::Debug for SphSetup {
             .field("speed_of_sound", &self.speed_of_sound)
             .field("search", &self.search.name())
             .field("integrator", &self.integrator.name())
+            .field("pressure_solver", &self.pressure_solver.name())
             .field(
                 "erosion",
                 &self.erosion.as_ref().map(|e| e.name().to_string()),
@@ -102,7 +106,11 @@ impl SphSetup {
             registry.create::<IntegratorKind>(&sph.integrator.kind, &sph.integrator.params)?;
         let erosion = crate::erosion::create_model(registry, p)?;
         let search = SearchImpl::from_spec(&sph.neighbor_search, registry)?;
-        let time_step = TimeStepRule::new(&sph.time_step, h, c, wall_viscosity(p, h, c), sph);
+        let pressure_solver = registry
+            .create::<PressureSolverKind>(&sph.pressure_solver.kind, &sph.pressure_solver.params)?;
+        // An implicit solver's step is bound by the flow speed alone (CFL on v, not c + v).
+        let c_step = if pressure_solver.implicit() { 0.0 } else { c };
+        let time_step = TimeStepRule::new(&sph.time_step, h, c_step, wall_viscosity(p, h, c), sph);
         Ok(SphSetup {
             pipeline: p.clone(),
             h,
@@ -114,6 +122,7 @@ impl SphSetup {
             speed_of_sound: c,
             search,
             integrator,
+            pressure_solver,
             erosion,
             time_step,
             guard: BlowUpGuard {

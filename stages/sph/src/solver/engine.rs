@@ -40,6 +40,12 @@ impl Engine {
     /// Brings `acceleration`, `density`, `pressure`, `normal` and `traction` up to date with
     /// the positions and velocities (after applying the clamp walls).
     pub fn evaluate(&mut self, p: &mut Particles) {
+        self.lists_and_density(p);
+        self.forces(p);
+    }
+
+    /// Clamp walls, neighbor lists, densities (and EOS pressures).
+    pub fn lists_and_density(&mut self, p: &mut Particles) {
         let t = Instant::now();
         // Particle walls hold the fluid; the clamp is then only a backstop at the box.
         match self.cfg.boundary {
@@ -54,8 +60,12 @@ impl Engine {
         let (nb, cfg, eos, aux) = (&self.nbrs, &self.cfg, self.eos.as_ref(), &mut self.aux);
         with_kernel!(&self.density_k, |k| density_pass(k, nb, p, cfg, eos, aux));
         self.times.density += ms(t);
+    }
 
+    /// Accelerations (and normals, traction) from the densities and pressures as they are.
+    pub fn forces(&mut self, p: &mut Particles) {
         let t = Instant::now();
+        let (nb, cfg) = (&self.nbrs, &self.cfg);
         self.touches.resize(p.len(), false);
         let (kv, ks, touches, aux) = (
             &self.viscosity_k,
@@ -66,6 +76,11 @@ impl Engine {
         match (&self.pressure_k, kv, ks) {
             // Müller's own choice of kernels, fully monomorphized: no match per pair at all.
             (KernelImpl::Spiky(kp), KernelImpl::Viscosity(kv), KernelImpl::Poly6(ks)) => {
+                forces_pass(kp, kv, ks, nb, p, cfg, aux, touches);
+                traction_pass(kp, kv, nb, p, cfg, touches);
+            }
+            // The defaults, likewise.
+            (KernelImpl::CubicSpline(kp), KernelImpl::Viscosity(kv), KernelImpl::Poly6(ks)) => {
                 forces_pass(kp, kv, ks, nb, p, cfg, aux, touches);
                 traction_pass(kp, kv, nb, p, cfg, touches);
             }

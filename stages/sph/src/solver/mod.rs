@@ -9,6 +9,7 @@
 mod boundary;
 mod config;
 mod density;
+mod dfsph;
 mod engine;
 mod forces;
 mod settle;
@@ -42,6 +43,11 @@ pub struct CpuSolver {
     stats_buf: Vec<(f64, u32)>,
     /// Whether this solver has checked that the world's forces are current.
     primed: bool,
+    /// The implicit pressure solver's parameters (`None`: WCSPH through the integrator).
+    dfsph: Option<crate::pressure::DfsphParams>,
+    dfsph_state: dfsph::DfsphState,
+    dfsph_rate: Vec<f32>,
+    dfsph_scratch: Vec<Vec3A>,
 }
 
 impl CpuSolver {
@@ -58,6 +64,11 @@ impl CpuSolver {
             gravity: sph.gravity,
         };
         let reorder_every = sph.reorder_every;
+        let dfsph = setup
+            .pressure_solver
+            .as_any()
+            .downcast_ref::<crate::pressure::Dfsph>()
+            .map(|d| d.0);
         let k = setup.kernels;
         let engine = Engine {
             cfg,
@@ -86,6 +97,10 @@ impl CpuSolver {
             permute: PermuteScratch::default(),
             stats_buf: Vec::new(),
             primed: false,
+            dfsph,
+            dfsph_state: Default::default(),
+            dfsph_rate: Vec::new(),
+            dfsph_scratch: Vec::new(),
         }
     }
 
@@ -157,6 +172,101 @@ impl CpuSolver {
         self.engine.times.neighbors += t.elapsed().as_secs_f64() * 1e3;
     }
 
+    /// One DFSPH step (see [`dfsph`]); returns the iterations of the two solves.
+    fn dfsph_step(
+        &mut self,
+        world: &mut World,
+        dt: f32,
+        params: &crate::pressure::DfsphParams,
+    ) -> (u32, u32) {
+        let p = &mut world.particles;
+        let e = &mut self.engine;
+        let st = &mut self.dfsph_state;
+        if !st.fresh {
+            e.lists_and_density(p);
+            let t = Instant::now();
+            with_kernel!(&e.density_k, |k| dfsph::factor_pass(
+                k,
+                &e.nbrs,
+                p,
+                &e.cfg,
+                &mut st.factor
+            ));
+            e.times.density += t.elapsed().as_secs_f64() * 1e3;
+        }
+        // Non-pressure accelerations: the force pass with every pressure zero.
+        p.pressure.iter_mut().for_each(|x| *x = 0.0);
+        e.aux.iter_mut().for_each(|a| a.vol2p = 0.0);
+        e.forces(p);
+        let t = Instant::now();
+        let phase = &p.phase;
+        p.velocity
+            .iter_mut()
+            .zip(&p.acceleration)
+            .zip(phase)
+            .filter(|(_, ph)| ph.is_dynamic())
+            .for_each(|((v, a), _)| *v += *a * dt);
+        let (rate, scratch) = (&mut self.dfsph_rate, &mut self.dfsph_scratch);
+        let (density, _) = with_kernel!(&e.density_k, |k| dfsph::solve(
+            k,
+            &e.nbrs,
+            p,
+            &e.cfg,
+            st,
+            params,
+            dt,
+            dfsph::Solve::Density,
+            rate,
+            scratch
+        ));
+        let phase = &p.phase;
+        p.position
+            .iter_mut()
+            .zip(&p.velocity)
+            .zip(phase)
+            .filter(|(_, ph)| ph.is_dynamic())
+            .for_each(|((x, v), _)| *x += *v * dt);
+        e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
+        e.lists_and_density(p);
+        let t = Instant::now();
+        with_kernel!(&e.density_k, |k| dfsph::factor_pass(
+            k,
+            &e.nbrs,
+            p,
+            &e.cfg,
+            &mut st.factor
+        ));
+        let divergence = if params.divergence_solver {
+            with_kernel!(&e.density_k, |k| dfsph::solve(
+                k,
+                &e.nbrs,
+                p,
+                &e.cfg,
+                st,
+                params,
+                dt,
+                dfsph::Solve::Divergence,
+                rate,
+                scratch
+            ))
+            .0
+        } else {
+            0
+        };
+        // The pressure this step's density solve applied (the density pass put the EOS's
+        // there): p_i = κ_i ρ_i² / ρ0, κ kept as dt²κ.
+        let (dens, phase) = (&p.density, &p.phase);
+        for (i, pr) in p.pressure.iter_mut().enumerate() {
+            if phase[i].is_dynamic() {
+                *pr = st.kappa[i] / (dt * dt) * dens[i] * dens[i] / e.cfg.rho0;
+            }
+        }
+        e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
+        st.fresh = true;
+        st.warm = true;
+        (density, divergence)
+    }
+
     /// Monaghan's XSPH as he wrote it: the position update moves with the smoothed velocity
     /// v + ε Σ (m_j/ρ̄_ij)(v_j − v_i) W_ij while the momentum equation keeps v itself, so it
     /// regularizes particle motion without damping the flow (and its effect per simulated
@@ -178,6 +288,7 @@ impl CpuSolver {
             .zip(phase.iter())
             .filter(|(_, ph)| ph.is_dynamic())
             .for_each(|((x, dv), _)| *x += *dv * dt);
+        self.dfsph_state.fresh = false;
         engine.times.forces += t.elapsed().as_secs_f64() * 1e3;
     }
 }
@@ -219,18 +330,29 @@ impl Solver for CpuSolver {
         self.xsph_drift(world, dt);
         if world.step.checked_rem(self.reorder_every as u64) == Some(0) {
             self.reorder(world);
+            self.dfsph_state.fresh = false;
+            self.dfsph_state.warm = false;
         }
-        let engine = &mut self.engine;
-        self.integrator
-            .step(&mut world.particles, dt, &mut |p| engine.evaluate(p));
-        world.time += dt as f64;
-        world.step += 1;
-        self.guard.check(&world.particles, world.step, world.time)?;
-
         let mut stats = StepStats {
             dt,
             ..Default::default()
         };
+        match self.dfsph {
+            Some(params) => {
+                let (density, divergence) = self.dfsph_step(world, dt, &params);
+                stats.pressure_iterations = density;
+                stats.divergence_iterations = divergence;
+            }
+            None => {
+                let engine = &mut self.engine;
+                self.integrator
+                    .step(&mut world.particles, dt, &mut |p| engine.evaluate(p));
+            }
+        }
+        world.time += dt as f64;
+        world.step += 1;
+        self.guard.check(&world.particles, world.step, world.time)?;
+
         if let Some(model) = &self.erosion {
             let t = Instant::now();
             let e = model.update(world, &self.engine.nbrs, &self.erosion_ctx, dt);
@@ -240,10 +362,13 @@ impl Solver for CpuSolver {
                 // ψ of the changed particles' static neighbours is stale, and a deposited
                 // grain carries the model's poly6 ψ: re-derive all with the density kernel.
                 self.engine.compute_psi(&mut world.particles);
+                self.dfsph_state.fresh = false;
             }
             self.engine.times.erosion += t.elapsed().as_secs_f64() * 1e3;
         }
         let (v_max, a_max) = timestep::extremes(&world.particles);
+        // An implicit solver's accelerations hold no stiffness limit: its step is CFL on v.
+        let a_max = if self.dfsph.is_some() { 0.0 } else { a_max };
         world.dt = self.time_step.next(v_max, a_max, world.step, world.time)?;
         stats.max_speed = v_max;
         stats.density_error =

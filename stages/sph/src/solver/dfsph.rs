@@ -1,0 +1,307 @@
+//! Divergence-free SPH (Bender & Koschier 2015, 2017) on the CPU, one step:
+//!
+//! 1. (lists, densities and the factors α_i are those of the end of the last step, or are
+//!    computed now) non-pressure accelerations (gravity, viscosity, surface tension, wall
+//!    friction) give v* = v + dt a;
+//! 2. the constant-density solve: Jacobi iterations on stiffnesses κ_i until the density
+//!    the velocities would carry the particles to is ρ0 on average within η;
+//! 3. x ← x + dt v*; lists, densities and α at the new positions;
+//! 4. the divergence-free solve: the same iterations on the density's rate of change, so the
+//!    velocity field leaving the step does not compress.
+//!
+//! Densities are normalized (ρ̃ = ρ/ρ0_i), a neighbour's volume is V_j = m_j/ρ0_j (fluid) or
+//! ψ_b/ρ0 (wall and solid, Akinci), and the pressure acceleration of stiffnesses κ is
+//! −Σ_j V_j (κ_i + κ_j) ∇W_ij − Σ_b V_b κ_i ∇W_ib: the momentum form with p_i = κ_i ρ_i²/ρ0.
+//! Every sum uses the density kernel's gradient, which the solve's factor is built from.
+
+use super::config::Config;
+use crate::kernels::SphKernel;
+use crate::pressure::DfsphParams;
+use glam::Vec3A;
+use rayon::prelude::*;
+use spherode_core::{Neighborhoods, Particles};
+
+/// The solver's per-particle scratch, reused every step.
+#[derive(Debug, Default)]
+pub(crate) struct DfsphState {
+    /// α_i = 1 / (|Σ_j V_j ∇W_ij|² + Σ_j |V_j ∇W_ij|²).
+    pub factor: Vec<f32>,
+    /// Stiffness of the constant-density solve, summed over this step's iterations (and the
+    /// warm start); dt²·κ is kept for the next step.
+    pub kappa: Vec<f32>,
+    /// Stiffness of the divergence solve.
+    pub kappa_v: Vec<f32>,
+    /// This iteration's increments.
+    pub delta: Vec<f32>,
+    /// Whether lists, densities and factors belong to the particles as they are now.
+    pub fresh: bool,
+    /// Whether κ (and κ_v) may seed the next solve (false after a reorder or a resume).
+    pub warm: bool,
+    /// A warning was printed for hitting `max_iterations`.
+    pub warned: bool,
+}
+
+/// Fraction of last step's stiffness each solve starts from.
+const WARM: f32 = 0.5;
+
+/// Rest density of particle `i` of `p` (ρ0 for fluid, the grain's own for sediment).
+#[inline(always)]
+fn rest(cfg: &Config, p: &Particles, i: usize) -> f32 {
+    cfg.rest_density(p.phase[i], p.mass[i])
+}
+
+/// α of every dynamic particle (0 where it has too few neighbours to solve for).
+pub(crate) fn factor_pass<K: SphKernel>(
+    k: &K,
+    nb: &Neighborhoods,
+    p: &Particles,
+    cfg: &Config,
+    factor: &mut Vec<f32>,
+) {
+    factor.resize(p.len(), 0.0);
+    let (pos, phase, psi) = (&p.position, &p.phase, &p.psi);
+    factor
+        .par_iter_mut()
+        .with_min_len(256)
+        .enumerate()
+        .for_each(|(i, a)| {
+            *a = 0.0;
+            if !phase[i].is_dynamic() {
+                return;
+            }
+            let xi = pos[i];
+            let (mut sum, mut sq) = (Vec3A::ZERO, 0.0f32);
+            for &j in nb.of(i) {
+                let j = j as usize;
+                if j == i {
+                    continue;
+                }
+                let d = xi - pos[j];
+                let g = k.grad(d, d.length());
+                if phase[j].is_dynamic() {
+                    let gv = g * (p.mass[j] / rest(cfg, p, j));
+                    sum += gv;
+                    sq += gv.length_squared();
+                } else {
+                    sum += g * (psi[j] / cfg.rho0);
+                }
+            }
+            let den = sum.length_squared() + sq;
+            *a = if den > 1e-6 { 1.0 / den } else { 0.0 };
+        });
+}
+
+/// The normalized density change rate of every dynamic particle under velocities `v`:
+/// Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b v_i·∇W_ib, into `out`.
+fn rate_pass<K: SphKernel>(
+    k: &K,
+    nb: &Neighborhoods,
+    p: &Particles,
+    cfg: &Config,
+    out: &mut [f32],
+) {
+    let (pos, vel, phase, psi) = (&p.position, &p.velocity, &p.phase, &p.psi);
+    out.par_iter_mut()
+        .with_min_len(256)
+        .enumerate()
+        .for_each(|(i, o)| {
+            *o = 0.0;
+            if !phase[i].is_dynamic() {
+                return;
+            }
+            let (xi, vi) = (pos[i], vel[i]);
+            let mut r = 0.0f32;
+            for &j in nb.of(i) {
+                let j = j as usize;
+                if j == i {
+                    continue;
+                }
+                let d = xi - pos[j];
+                let g = k.grad(d, d.length());
+                if phase[j].is_dynamic() {
+                    r += (p.mass[j] / rest(cfg, p, j)) * (vi - vel[j]).dot(g);
+                } else {
+                    r += (psi[j] / cfg.rho0) * vi.dot(g);
+                }
+            }
+            *o = r;
+        });
+}
+
+/// v_i −= dt (Σ_j V_j (κ_i + κ_j) ∇W_ij + Σ_b V_b κ_i ∇W_ib) for the stiffnesses `kappa`.
+fn kick_pass<K: SphKernel>(
+    k: &K,
+    nb: &Neighborhoods,
+    p: &mut Particles,
+    cfg: &Config,
+    kappa: &[f32],
+    dt: f32,
+    scratch: &mut Vec<Vec3A>,
+) {
+    scratch.resize(p.len(), Vec3A::ZERO);
+    let (pos, phase, psi, mass) = (&p.position, &p.phase, &p.psi, &p.mass);
+    scratch
+        .par_iter_mut()
+        .with_min_len(256)
+        .enumerate()
+        .for_each(|(i, dv)| {
+            *dv = Vec3A::ZERO;
+            if !phase[i].is_dynamic() {
+                return;
+            }
+            let (xi, ki) = (pos[i], kappa[i]);
+            let mut a = Vec3A::ZERO;
+            for &j in nb.of(i) {
+                let j = j as usize;
+                if j == i {
+                    continue;
+                }
+                let d = xi - pos[j];
+                let g = k.grad(d, d.length());
+                if phase[j].is_dynamic() {
+                    let vj = mass[j] / cfg.rest_density(phase[j], mass[j]);
+                    a += g * (vj * (ki + kappa[j]));
+                } else {
+                    a += g * (psi[j] / cfg.rho0 * ki);
+                }
+            }
+            *dv = a * (-dt);
+        });
+    p.velocity
+        .par_iter_mut()
+        .zip(scratch.par_iter())
+        .for_each(|(v, dv)| *v += *dv);
+}
+
+/// Which solve: the constant-density one (on the density the velocities lead to) or the
+/// divergence one (on its rate).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Solve {
+    Density,
+    Divergence,
+}
+
+/// One solve: warm start, then Jacobi iterations until the mean error is within bound (or
+/// `max_iterations`). Returns the iterations taken and the final mean error.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn solve<K: SphKernel>(
+    k: &K,
+    nb: &Neighborhoods,
+    p: &mut Particles,
+    cfg: &Config,
+    st: &mut DfsphState,
+    params: &DfsphParams,
+    dt: f32,
+    which: Solve,
+    rate: &mut Vec<f32>,
+    scratch: &mut Vec<Vec3A>,
+) -> (u32, f32) {
+    let n = p.len();
+    rate.resize(n, 0.0);
+    st.delta.resize(n, 0.0);
+    let (kappa, bound) = match which {
+        Solve::Density => {
+            st.kappa.resize(n, 0.0);
+            (&mut st.kappa, params.max_density_error)
+        }
+        Solve::Divergence => {
+            st.kappa_v.resize(n, 0.0);
+            (&mut st.kappa_v, params.max_divergence_error)
+        }
+    };
+    // κ is kept as dt²κ (density) or dt κ (divergence) between steps, independent of dt.
+    let scale = match which {
+        Solve::Density => 1.0 / (dt * dt),
+        Solve::Divergence => 1.0 / dt,
+    };
+    if params.warm_start && st.warm {
+        for x in kappa.iter_mut() {
+            *x *= WARM * scale;
+        }
+        kick_pass(k, nb, p, cfg, kappa, dt, scratch);
+    } else {
+        kappa.iter_mut().for_each(|x| *x = 0.0);
+    }
+    let fluid = p.phase.iter().filter(|ph| ph.is_dynamic()).count().max(1) as f64;
+    let mut iterations = 0;
+    let mut error;
+    loop {
+        rate_pass(k, nb, p, cfg, rate);
+        // The error each particle would be left with, and its stiffness increment.
+        let (dens, phase, factor) = (&p.density, &p.phase, &st.factor);
+        let err_sum: f64 = (&mut st.delta[..], &rate[..])
+            .into_par_iter()
+            .with_min_len(1024)
+            .enumerate()
+            .map(|(i, (d, &r))| {
+                *d = 0.0;
+                if !phase[i].is_dynamic() {
+                    return 0.0;
+                }
+                let e = match which {
+                    // ρ̃ after the step: now plus dt times the rate; only compression counts.
+                    Solve::Density => {
+                        (dens[i] / cfg.rest_density(phase[i], p.mass[i]) + dt * r - 1.0).max(0.0)
+                    }
+                    // Only compressing motion counts, and only where the fluid is dense.
+                    Solve::Divergence => {
+                        let dense = dens[i] >= 0.999 * cfg.rest_density(phase[i], p.mass[i]);
+                        if dense {
+                            r.max(0.0)
+                        } else {
+                            0.0
+                        }
+                    }
+                };
+                *d = match which {
+                    Solve::Density => e * factor[i] / (dt * dt),
+                    Solve::Divergence => e * factor[i] / dt,
+                };
+                match which {
+                    Solve::Density => e as f64,
+                    Solve::Divergence => (e * dt) as f64,
+                }
+            })
+            .sum();
+        error = (err_sum / fluid) as f32;
+        if (iterations >= params.min_iterations && error <= bound)
+            || iterations >= params.max_iterations
+        {
+            break;
+        }
+        kick_pass(k, nb, p, cfg, &st.delta, dt, scratch);
+        for (x, d) in kappa.iter_mut().zip(&st.delta) {
+            *x += *d;
+        }
+        iterations += 1;
+    }
+    if iterations >= params.max_iterations && !st.warned {
+        st.warned = true;
+        eprintln!(
+            "warning: dfsph {} solve hit max_iterations = {} (mean error {error:e}, bound {bound:e}); \
+             raise sph.pressure_solver.params.max_iterations or lower sph.time_step.max_dt",
+            match which {
+                Solve::Density => "constant-density",
+                Solve::Divergence => "divergence",
+            },
+            params.max_iterations
+        );
+    }
+    // Pressure for output (momentum form): p_i = κ_i ρ_i² / ρ0, from the density solve.
+    if which == Solve::Density {
+        let (dens, phase) = (&p.density, &p.phase);
+        for (i, pr) in p.pressure.iter_mut().enumerate() {
+            if phase[i].is_dynamic() {
+                *pr = kappa[i] * dens[i] * dens[i] / cfg.rho0;
+            }
+        }
+    }
+    let keep = match which {
+        Solve::Density => dt * dt,
+        Solve::Divergence => dt,
+    };
+    for x in kappa.iter_mut() {
+        *x *= keep;
+    }
+    (iterations, error)
+}

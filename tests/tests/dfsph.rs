@@ -1,0 +1,74 @@
+//! The `dfsph` pressure solver (Bender & Koschier's divergence-free SPH) on the tank at rest
+//! (`pipelines/hydrostatic.ron`): it keeps the fluid at rest density at a time step far above
+//! the weakly compressible one, never gains energy, and warm starting saves iterations.
+
+use spherode_core::pipeline::StageSpec;
+use spherode_core::{Pipeline, Solver};
+use spherode_run::metrics::compression;
+use spherode_sph::validation::mechanical_energy;
+
+fn tank(pressure_solver: &str, params: &str) -> Pipeline {
+    let path = spherode_tests::root_file("pipelines/hydrostatic.ron");
+    let mut p = spherode_core::pipeline::load_pipeline(&path).unwrap_or_else(|e| panic!("{e}"));
+    p.sph.artificial_viscosity = 0.0;
+    p.sph.xsph = 0.0;
+    p.sph.pressure_solver = StageSpec {
+        kind: pressure_solver.into(),
+        params: ron::from_str(params).unwrap(),
+    };
+    p
+}
+
+/// Steps `p` for `seconds`; returns (mean dt, total density iterations, steps, worst mean
+/// compression, highest energy over the start's).
+fn run(p: &Pipeline, seconds: f64) -> (f64, u64, u64, f32, f64) {
+    let reg = spherode_run::builtin_registry();
+    let (mut world, mut solver) = spherode_sph::cpu_start(p, &reg, &[]).unwrap();
+    let g = p.sph.gravity;
+    let e0 = mechanical_energy(&world, g);
+    let (mut iterations, mut worst, mut e_max) = (0u64, 0.0f32, e0);
+    let start = world.step;
+    while world.time < seconds {
+        let s = solver.step(&mut world).unwrap();
+        iterations += s.pressure_iterations as u64;
+        worst = worst.max(compression(&world.particles, p.sph.rest_density).mean);
+        e_max = e_max.max(mechanical_energy(&world, g));
+    }
+    let steps = world.step - start;
+    (
+        world.time / steps as f64,
+        iterations,
+        steps,
+        worst,
+        (e_max - e0) / e0,
+    )
+}
+
+#[test]
+fn dfsph_holds_a_tank_at_rest_density_at_ten_times_the_wcsph_step() {
+    let (dt_d, iters, steps, worst, rise) = run(&tank("dfsph", "()"), 0.3);
+    let (dt_w, _, _, _, _) = run(&tank("wcsph", "()"), 0.02);
+    println!(
+        "dfsph: mean dt {:.2} ms ({:.1}× wcsph's {:.3} ms), {:.1} density iterations per step, worst mean compression {:.4} %, energy rise {rise:+.2e}",
+        dt_d * 1e3,
+        dt_d / dt_w,
+        dt_w * 1e3,
+        iters as f64 / steps as f64,
+        100.0 * worst
+    );
+    assert!(dt_d >= 10.0 * dt_w, "dt {dt_d} vs wcsph {dt_w}");
+    assert!(worst <= 0.001, "mean compression {worst}");
+    assert!(rise <= 1e-3, "energy rose {rise}");
+}
+
+#[test]
+fn warm_starting_saves_iterations() {
+    let (_, cold, cold_steps, _, _) = run(&tank("dfsph", "(warm_start: false)"), 0.1);
+    let (_, warm, warm_steps, _, _) = run(&tank("dfsph", "(warm_start: true)"), 0.1);
+    let (cold, warm) = (
+        cold as f64 / cold_steps as f64,
+        warm as f64 / warm_steps as f64,
+    );
+    println!("density iterations per step: cold {cold:.1}, warm {warm:.1}");
+    assert!(warm < cold, "warm {warm} vs cold {cold}");
+}
