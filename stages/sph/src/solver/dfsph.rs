@@ -33,6 +33,9 @@ pub(crate) struct DfsphState {
     pub kappa_v: Vec<f32>,
     /// This iteration's increments.
     pub delta: Vec<f32>,
+    /// V_j ∇W_ij for every entry of the neighbor lists (zero for i itself): computed once per
+    /// set of lists, read by every iteration.
+    pub grads: Vec<Vec3A>,
     /// Whether lists, densities and factors belong to the particles as they are now.
     pub fresh: bool,
     /// Whether κ (and κ_v) may seed the next solve (false after a reorder or a resume).
@@ -50,16 +53,62 @@ fn rest(cfg: &Config, p: &Particles, i: usize) -> f32 {
     cfg.rest_density(p.phase[i], p.mass[i])
 }
 
-/// α of every dynamic particle (0 where it has too few neighbours to solve for).
-pub(crate) fn factor_pass<K: SphKernel>(
+/// A pointer the gradient pass writes through from many threads, each into its own
+/// particle's range of the lists.
+struct Shared(*mut Vec3A);
+// SAFETY: every thread writes a disjoint range (particle i's list entries) of one buffer
+// that outlives the parallel loop.
+unsafe impl Send for Shared {}
+unsafe impl Sync for Shared {}
+
+/// Fills `grads` with V_j ∇W_ij (fluid j: V_j = m_j/ρ0_j; static j: ψ_j/ρ0) for every list
+/// entry of every dynamic particle.
+pub(crate) fn gradient_pass<K: SphKernel>(
     k: &K,
     nb: &Neighborhoods,
     p: &Particles,
     cfg: &Config,
+    grads: &mut Vec<Vec3A>,
+) {
+    grads.resize(nb.indices.len(), Vec3A::ZERO);
+    let out = Shared(grads.as_mut_ptr());
+    let (pos, phase, psi) = (&p.position, &p.phase, &p.psi);
+    (0..p.len())
+        .into_par_iter()
+        .with_min_len(256)
+        .for_each(|i| {
+            let out = &out;
+            let (start, end) = (nb.offsets[i] as usize, nb.offsets[i + 1] as usize);
+            let xi = pos[i];
+            for kk in start..end {
+                let j = nb.indices[kk] as usize;
+                let g = if j == i || !phase[i].is_dynamic() {
+                    Vec3A::ZERO
+                } else {
+                    let d = xi - pos[j];
+                    let vol = if phase[j].is_dynamic() {
+                        p.mass[j] / rest(cfg, p, j)
+                    } else {
+                        psi[j] / cfg.rho0
+                    };
+                    k.grad(d, d.length()) * vol
+                };
+                // SAFETY: kk is in particle i's own range [offsets[i], offsets[i+1]), which
+                // no other iteration touches, and grads has nb.indices.len() entries.
+                unsafe { *out.0.add(kk) = g };
+            }
+        });
+}
+
+/// α of every dynamic particle (0 where it has too few neighbours to solve for).
+pub(crate) fn factor_pass(
+    nb: &Neighborhoods,
+    p: &Particles,
+    grads: &[Vec3A],
     factor: &mut Vec<f32>,
 ) {
     factor.resize(p.len(), 0.0);
-    let (pos, phase, psi) = (&p.position, &p.phase, &p.psi);
+    let phase = &p.phase;
     factor
         .par_iter_mut()
         .with_min_len(256)
@@ -69,21 +118,13 @@ pub(crate) fn factor_pass<K: SphKernel>(
             if !phase[i].is_dynamic() {
                 return;
             }
-            let xi = pos[i];
+            let (start, end) = (nb.offsets[i] as usize, nb.offsets[i + 1] as usize);
             let (mut sum, mut sq) = (Vec3A::ZERO, 0.0f32);
-            for &j in nb.of(i) {
-                let j = j as usize;
-                if j == i {
-                    continue;
-                }
-                let d = xi - pos[j];
-                let g = k.grad(d, d.length());
-                if phase[j].is_dynamic() {
-                    let gv = g * (p.mass[j] / rest(cfg, p, j));
-                    sum += gv;
-                    sq += gv.length_squared();
-                } else {
-                    sum += g * (psi[j] / cfg.rho0);
+            for kk in start..end {
+                let g = grads[kk];
+                sum += g;
+                if phase[nb.indices[kk] as usize].is_dynamic() {
+                    sq += g.length_squared();
                 }
             }
             let den = sum.length_squared() + sq;
@@ -93,14 +134,8 @@ pub(crate) fn factor_pass<K: SphKernel>(
 
 /// The normalized density change rate of every dynamic particle under velocities `v`:
 /// Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b v_i·∇W_ib, into `out`.
-fn rate_pass<K: SphKernel>(
-    k: &K,
-    nb: &Neighborhoods,
-    p: &Particles,
-    cfg: &Config,
-    out: &mut [f32],
-) {
-    let (pos, vel, phase, psi) = (&p.position, &p.velocity, &p.phase, &p.psi);
+fn rate_pass(nb: &Neighborhoods, p: &Particles, grads: &[Vec3A], out: &mut [f32]) {
+    let (vel, phase) = (&p.velocity, &p.phase);
     out.par_iter_mut()
         .with_min_len(256)
         .enumerate()
@@ -109,37 +144,33 @@ fn rate_pass<K: SphKernel>(
             if !phase[i].is_dynamic() {
                 return;
             }
-            let (xi, vi) = (pos[i], vel[i]);
+            let vi = vel[i];
+            let (start, end) = (nb.offsets[i] as usize, nb.offsets[i + 1] as usize);
             let mut r = 0.0f32;
-            for &j in nb.of(i) {
-                let j = j as usize;
-                if j == i {
-                    continue;
-                }
-                let d = xi - pos[j];
-                let g = k.grad(d, d.length());
-                if phase[j].is_dynamic() {
-                    r += (p.mass[j] / rest(cfg, p, j)) * (vi - vel[j]).dot(g);
+            for kk in start..end {
+                let j = nb.indices[kk] as usize;
+                let vj = if phase[j].is_dynamic() {
+                    vel[j]
                 } else {
-                    r += (psi[j] / cfg.rho0) * vi.dot(g);
-                }
+                    Vec3A::ZERO
+                };
+                r += (vi - vj).dot(grads[kk]);
             }
             *o = r;
         });
 }
 
 /// v_i −= dt (Σ_j V_j (κ_i + κ_j) ∇W_ij + Σ_b V_b κ_i ∇W_ib) for the stiffnesses `kappa`.
-fn kick_pass<K: SphKernel>(
-    k: &K,
+fn kick_pass(
     nb: &Neighborhoods,
     p: &mut Particles,
-    cfg: &Config,
+    grads: &[Vec3A],
     kappa: &[f32],
     dt: f32,
     scratch: &mut Vec<Vec3A>,
 ) {
     scratch.resize(p.len(), Vec3A::ZERO);
-    let (pos, phase, psi, mass) = (&p.position, &p.phase, &p.psi, &p.mass);
+    let phase = &p.phase;
     scratch
         .par_iter_mut()
         .with_min_len(256)
@@ -149,21 +180,13 @@ fn kick_pass<K: SphKernel>(
             if !phase[i].is_dynamic() {
                 return;
             }
-            let (xi, ki) = (pos[i], kappa[i]);
+            let ki = kappa[i];
+            let (start, end) = (nb.offsets[i] as usize, nb.offsets[i + 1] as usize);
             let mut a = Vec3A::ZERO;
-            for &j in nb.of(i) {
-                let j = j as usize;
-                if j == i {
-                    continue;
-                }
-                let d = xi - pos[j];
-                let g = k.grad(d, d.length());
-                if phase[j].is_dynamic() {
-                    let vj = mass[j] / cfg.rest_density(phase[j], mass[j]);
-                    a += g * (vj * (ki + kappa[j]));
-                } else {
-                    a += g * (psi[j] / cfg.rho0 * ki);
-                }
+            for kk in start..end {
+                let j = nb.indices[kk] as usize;
+                let kj = if phase[j].is_dynamic() { kappa[j] } else { 0.0 };
+                a += grads[kk] * (ki + kj);
             }
             *dv = a * (-dt);
         });
@@ -184,8 +207,7 @@ pub(crate) enum Solve {
 /// One solve: warm start, then Jacobi iterations until the mean error is within bound (or
 /// `max_iterations`). Returns the iterations taken and the final mean error.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn solve<K: SphKernel>(
-    k: &K,
+pub(crate) fn solve(
     nb: &Neighborhoods,
     p: &mut Particles,
     cfg: &Config,
@@ -218,7 +240,7 @@ pub(crate) fn solve<K: SphKernel>(
         for x in kappa.iter_mut() {
             *x *= WARM * scale;
         }
-        kick_pass(k, nb, p, cfg, kappa, dt, scratch);
+        kick_pass(nb, p, &st.grads, kappa, dt, scratch);
     } else {
         kappa.iter_mut().for_each(|x| *x = 0.0);
     }
@@ -226,7 +248,7 @@ pub(crate) fn solve<K: SphKernel>(
     let mut iterations = 0;
     let mut error;
     loop {
-        rate_pass(k, nb, p, cfg, rate);
+        rate_pass(nb, p, &st.grads, rate);
         // The error each particle would be left with, and its stiffness increment.
         let (dens, phase, factor) = (&p.density, &p.phase, &st.factor);
         let err_sum: f64 = (&mut st.delta[..], &rate[..])
@@ -269,7 +291,7 @@ pub(crate) fn solve<K: SphKernel>(
         {
             break;
         }
-        kick_pass(k, nb, p, cfg, &st.delta, dt, scratch);
+        kick_pass(nb, p, &st.grads, &st.delta, dt, scratch);
         for (x, d) in kappa.iter_mut().zip(&st.delta) {
             *x += *d;
         }

@@ -185,13 +185,14 @@ impl CpuSolver {
         if !st.fresh {
             e.lists_and_density(p);
             let t = Instant::now();
-            with_kernel!(&e.density_k, |k| dfsph::factor_pass(
+            with_kernel!(&e.density_k, |k| dfsph::gradient_pass(
                 k,
                 &e.nbrs,
                 p,
                 &e.cfg,
-                &mut st.factor
+                &mut st.grads
             ));
+            dfsph::factor_pass(&e.nbrs, p, &st.grads, &mut st.factor);
             e.times.density += t.elapsed().as_secs_f64() * 1e3;
         }
         // Non-pressure accelerations: the force pass with every pressure zero.
@@ -207,8 +208,7 @@ impl CpuSolver {
             .filter(|(_, ph)| ph.is_dynamic())
             .for_each(|((v, a), _)| *v += *a * dt);
         let (rate, scratch) = (&mut self.dfsph_rate, &mut self.dfsph_scratch);
-        let (density, _) = with_kernel!(&e.density_k, |k| dfsph::solve(
-            k,
+        let (density, _) = dfsph::solve(
             &e.nbrs,
             p,
             &e.cfg,
@@ -217,8 +217,8 @@ impl CpuSolver {
             dt,
             dfsph::Solve::Density,
             rate,
-            scratch
-        ));
+            scratch,
+        );
         let phase = &p.phase;
         p.position
             .iter_mut()
@@ -229,16 +229,16 @@ impl CpuSolver {
         e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
         e.lists_and_density(p);
         let t = Instant::now();
-        with_kernel!(&e.density_k, |k| dfsph::factor_pass(
+        with_kernel!(&e.density_k, |k| dfsph::gradient_pass(
             k,
             &e.nbrs,
             p,
             &e.cfg,
-            &mut st.factor
+            &mut st.grads
         ));
+        dfsph::factor_pass(&e.nbrs, p, &st.grads, &mut st.factor);
         let divergence = if params.divergence_solver {
-            with_kernel!(&e.density_k, |k| dfsph::solve(
-                k,
+            dfsph::solve(
                 &e.nbrs,
                 p,
                 &e.cfg,
@@ -247,8 +247,8 @@ impl CpuSolver {
                 dt,
                 dfsph::Solve::Divergence,
                 rate,
-                scratch
-            ))
+                scratch,
+            )
             .0
         } else {
             0
