@@ -147,14 +147,14 @@ fn rate_pass(nb: &Neighborhoods, p: &Particles, grads: &[Vec3A], out: &mut [f32]
             let vi = vel[i];
             let (start, end) = (nb.offsets[i] as usize, nb.offsets[i + 1] as usize);
             let mut r = 0.0f32;
-            for kk in start..end {
-                let j = nb.indices[kk] as usize;
+            for (&j, g) in nb.indices[start..end].iter().zip(&grads[start..end]) {
+                let j = j as usize;
                 let vj = if phase[j].is_dynamic() {
                     vel[j]
                 } else {
                     Vec3A::ZERO
                 };
-                r += (vi - vj).dot(grads[kk]);
+                r += (vi - vj).dot(*g);
             }
             *o = r;
         });
@@ -183,10 +183,10 @@ fn kick_pass(
             let ki = kappa[i];
             let (start, end) = (nb.offsets[i] as usize, nb.offsets[i + 1] as usize);
             let mut a = Vec3A::ZERO;
-            for kk in start..end {
-                let j = nb.indices[kk] as usize;
+            for (&j, g) in nb.indices[start..end].iter().zip(&grads[start..end]) {
+                let j = j as usize;
                 let kj = if phase[j].is_dynamic() { kappa[j] } else { 0.0 };
-                a += grads[kk] * (ki + kj);
+                a += *g * (ki + kj);
             }
             *dv = a * (-dt);
         });
