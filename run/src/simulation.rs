@@ -298,22 +298,38 @@ impl Simulation {
 
     /// Saves the whole state so `--resume` continues bit-exactly.
     pub fn save_checkpoint(&mut self) -> Result<()> {
-        self.sync()?;
         let dir = self
             .out_dir()
             .ok_or(Error::NoOutputs("a checkpoint"))?
             .to_path_buf();
-        checkpoint::save(
-            &dir,
-            &Checkpoint {
-                world: self.world.clone(),
-                next_frame: self.next_frame,
-                eroded_mass: self.eroded_mass,
-                deposited_mass: self.deposited_mass,
-                initial_solid_mass: self.initial_solid_mass,
-                rows: self.rows.clone(),
-            },
-        )
+        let c = self.checkpoint()?;
+        checkpoint::save(&dir, &c)
+    }
+
+    /// The whole run state (after a [`sync`](Self::sync)), as [`save_checkpoint`] writes it,
+    /// for callers that keep or write checkpoints themselves (the Python bindings).
+    ///
+    /// [`save_checkpoint`]: Self::save_checkpoint
+    pub fn checkpoint(&mut self) -> Result<Checkpoint> {
+        self.sync()?;
+        Ok(Checkpoint {
+            world: self.world.clone(),
+            next_frame: self.next_frame,
+            eroded_mass: self.eroded_mass,
+            deposited_mass: self.deposited_mass,
+            initial_solid_mass: self.initial_solid_mass,
+            rows: self.rows.clone(),
+        })
+    }
+
+    /// A simulation without outputs that continues from `checkpoint` exactly as
+    /// `spherode run --resume` would (same state, frame numbering and metrics rows).
+    pub fn resume_without_outputs(
+        pipeline: Pipeline,
+        reg: &Registry,
+        checkpoint: Checkpoint,
+    ) -> Result<Simulation> {
+        Simulation::build(pipeline, reg, Some(checkpoint))
     }
 
     /// `summary.json`: counts, speed per phase and the last metrics row of a finished run.
