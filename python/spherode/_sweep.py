@@ -147,8 +147,8 @@ def compare(
         row.update(v)
         for k in ("neighbors", "density", "forces", "integrate", "erosion", "total"):
             row[f"ms_{k}"] = float(np.median([ph[k] for ph in phases]))
-        row["ms_per_step"] = row["ms_total"]
         row.update(sim.metrics)
+        row["ms_per_step"] = row["ms_total"]
         parts = sim.particles
         order = np.argsort(parts["id"])
         pos = parts["position"][order].astype(np.float64)

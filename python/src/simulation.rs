@@ -11,7 +11,7 @@ use spherode_core::atomic_file::write_bytes_atomic;
 use spherode_core::{Frame, Phase, Pipeline};
 use spherode_run::{checkpoint, metrics, Row, Simulation};
 use std::path::PathBuf;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard};
 use std::time::Instant;
 
@@ -26,6 +26,8 @@ const PIPELINE_FILE: &str = "pipeline.ron";
 #[pyclass(name = "Simulation", module = "spherode")]
 pub struct PySimulation {
     sim: Mutex<Simulation>,
+    /// Steps taken through this object (a resumed run's earlier steps excluded).
+    stepped: AtomicU64,
 }
 
 impl PySimulation {
@@ -41,6 +43,7 @@ impl PySimulation {
             .map_err(errors::run)?;
         Ok(PySimulation {
             sim: Mutex::new(sim),
+            stepped: AtomicU64::new(0),
         })
     }
 }
@@ -103,6 +106,7 @@ impl PySimulation {
         let mut sim = self.lock();
         for _ in 0..n {
             one_step(py, &mut sim)?;
+            self.stepped.fetch_add(1, Ordering::Relaxed);
             py.check_signals()?;
         }
         Ok(sim.world.time)
@@ -139,6 +143,7 @@ impl PySimulation {
                 }
                 frames_before = sim.rows.len();
                 one_step(py, &mut sim)?;
+                me.stepped.fetch_add(1, Ordering::Relaxed);
                 steps += 1;
                 if sim.rows.len() == frames_before {
                     drop(sim);
@@ -228,11 +233,14 @@ impl PySimulation {
         sim.rows.iter().map(|r| row_dict(py, r)).collect()
     }
 
-    /// Milliseconds per step spent in the solver by this process, by phase.
+    /// Milliseconds per step taken through this object: `total` (wall clock of the solver
+    /// steps, as `metrics.csv`'s `ms_per_step`), and per phase where the solver times them
+    /// (`neighbors`, `density`, `forces`, `integrate`, `erosion`); `steps` counts them.
     #[getter]
     fn ms_per_step<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let sim = self.lock();
-        let n = sim.world.step.max(1) as f64;
+        let steps = self.stepped.load(Ordering::Relaxed);
+        let n = steps.max(1) as f64;
         let t = &sim.times;
         let d = PyDict::new(py);
         d.set_item("neighbors", t.neighbors / n)?;
@@ -240,8 +248,8 @@ impl PySimulation {
         d.set_item("forces", t.forces / n)?;
         d.set_item("integrate", t.integrate / n)?;
         d.set_item("erosion", t.erosion / n)?;
-        d.set_item("total", t.total() / n)?;
-        d.set_item("step_seconds", sim.step_seconds)?;
+        d.set_item("total", 1e3 * sim.step_seconds / n)?;
+        d.set_item("steps", steps)?;
         Ok(d)
     }
 
@@ -288,6 +296,7 @@ impl PySimulation {
             .map_err(errors::run)?;
         Ok(PySimulation {
             sim: Mutex::new(sim),
+            stepped: AtomicU64::new(0),
         })
     }
 

@@ -1,0 +1,78 @@
+"""`spherode.sweep` serial and on a dask LocalCluster; `spherode.compare`."""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+import spherode
+from spherode._sweep import TIMING_KEYS
+
+VARY = {"sph.viscosity": [0.001, 0.002], "sph.neighbor_search.kind": ["sorted_grid", "hash_grid"]}
+STEPS = 15
+
+
+def strip(rows):
+    return [{k: v for k, v in r.items() if k not in TIMING_KEYS} for r in rows]
+
+
+@pytest.fixture(scope="module")
+def serial(request):
+    p = spherode.Pipeline.load(request.config.rootpath / ".." / "pipelines" / "dam_break.ron")
+    return p, spherode.sweep(p, VARY, steps=STEPS)
+
+
+def test_serial_sweep_has_one_row_per_variant(serial):
+    _, rows = serial
+    assert len(rows) == 4
+    assert [r["sph.viscosity"] for r in rows] == [0.001, 0.001, 0.002, 0.002]
+    assert all(r["steps"] == STEPS for r in rows)
+    # The neighbour search changes only the summation order; viscosity changes the physics.
+    assert rows[0]["kinetic_energy"] == pytest.approx(rows[1]["kinetic_energy"], rel=1e-4)
+    assert rows[0]["kinetic_energy"] != rows[2]["kinetic_energy"]
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as c, distributed.Client(c) as client:
+        yield c, client
+
+
+def test_dask_sweep_equals_serial(serial, cluster):
+    p, rows = serial
+    _, client = cluster
+    got = spherode.sweep(p, VARY, client=client, steps=STEPS)
+    assert strip(got) == strip(rows)
+
+
+def test_dask_sweep_survives_a_killed_worker(serial, cluster):
+    p, rows = serial
+    c, client = cluster
+    pids = list(client.run(os.getpid).values())
+    assert len(pids) == 2
+
+    def kill_one():
+        time.sleep(1.0)
+        os.kill(pids[0], signal.SIGKILL)
+
+    killer = threading.Thread(target=kill_one)
+    killer.start()
+    got = spherode.sweep(p, VARY, client=client, steps=300, retries=3)
+    killer.join()
+    want = spherode.sweep(p, VARY, steps=300)
+    assert strip(got) == strip(want)
+
+
+def test_compare_rows(serial):
+    p, _ = serial
+    rows = spherode.compare(p, {"sph.neighbor_search.kind": "sorted_grid,hash_grid"}, steps=5)
+    assert [r["label"] for r in rows] == ["sorted_grid", "hash_grid"]
+    assert rows[0]["position_rms_vs_first"] == 0.0
+    assert rows[1]["position_rms_vs_first"] < 1e-6
+    assert rows[0]["ms_per_step"] > 0 and "density_error" in rows[0]
