@@ -3,8 +3,7 @@
 //! `ValueError`, `KeyboardInterrupt`).
 
 use pyo3::exceptions::{
-    PyException, PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyRuntimeError,
-    PyValueError,
+    PyException, PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError,
 };
 use pyo3::prelude::*;
 use spherode_core::Error as CoreError;
@@ -32,10 +31,7 @@ pyo3::create_exception!(
 );
 
 /// An exception instance of type `T` with `message` and attributes `attrs`.
-fn with_attrs<T: pyo3::PyTypeInfo>(
-    message: String,
-    attrs: &[(&str, Option<PyObject>)],
-) -> PyErr {
+fn with_attrs<T: pyo3::PyTypeInfo>(message: String, attrs: &[(&str, Option<PyObject>)]) -> PyErr {
     let err = PyErr::new::<T, _>(message);
     Python::with_gil(|py| {
         let value = err.value(py);
@@ -64,11 +60,7 @@ fn obj<T>(v: Option<T>) -> Option<PyObject>
 where
     T: for<'py> IntoPyObject<'py>,
 {
-    Python::with_gil(|py| {
-        v.and_then(|v| {
-            pyo3::IntoPyObjectExt::into_py_any(v, py).ok()
-        })
-    })
+    Python::with_gil(|py| v.and_then(|v| pyo3::IntoPyObjectExt::into_py_any(v, py).ok()))
 }
 
 /// A `PipelineError` naming what it can.
@@ -108,15 +100,14 @@ pub(crate) fn core(e: CoreError) -> PyErr {
                 pipeline_error(message, file, location.line, location.column, key)
             } else {
                 // A mesh or cloud: a ValueError that still says where.
-                let err = with_attrs::<PyValueError>(
+                with_attrs::<PyValueError>(
                     message,
                     &[
                         ("file", obj(file)),
                         ("line", obj(location.line)),
                         ("column", obj(location.column)),
                     ],
-                );
-                err
+                )
             }
         }
         CoreError::PipelineFile { key, path, .. } => pipeline_error(

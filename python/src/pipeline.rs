@@ -3,8 +3,7 @@
 use crate::errors;
 use pyo3::prelude::*;
 use spherode_core::pipeline::{
-    apply_overrides, check_files, load_pipeline, parse_pipeline, validate_physics,
-    validate_stages,
+    apply_overrides, check_files, load_pipeline, parse_pipeline, validate_physics, validate_stages,
 };
 use spherode_core::{plugin_host, Pipeline};
 use std::path::PathBuf;
@@ -75,7 +74,9 @@ impl PyPipeline {
     #[staticmethod]
     #[pyo3(signature = (text, file=None))]
     fn from_ron(text: &str, file: Option<PathBuf>) -> PyResult<PyPipeline> {
-        let name = file.clone().unwrap_or_else(|| PathBuf::from("<pipeline>.ron"));
+        let name = file
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("<pipeline>.ron"));
         let inner = parse_pipeline(text, &name).map_err(errors::core)?;
         Ok(PyPipeline {
             inner,
@@ -141,4 +142,3 @@ impl PyPipeline {
         Ok((ctor, (me.inner.to_ron(), me.source.clone())))
     }
 }
-

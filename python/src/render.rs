@@ -12,9 +12,12 @@ use std::collections::HashMap;
 use std::ffi::CString;
 use std::sync::{LazyLock, Mutex};
 
+/// A renderer and the fallback warning it came with.
+type Cached = (Box<dyn Renderer>, Option<String>);
+
 /// Renderers made so far, by name, with the fallback warning they came with: a wgpu
 /// renderer opens a device, which is too slow to do for every image.
-static RENDERERS: LazyLock<Mutex<HashMap<String, (Box<dyn Renderer>, Option<String>)>>> =
+static RENDERERS: LazyLock<Mutex<HashMap<String, Cached>>> =
     LazyLock::new(|| Mutex::new(HashMap::new()));
 
 /// Renders `splats` with the renderer `name` (cached), warning once per call if it fell back.
@@ -29,17 +32,18 @@ pub(crate) fn render_splats<'py>(
         kind: name.to_string(),
         params: ron::Value::Unit,
     };
-    let (image, warning, used): (Image, Option<String>, String) = py.allow_threads(|| {
-        let mut cache = RENDERERS.lock().unwrap_or_else(|e| e.into_inner());
-        if !cache.contains_key(name) {
-            let made = spherode_render::renderer_with_fallback(&crate::registry(), &spec)?;
-            cache.insert(name.to_string(), made);
-        }
-        let (renderer, warning) = cache.get_mut(name).expect("inserted above");
-        let image = renderer.render(splats, camera, &settings.lighting)?;
-        Ok::<_, spherode_core::Error>((image, warning.clone(), renderer.name().to_string()))
-    })
-    .map_err(errors::core)?;
+    let (image, warning, used): (Image, Option<String>, String) = py
+        .allow_threads(|| {
+            let mut cache = RENDERERS.lock().unwrap_or_else(|e| e.into_inner());
+            if !cache.contains_key(name) {
+                let made = spherode_render::renderer_with_fallback(&crate::registry(), &spec)?;
+                cache.insert(name.to_string(), made);
+            }
+            let (renderer, warning) = cache.get_mut(name).expect("inserted above");
+            let image = renderer.render(splats, camera, &settings.lighting)?;
+            Ok::<_, spherode_core::Error>((image, warning.clone(), renderer.name().to_string()))
+        })
+        .map_err(errors::core)?;
     if let Some(w) = warning {
         let msg = CString::new(w.trim_start_matches("warning: ")).unwrap_or_default();
         PyErr::warn(py, &py.get_type::<PyRuntimeWarning>(), &msg, 1)?;
@@ -99,14 +103,18 @@ pub fn render_points<'py>(
     if let Some(nm) = &normals {
         let nm = nm.as_array();
         if nm.shape() != p.shape() {
-            return Err(PyValueError::new_err("normals must have the shape of points"));
+            return Err(PyValueError::new_err(
+                "normals must have the shape of points",
+            ));
         }
         cloud.normals = vec3s(&nm);
     }
     if let Some(c) = &colors {
         let c = c.as_array();
         if c.shape() != p.shape() {
-            return Err(PyValueError::new_err("colors must have the shape of points"));
+            return Err(PyValueError::new_err(
+                "colors must have the shape of points",
+            ));
         }
         cloud.colors = Some(c.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect());
     }

@@ -26,6 +26,7 @@ pub(crate) fn vec3_array<'py>(py: Python<'py>, rows: &[[f32; 3]]) -> Bound<'py, 
         .into_pyarray(py)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn sample_mesh<'py>(
     py: Python<'py>,
     mesh: Mesh,
@@ -56,8 +57,8 @@ fn sample_mesh<'py>(
         "seed_linear" => Some(PickMethod::SeedLinear),
         _ => None,
     };
-    let unit = matches!(params, ron::Value::Unit)
-        || matches!(&params, ron::Value::Map(m) if m.is_empty());
+    let unit =
+        matches!(params, ron::Value::Unit) || matches!(&params, ron::Value::Map(m) if m.is_empty());
     let stage = crate::registry()
         .create::<SamplerKind>(sampler, &params)
         .map_err(errors::core)?;
@@ -155,7 +156,9 @@ pub fn sample_arrays<'py>(
     };
     spherode_sampling::drop_degenerate(&mut mesh);
     if mesh.triangles.is_empty() {
-        return Err(PyValueError::new_err("the mesh has no triangles of non-zero area"));
+        return Err(PyValueError::new_err(
+            "the mesh has no triangles of non-zero area",
+        ));
     }
     sample_mesh(py, mesh, n, sampler, params, seed, normals, spacing)
 }

@@ -200,7 +200,8 @@ impl PySimulation {
         let mut sim = self.lock();
         sim.sync().map_err(errors::run)?;
         let p = &sim.world.particles;
-        let three = |v: &[glam::Vec3A]| -> Vec<[f32; 3]> { v.iter().map(|x| x.to_array()).collect() };
+        let three =
+            |v: &[glam::Vec3A]| -> Vec<[f32; 3]> { v.iter().map(|x| x.to_array()).collect() };
         let d = PyDict::new(py);
         d.set_item("position", vec3_array(py, &three(&p.position)))?;
         d.set_item("velocity", vec3_array(py, &three(&p.velocity)))?;
@@ -290,9 +291,7 @@ impl PySimulation {
         let c = checkpoint::load(&path).map_err(errors::run)?;
         let inner: Pipeline = p.inner.clone();
         let sim = py
-            .allow_threads(|| {
-                Simulation::resume_without_outputs(inner, &crate::registry(), c)
-            })
+            .allow_threads(|| Simulation::resume_without_outputs(inner, &crate::registry(), c))
             .map_err(errors::run)?;
         Ok(PySimulation {
             sim: Mutex::new(sim),
@@ -363,6 +362,14 @@ impl PySimulation {
     }
 }
 
+/// What [`rust_loop`] returns.
+type LoopResult<'py> = (
+    Bound<'py, PyArray2<f32>>,
+    Bound<'py, numpy::PyArray1<u32>>,
+    f64,
+    f64,
+);
+
 /// The Rust loop, for tests and timing: `pipeline` set up and run for `steps` steps by
 /// [`Simulation::run`] with no Python in between. Returns (positions (N, 3), ids (N,),
 /// seconds in solver steps, wall seconds of the loop).
@@ -371,12 +378,7 @@ pub fn rust_loop<'py>(
     py: Python<'py>,
     pipeline: PyRef<'_, PyPipeline>,
     steps: u64,
-) -> PyResult<(
-    Bound<'py, PyArray2<f32>>,
-    Bound<'py, numpy::PyArray1<u32>>,
-    f64,
-    f64,
-)> {
+) -> PyResult<LoopResult<'py>> {
     pipeline.load_plugins()?;
     let mut p = pipeline.inner.clone();
     p.run.max_steps = Some(steps);
@@ -399,5 +401,10 @@ pub fn rust_loop<'py>(
             Ok((pos, sim.world.particles.id.clone(), sim.step_seconds, wall))
         })
         .map_err(errors::run)?;
-    Ok((vec3_array(py, &positions), ids.into_pyarray(py), step_seconds, wall))
+    Ok((
+        vec3_array(py, &positions),
+        ids.into_pyarray(py),
+        step_seconds,
+        wall,
+    ))
 }
