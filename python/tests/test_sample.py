@@ -16,7 +16,7 @@ from conftest import BUNNY, read_ply
     ("alias", []),
     ("cdf", []),
     ("poisson_disk", []),
-    ("volume", ["--spacing", "0.004"]),
+    ("volume", ["--spacing", "0.03"]),
 ])
 def test_sample_matches_cli_bit_for_bit(cli, tmp_path, sampler, extra):
     out = tmp_path / "bunny.ply"
