@@ -76,3 +76,17 @@ def test_compare_rows(serial):
     assert rows[0]["position_rms_vs_first"] == 0.0
     assert rows[1]["position_rms_vs_first"] < 1e-6
     assert rows[0]["ms_per_step"] > 0 and "density_error" in rows[0]
+
+
+def test_errors_come_back_from_workers_as_themselves(serial, cluster):
+    import pickle
+
+    p, _ = serial
+    _, client = cluster
+    with pytest.raises(spherode.BlowUp) as e:
+        spherode.sweep(p, {"sph.max_speed": [0.001]}, client=client, steps=50, retries=0)
+    assert e.value.step >= 1 and isinstance(e.value.particle, int)
+    with pytest.raises(spherode.PipelineError) as e:
+        p.with_set({"sph.nokey": 1})
+    back = pickle.loads(pickle.dumps(e.value))
+    assert type(back) is spherode.PipelineError and back.key == "sph.nokey"
