@@ -30,8 +30,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let frame_dt = 1.0 / p.run.fps;
     let mut next = 0.0;
     let t0 = std::time::Instant::now();
+    let mut phases = spherode_core::PhaseTimes::default();
     while world.time < p.run.duration && world.step < max_steps {
         let s = solver.step(&mut world)?;
+        phases.accumulate(&s.times);
         if world.time >= next {
             next += frame_dt;
             let s_ = p.scene.spacing;
@@ -64,10 +66,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
     }
+    let per = |x: f64| x / world.step.max(1) as f64;
     println!(
-        "{} steps in {:.2} s",
+        "{} steps in {:.2} s; ms per step: neighbors {:.2}, density {:.2}, forces {:.2}, integrate/solve {:.2}, erosion {:.2}",
         world.step,
-        t0.elapsed().as_secs_f64()
+        t0.elapsed().as_secs_f64(),
+        per(phases.neighbors),
+        per(phases.density),
+        per(phases.forces),
+        per(phases.integrate),
+        per(phases.erosion)
     );
     // Pressure profile of the interior (two spacings away from the side walls).
     let (s_, d) = (p.scene.spacing, p.scene.domain);

@@ -45,6 +45,9 @@ pub(crate) struct Config {
     pub restitution: f32,
     /// κ of the wall weights ψ_b = κ ρ0 / Σ W.
     pub wall_weight: f32,
+    /// Collect the fluid's force on static particles: only an erosion model reads it, and
+    /// the serial pass over every particle touching a wall costs a tenth of a step.
+    pub traction: bool,
 }
 
 impl Config {
@@ -86,6 +89,7 @@ impl Config {
             open_top: b.open_top,
             restitution: b.restitution,
             wall_weight: setup.walls.weight,
+            traction: setup.erosion.is_some(),
         }
     }
 }

@@ -77,17 +77,23 @@ impl Engine {
             // Müller's own choice of kernels, fully monomorphized: no match per pair at all.
             (KernelImpl::Spiky(kp), KernelImpl::Viscosity(kv), KernelImpl::Poly6(ks)) => {
                 forces_pass(kp, kv, ks, nb, p, cfg, aux, touches);
-                traction_pass(kp, kv, nb, p, cfg, touches);
+                if cfg.traction {
+                    traction_pass(kp, kv, nb, p, cfg, touches);
+                }
             }
             // The defaults, likewise.
             (KernelImpl::CubicSpline(kp), KernelImpl::Viscosity(kv), KernelImpl::Poly6(ks)) => {
                 forces_pass(kp, kv, ks, nb, p, cfg, aux, touches);
-                traction_pass(kp, kv, nb, p, cfg, touches);
+                if cfg.traction {
+                    traction_pass(kp, kv, nb, p, cfg, touches);
+                }
             }
             // Any other combination: the pressure kernel monomorphized, the others matched.
             _ => with_kernel!(&self.pressure_k, |k| {
                 forces_pass(k, kv, ks, nb, p, cfg, aux, touches);
-                traction_pass(k, kv, nb, p, cfg, touches);
+                if cfg.traction {
+                    traction_pass(k, kv, nb, p, cfg, touches);
+                }
             }),
         }
         self.times.forces += ms(t);
