@@ -169,19 +169,14 @@ impl Solver for WgpuSolver {
     }
 
     fn step(&mut self, world: &mut World) -> Result<StepStats> {
-        let mut times = PhaseTimes::default();
+        // One submission per step: the phases are not timed apart (that needs timestamp
+        // queries), so the whole step is reported as integration.
         let t = Instant::now();
-        self.passes.grid(self.ctx, &self.buffers)?;
-        times.neighbors = ms(t);
-        let t = Instant::now();
-        self.passes.density(self.ctx)?;
-        times.density = ms(t);
-        let t = Instant::now();
-        self.passes.forces(self.ctx)?;
-        times.forces = ms(t);
-        let t = Instant::now();
-        self.passes.integrate(self.ctx)?;
-        times.integrate = ms(t);
+        self.passes.step(self.ctx, &self.buffers)?;
+        let times = PhaseTimes {
+            integrate: ms(t),
+            ..PhaseTimes::default()
+        };
         world.step += 1;
         world.time += self.dt as f64;
         world.dt = self.dt;

@@ -112,8 +112,10 @@ impl Passes {
         })
     }
 
-    /// Rebuilds the cell grid: counting sort of particle indices by cell.
-    pub fn grid(&self, ctx: &GpuContext, b: &Buffers) -> Result<()> {
+    /// One whole step in one command encoder and one submission: the cell grid (counting
+    /// sort of particle indices by cell), density and pressure, accelerations, integration.
+    /// The GPU never idles between phases; the caller waits once, at the step's end.
+    pub fn step(&self, ctx: &GpuContext, b: &Buffers) -> Result<()> {
         run(
             ctx,
             Some(&b.cell_count),
@@ -123,23 +125,11 @@ impl Passes {
                 &self.scan_sums,
                 &self.add_offsets,
                 &self.scatter,
+                &self.density,
+                &self.forces,
+                &self.integrate,
             ],
         )
-    }
-
-    /// Density and pressure.
-    pub fn density(&self, ctx: &GpuContext) -> Result<()> {
-        run(ctx, None, &[&self.density])
-    }
-
-    /// Accelerations.
-    pub fn forces(&self, ctx: &GpuContext) -> Result<()> {
-        run(ctx, None, &[&self.forces])
-    }
-
-    /// Time integration.
-    pub fn integrate(&self, ctx: &GpuContext) -> Result<()> {
-        run(ctx, None, &[&self.integrate])
     }
 }
 
@@ -188,8 +178,8 @@ fn build(
     })
 }
 
-/// Encodes `passes` in order (after clearing `clear`), submits, and waits, so each phase's
-/// wall time is its own.
+/// Encodes `passes` in order (after clearing `clear`) into one encoder, submits once, and
+/// waits for it (one wait per step, so steps cannot queue up without bound).
 fn run(ctx: &GpuContext, clear: Option<&wgpu::Buffer>, passes: &[&Pass]) -> Result<()> {
     let label = passes.iter().map(|p| p.name).collect::<Vec<_>>().join("+");
     checked(ctx, &format!("SPH {label}"), |d| {
