@@ -44,6 +44,25 @@ impl Mesh {
         (b - a).cross(c - a).normalize_or_zero()
     }
 
+    /// Total area of all triangles: what a reconstructed surface is measured by, and half of
+    /// what a closed mesh's volume estimate needs.
+    pub fn surface_area(&self) -> f64 {
+        (0..self.triangles.len()).map(|t| self.area(t) as f64).sum()
+    }
+
+    /// Signed volume enclosed by the triangles (divergence theorem, in f64): positive when a
+    /// closed mesh winds counter-clockwise seen from outside. Meaningful only for closed
+    /// meshes; the size warnings of the `volume` sampler and the surface tests use it.
+    pub fn signed_volume(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|&[a, b, c]| {
+                let [a, b, c] = [a, b, c].map(|i| self.positions[i as usize].as_dvec3());
+                a.dot(b.cross(c)) / 6.0
+            })
+            .sum()
+    }
+
     /// Bounds of all vertices.
     pub fn bounds(&self) -> Aabb {
         Aabb::from_points(self.positions.iter())

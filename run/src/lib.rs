@@ -11,6 +11,7 @@ mod error;
 pub mod metrics;
 mod registry;
 mod simulation;
+pub mod size;
 mod solver;
 mod world;
 

@@ -13,6 +13,7 @@ use spherode_core::{
     Exporter, Frame, Phase, PhaseTimes, Pipeline, Registry, Renderer, Solver, StepStats, World,
 };
 use spherode_sph::SphSetup;
+use spherode_surface::SurfaceWriter;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -21,6 +22,8 @@ use std::time::Instant;
 struct Outputs {
     dir: PathBuf,
     exporters: Vec<Box<dyn Exporter>>,
+    /// `export.surface`: a mesh per snapshot frame, under `surface/`.
+    surface: Option<SurfaceWriter>,
     renderer: Option<Box<dyn Renderer>>,
 }
 
@@ -47,6 +50,10 @@ pub struct Simulation {
     pub times: PhaseTimes,
     /// Wall-clock seconds spent in solver steps, frames excluded.
     pub step_seconds: f64,
+    /// Surface meshes written by this process (`export.surface`).
+    pub surface_meshes: usize,
+    /// Seconds those meshes took to reconstruct (writing excluded).
+    pub surface_seconds: f64,
 }
 
 /// How [`Simulation::run`] ended.
@@ -87,6 +94,10 @@ impl Simulation {
         sim.outputs = Some(Outputs {
             dir: out.to_path_buf(),
             exporters: exporters(&sim.pipeline, reg)?,
+            surface: match &sim.pipeline.export.surface {
+                Some(s) => Some(SurfaceWriter::from_settings(s, reg)?),
+                None => None,
+            },
             renderer,
         });
         Ok(sim)
@@ -137,6 +148,8 @@ impl Simulation {
             since_frame: (0, 0.0),
             times: PhaseTimes::default(),
             step_seconds: 0.0,
+            surface_meshes: 0,
+            surface_seconds: 0.0,
         })
     }
 
@@ -274,6 +287,13 @@ impl Simulation {
                 for e in &mut out.exporters {
                     e.write(&frame, &out.dir)?;
                 }
+                if let Some(s) = &mut out.surface {
+                    let dir = out.dir.join(spherode_surface::SURFACE_DIR);
+                    for m in s.write_frame(frame.particles, frame.spacing, k, &dir)? {
+                        self.surface_meshes += 1;
+                        self.surface_seconds += m.seconds;
+                    }
+                }
             }
             if let (Some(r), Some(settings)) = (&mut out.renderer, &p.render) {
                 let camera = spherode_render::camera_for(settings, &p.scene.domain);
@@ -337,10 +357,20 @@ impl Simulation {
         let Some(dir) = self.out_dir() else {
             return Err(Error::NoOutputs("a summary"));
         };
+        let text = serde_json::to_string_pretty(&self.summary(steps, secs))
+            .expect("a JSON value built in memory serializes");
+        write_bytes_atomic(&dir.join("summary.json"), text.as_bytes())?;
+        Ok(())
+    }
+
+    /// What `summary.json` holds, for `steps` steps taken in `secs` wall-clock seconds:
+    /// counts per phase, speed per phase, frames, the last metrics row, and the surface
+    /// meshes written (when `export.surface` is on). `spherode run --json` prints it.
+    pub fn summary(&self, steps: u64, secs: f64) -> serde_json::Value {
         let p = &self.world.particles;
         let per = |ms: f64| if steps > 0 { ms / steps as f64 } else { 0.0 };
         let t = &self.times;
-        let summary = serde_json::json!({
+        serde_json::json!({
             "name": self.pipeline.name,
             "particles": p.len(),
             "fluid": p.count(Phase::Fluid),
@@ -362,11 +392,14 @@ impl Simulation {
             "frames": self.rows.len(),
             "renderer": self.renderer_name,
             "final": self.rows.last(),
-        });
-        let text = serde_json::to_string_pretty(&summary)
-            .expect("a JSON value built in memory serializes");
-        write_bytes_atomic(&dir.join("summary.json"), text.as_bytes())?;
-        Ok(())
+            "surface": self.outputs.as_ref().and_then(|o| o.surface.as_ref()).map(|_| {
+                serde_json::json!({
+                    "meshes": self.surface_meshes,
+                    "seconds": self.surface_seconds,
+                    "seconds_per_mesh": self.surface_seconds / (self.surface_meshes.max(1) as f64),
+                })
+            }),
+        })
     }
 }
 

@@ -24,6 +24,10 @@ pub struct BenchRenderArgs {
     /// Renderers to time (default: every registered one).
     #[arg(long, value_delimiter = ',')]
     pub renderers: Vec<String>,
+    /// Print one JSON object on stdout (scene, adapter and a row per renderer) instead of
+    /// the lines.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// CPU seconds used by this process so far (all threads, user + system), from
@@ -56,18 +60,25 @@ pub fn run(args: &BenchRenderArgs, registry: &Registry) -> anyhow::Result<()> {
         Ok(c) => c.describe(),
         Err(e) => format!("none ({e})"),
     };
-    outln!(
-        "render bench: {} splats at {}x{}, GPU adapter: {adapter}",
-        args.splats,
-        args.width,
-        args.height
-    )?;
+    if !args.json {
+        outln!(
+            "render bench: {} splats at {}x{}, GPU adapter: {adapter}",
+            args.splats,
+            args.width,
+            args.height
+        )?;
+    }
+    let mut rows = Vec::new();
     for name in names {
         let spec = StageSpec::named(&name);
         let mut renderer = match registry.create::<RendererKind>(&spec.kind, &spec.params) {
             Ok(r) => r,
             Err(Error::Gpu(msg)) => {
-                outln!("{name:>16}: skipped ({msg})")?;
+                if args.json {
+                    rows.push(serde_json::json!({"renderer": name, "skipped": msg}));
+                } else {
+                    outln!("{name:>16}: skipped ({msg})")?;
+                }
                 continue;
             }
             Err(e) => return Err(e.into()),
@@ -85,6 +96,16 @@ pub fn run(args: &BenchRenderArgs, registry: &Registry) -> anyhow::Result<()> {
             .map(|(a, b)| (b - a) / args.frames as f64);
         let best = times.iter().copied().fold(f64::INFINITY, f64::min);
         let mean = times.iter().sum::<f64>() / times.len() as f64;
+        if args.json {
+            rows.push(serde_json::json!({
+                "renderer": name,
+                "ms_per_frame": best * 1e3,
+                "mean_ms_per_frame": mean * 1e3,
+                "cpu_ms_per_frame": cpu.map(|c| c * 1e3),
+                "m_splats_per_second": args.splats as f64 / best / 1e6,
+            }));
+            continue;
+        }
         let cpu_note = cpu
             .map(|c| format!(", {:.0} ms CPU/frame", c * 1e3))
             .unwrap_or_default();
@@ -94,6 +115,17 @@ pub fn run(args: &BenchRenderArgs, registry: &Registry) -> anyhow::Result<()> {
             mean * 1e3,
             args.splats as f64 / best / 1e6
         )?;
+    }
+    if args.json {
+        let v = serde_json::json!({
+            "bench": "render",
+            "splats": args.splats,
+            "width": args.width,
+            "height": args.height,
+            "adapter": adapter,
+            "renderers": rows,
+        });
+        outln!("{v}")?;
     }
     Ok(())
 }

@@ -36,6 +36,9 @@ pub struct BenchSampleArgs {
     /// Only these samplers (comma separated; default: every registered one).
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
+    /// Print one JSON object on stdout (settings and a row per sampler) instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Runs each sampler `repeat` times and prints its best time and samples per second.
@@ -54,20 +57,23 @@ pub fn run(args: &BenchSampleArgs, registry: &Registry) -> anyhow::Result<()> {
     } else {
         args.only.clone()
     };
-    outln!(
-        "{}: {} triangles, {} threads, best of {}",
-        args.mesh.display(),
-        mesh.triangles.len(),
-        pool.current_num_threads(),
-        args.repeat.max(1)
-    )?;
-    outln!(
-        "{:<14} {:>10} {:>10} {:>14}",
-        "sampler",
-        "points",
-        "seconds",
-        "M samples/s"
-    )?;
+    if !args.json {
+        outln!(
+            "{}: {} triangles, {} threads, best of {}",
+            args.mesh.display(),
+            mesh.triangles.len(),
+            pool.current_num_threads(),
+            args.repeat.max(1)
+        )?;
+        outln!(
+            "{:<14} {:>10} {:>10} {:>14}",
+            "sampler",
+            "points",
+            "seconds",
+            "M samples/s"
+        )?;
+    }
+    let mut rows = Vec::new();
     for name in names {
         let sampler = registry.create::<SamplerKind>(&name, &ron::Value::Unit)?;
         let count = match name.as_str() {
@@ -81,6 +87,10 @@ pub fn run(args: &BenchSampleArgs, registry: &Registry) -> anyhow::Result<()> {
             seed: 1,
             normals: args.normals,
         };
+        let size = spherode_run::size::cloud_estimate(&mesh, &name, &request);
+        if let Some(w) = spherode_run::size::sample_warning(&name, &request, &size) {
+            eprintln!("warning: {w}");
+        }
         let mut best = f64::INFINITY;
         let mut points = 0;
         for _ in 0..args.repeat.max(1) {
@@ -89,10 +99,30 @@ pub fn run(args: &BenchSampleArgs, registry: &Registry) -> anyhow::Result<()> {
             best = best.min(t0.elapsed().as_secs_f64());
             points = s.cloud.len();
         }
+        if args.json {
+            rows.push(serde_json::json!({
+                "sampler": name,
+                "points": points,
+                "seconds": best,
+                "m_samples_per_second": points as f64 / best / 1e6,
+            }));
+            continue;
+        }
         outln!(
             "{name:<14} {points:>10} {best:>10.4} {:>14.2}",
             points as f64 / best / 1e6
         )?;
+    }
+    if args.json {
+        let v = serde_json::json!({
+            "bench": "sample",
+            "mesh": args.mesh,
+            "triangles": mesh.triangles.len(),
+            "threads": pool.current_num_threads(),
+            "repeat": args.repeat.max(1),
+            "samplers": rows,
+        });
+        outln!("{v}")?;
     }
     Ok(())
 }

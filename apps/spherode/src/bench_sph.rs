@@ -27,6 +27,9 @@ pub struct BenchSphArgs {
     /// Pipeline to scale instead of the built-in bench_32k.
     #[arg(long)]
     pub pipeline: Option<PathBuf>,
+    /// Print one JSON object on stdout (settings and a row per run) instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Runs the benchmark and prints one line per (particle count, neighbor search).
@@ -35,19 +38,27 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
         Some(path) => spherode_core::pipeline::load_pipeline(path)?,
         None => bench::bench_32k()?,
     };
-    outln!(
-        "{} rayon threads; {} timed steps after {} warm-up steps",
-        rayon::current_num_threads(),
-        args.steps,
-        args.warmup
-    )?;
-    outln!(
-        "{:>9} {:>9} {:>13} {:>9} {:>12} {:>10} | ms/step: {:>9} {:>8} {:>8} {:>9} | {:>8} | {:>12}",
-        "fluid", "total", "search", "steps/s", "Mpart-st/s", "ns/pt-st", "neighbors", "density", "forces", "integrate",
-        "find ms", "cpu ms/step"
-    )?;
+    if !args.json {
+        outln!(
+            "{} rayon threads; {} timed steps after {} warm-up steps",
+            rayon::current_num_threads(),
+            args.steps,
+            args.warmup
+        )?;
+        outln!(
+            "{:>9} {:>9} {:>13} {:>9} {:>12} {:>10} | ms/step: {:>9} {:>8} {:>8} {:>9} | {:>8} | {:>12}",
+            "fluid", "total", "search", "steps/s", "Mpart-st/s", "ns/pt-st", "neighbors", "density", "forces", "integrate",
+            "find ms", "cpu ms/step"
+        )?;
+    }
+    let mut rows = Vec::new();
     for &n in &args.particles {
         let p0 = bench::scaled(&base, n);
+        let size = spherode_run::size::scene_estimate(&p0)?;
+        let what = format!("--particles {n}");
+        if let Some(w) = size.warning(&what, spherode_run::size::COUNT_HINT) {
+            eprintln!("warning: {w}");
+        }
         for search in &args.neighbor_search {
             let mut p = p0.clone();
             if &p.sph.neighbor_search.kind != search {
@@ -78,6 +89,26 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
             sim.sync()?;
             let h = p.sph.support_ratio * p.scene.spacing;
             let find_ms = time_find(registry, &p.sph.neighbor_search, &sim.world, h)?;
+            if args.json {
+                rows.push(serde_json::json!({
+                    "fluid": fluid,
+                    "total": sim.world.particles.len(),
+                    "search": search,
+                    "steps_per_second": steps_per_s,
+                    "m_particle_steps_per_second": pps / 1e6,
+                    "ns_per_particle_step": 1e9 / pps,
+                    "ms_per_step": {
+                        "neighbors": per(times.neighbors),
+                        "density": per(times.density),
+                        "forces": per(times.forces),
+                        "integrate": per(times.integrate + times.erosion),
+                        "total": per(times.total()),
+                    },
+                    "find_ms": find_ms,
+                    "cpu_ms_per_step": cpu_ms,
+                }));
+                continue;
+            }
             outln!(
                 "{:>9} {:>9} {:>13} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>9.2} | {:>8.2} | {:>12}",
                 fluid,
@@ -94,6 +125,16 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                 cpu_ms.map(|c| format!("{c:.2}")).unwrap_or_else(|| "n/a".into()),
             )?;
         }
+    }
+    if args.json {
+        let v = serde_json::json!({
+            "bench": "sph",
+            "threads": rayon::current_num_threads(),
+            "steps": args.steps,
+            "warmup": args.warmup,
+            "runs": rows,
+        });
+        outln!("{v}")?;
     }
     Ok(())
 }

@@ -38,6 +38,9 @@ pub struct SampleArgs {
     /// Output PLY file (default: the mesh's name with .ply, in the current directory).
     #[arg(short = 'o', long)]
     pub output: Option<PathBuf>,
+    /// Print one JSON summary object on stdout instead of the text line.
+    #[arg(long)]
+    pub json: bool,
 }
 
 fn parse_normals(s: &str) -> Result<NormalSource, String> {
@@ -65,6 +68,10 @@ pub fn run(args: &SampleArgs, registry: &Registry, quiet: bool) -> anyhow::Resul
         seed: args.seed,
         normals: args.normals,
     };
+    let size = spherode_run::size::cloud_estimate(&mesh, &args.sampler, &request);
+    if let Some(w) = spherode_run::size::sample_warning(&args.sampler, &request, &size) {
+        eprintln!("warning: {w}");
+    }
 
     // Sampling is one call, so long runs get a spinner rather than a bar.
     let long = args.count >= 2_000_000
@@ -92,6 +99,22 @@ pub fn run(args: &SampleArgs, registry: &Registry, quiet: bool) -> anyhow::Resul
     spinner.finish_and_clear();
 
     let r = &sampled.report;
+    if args.json {
+        let v = serde_json::json!({
+            "mesh": args.mesh,
+            "sampler": args.sampler,
+            "points": sampled.cloud.len(),
+            "triangles": mesh.triangles.len(),
+            "triangles_used": r.triangles_used,
+            "skipped_degenerate": r.skipped,
+            "min_distance": r.min_distance,
+            "seconds": secs,
+            "points_per_second": sampled.cloud.len() as f64 / secs.max(1e-9),
+            "output": output,
+        });
+        outln!("{v}")?;
+        return Ok(());
+    }
     let min = r
         .min_distance
         .map(|d| format!(", min distance {d:.6}"))

@@ -15,9 +15,13 @@ pub struct ValidateArgs {
     pub sets: Vec<String>,
 }
 
-/// Loads, resolves and checks the pipeline, then prints it with every default filled in.
+/// Loads, resolves and checks the pipeline, then prints it with every default filled in;
+/// warns (stderr) when its scene or its sampling would be very large, as `run` would.
 pub fn run(args: &ValidateArgs, reg: &mut Registry) -> anyhow::Result<()> {
     let p = load_checked(&args.pipeline, &args.sets, reg)?;
+    for w in crate::run::size_warnings(&p, reg)? {
+        eprintln!("warning: {w}");
+    }
     outln!("{}", p.to_ron())?;
     eprintln!("{}: ok", args.pipeline.display());
     Ok(())

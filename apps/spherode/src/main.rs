@@ -6,6 +6,7 @@ mod bench_sph;
 mod cmd_render;
 mod cmd_sample;
 mod cmd_stages;
+mod cmd_surface;
 mod cmd_validate;
 mod compare;
 mod exit;
@@ -49,6 +50,8 @@ enum Command {
     Sample(cmd_sample::SampleArgs),
     /// Render a PLY point cloud to PNG.
     Render(cmd_render::RenderArgs),
+    /// Reconstruct surface meshes (OBJ/PLY) from a run's particle snapshots or one cloud.
+    Surface(cmd_surface::SurfaceArgs),
     /// Look at a point cloud or a run's snapshots in a window (orbit, zoom, play).
     View(view::ViewArgs),
     /// Run variants of a pipeline side by side and report speed and accuracy.
@@ -88,6 +91,7 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Run(args) => run::run(&args, &mut reg, quiet),
         Command::Sample(args) => cmd_sample::run(&args, &reg, quiet),
         Command::Render(args) => cmd_render::run(&args, &reg, quiet),
+        Command::Surface(args) => cmd_surface::run(&args, &reg, quiet),
         Command::View(args) => view::run(&args, &reg),
         Command::Compare(args) => compare::run(&args, &mut reg, quiet),
         Command::Bench(BenchCommand::Sample(args)) => bench_sample::run(&args, &reg),

@@ -9,13 +9,14 @@ use spherode_core::{plugin_host, Origin, Pipeline, Registry};
 use std::path::{Path, PathBuf};
 
 /// Loads `path`, applies `sets`, loads the pipeline's plugins into `reg`, and validates: stage
-/// names, physics, and that every file the pipeline names (meshes) can be read, so a run
+/// names (the surface reconstructor and its params too), physics, and that every file the pipeline names (meshes) can be read, so a run
 /// does not stop at a missing mesh after its set-up.
 pub fn load_checked(path: &Path, sets: &[String], reg: &mut Registry) -> anyhow::Result<Pipeline> {
     let base = load_pipeline(path)?;
     let p = apply_overrides(&base, sets)?;
     load_pipeline_plugins(&p.plugins, reg)?;
     validate_stages(&p, reg).with_context(|| format!("{}", path.display()))?;
+    spherode_surface::check_pipeline(&p, reg).with_context(|| format!("{}", path.display()))?;
     validate_physics(&p).with_context(|| format!("{}", path.display()))?;
     check_files(&p).with_context(|| format!("{}", path.display()))?;
     Ok(p)

@@ -1,9 +1,10 @@
 //! `spherode run`: a pipeline from t = 0 (or a checkpoint) to its end, with outputs on disk.
 
 use crate::exit::Interrupted;
+use crate::out::outln;
 use crate::out_dir;
 use crate::pipeline_input::load_checked;
-use crate::progress;
+use crate::progress::Progress;
 use crate::sample_pipeline;
 use anyhow::Context;
 use spherode_core::atomic_file::write_bytes_atomic;
@@ -33,6 +34,10 @@ pub struct RunArgs {
     /// pipeline (without it such a folder is refused).
     #[arg(long, conflicts_with = "resume")]
     pub force: bool,
+    /// Print the run's summary (what summary.json holds, plus the output folder and whether
+    /// it completed) as one JSON object on stdout, also when interrupted.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Runs the pipeline; Ctrl-C writes a checkpoint and stops with [`Interrupted`] (exit 130).
@@ -56,8 +61,17 @@ pub fn run(args: &RunArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()
             (p, out, None)
         }
     };
+    if resume.is_none() {
+        for w in size_warnings(&pipeline, reg)? {
+            eprintln!("warning: {w}");
+        }
+    }
     if sample_pipeline::is_sample_only(&pipeline) {
-        return sample_pipeline::run(&pipeline, reg, &out, quiet);
+        let summary = sample_pipeline::run(&pipeline, reg, &out, quiet)?;
+        if args.json {
+            outln!("{}", with_out(summary, &out, true))?;
+        }
+        return Ok(());
     }
     let interrupted = Arc::new(AtomicBool::new(false));
     {
@@ -86,34 +100,40 @@ pub fn run(args: &RunArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()
         );
     }
     let duration = sim.pipeline.run.duration;
-    let pb = progress::bar(
+    let mut pb = Progress::new(
         1000,
         quiet,
-        "{elapsed_precise} [{bar:40}] {percent:>3}% t={msg}",
+        "{elapsed_precise} [{bar:40}] {percent:>3}% {msg}",
+        &sim.pipeline.name,
+        false,
     );
     let wall = Instant::now();
     let first_step = sim.world.step;
     let result = sim.run(&interrupted, |sim, stats| {
-        if sim.world.step % 10 == 0 {
+        let done = (1000.0 * sim.world.time / duration) as u64;
+        pb.update(done, || {
             let steps = (sim.world.step - first_step) as f64;
-            pb.set_position((1000.0 * sim.world.time / duration) as u64);
-            pb.set_message(format!(
-                "{:.4}s dt={:.2e} vmax={:.2} {:.0} steps/s",
-                sim.world.time,
-                stats.dt,
-                stats.max_speed,
-                steps / wall.elapsed().as_secs_f64().max(1e-9)
-            ));
-        }
+            let rate = steps / wall.elapsed().as_secs_f64().max(1e-9);
+            // Slow runs (a million particles) still show a rate that moves.
+            let digits = if rate < 10.0 { 1 } else { 0 };
+            format!(
+                "t={:.4}s dt={:.2e} vmax={:.2} {rate:.digits$} steps/s",
+                sim.world.time, stats.dt, stats.max_speed,
+            )
+        });
         Ok(())
     });
-    pb.finish_and_clear();
+    pb.finish();
     let end = result.with_context(|| {
         format!(
             "run stopped; frames and metrics written so far are in {}",
             out.display()
         )
     })?;
+    if args.json {
+        let summary = sim.summary(end.steps, end.wall_seconds);
+        outln!("{}", with_out(summary, &out, end.completed))?;
+    }
     if !end.completed {
         return Err(Interrupted(format!(
             "interrupted at t = {:.4} s (step {}); checkpoint written. Continue with: spherode run --resume {}",
@@ -140,4 +160,40 @@ pub fn run(args: &RunArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()
         );
     }
     Ok(())
+}
+
+/// `summary` with the output folder and whether the run completed, for `--json`.
+fn with_out(
+    mut summary: serde_json::Value,
+    out: &std::path::Path,
+    completed: bool,
+) -> serde_json::Value {
+    if let Some(map) = summary.as_object_mut() {
+        map.insert("out".into(), serde_json::json!(out));
+        map.insert("completed".into(), serde_json::json!(completed));
+    }
+    summary
+}
+
+/// The size warnings `p` earns before anything is built: its `sample` section's cloud, or its
+/// scene's particles (solid meshes are read for their volume).
+pub fn size_warnings(p: &spherode_core::Pipeline, reg: &Registry) -> anyhow::Result<Vec<String>> {
+    use spherode_run::size;
+    let mut out = Vec::new();
+    if sample_pipeline::is_sample_only(p) {
+        let job = sample_pipeline::sample_job(p, reg)?;
+        let kind = &p
+            .sample
+            .as_ref()
+            .expect("a sample-only pipeline samples")
+            .sampler
+            .kind;
+        let estimate = size::cloud_estimate(&job.mesh, kind, &job.request);
+        out.extend(size::sample_warning(kind, &job.request, &estimate));
+    } else {
+        let estimate = size::scene_estimate(p)?;
+        let what = format!("scene.spacing = {}", p.scene.spacing);
+        out.extend(estimate.warning(&what, size::SPACING_HINT));
+    }
+    Ok(out)
 }

@@ -52,8 +52,14 @@ pub fn render_cloud(
     Ok((r.render(&splats, &camera, &settings.lighting)?, warning))
 }
 
-/// Samples, writes `cloud.ply` (and `frames/frame_00000.png`), and a `summary.json`.
-pub fn run(p: &Pipeline, reg: &Registry, out: &Path, quiet: bool) -> anyhow::Result<()> {
+/// Samples, writes `cloud.ply` (and `frames/frame_00000.png`), and a `summary.json`, which it
+/// returns.
+pub fn run(
+    p: &Pipeline,
+    reg: &Registry,
+    out: &Path,
+    quiet: bool,
+) -> anyhow::Result<serde_json::Value> {
     let s = p.sample.as_ref().expect("checked by is_sample_only");
     let SampleJob {
         mesh,
@@ -101,5 +107,5 @@ pub fn run(p: &Pipeline, reg: &Registry, out: &Path, quiet: bool) -> anyhow::Res
             out.join("cloud.ply").display()
         );
     }
-    Ok(())
+    Ok(summary)
 }

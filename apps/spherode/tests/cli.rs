@@ -61,6 +61,8 @@ fn stages_lists_every_kind() {
         "shear_threshold",
         "exporter:",
         "ply",
+        "surface:",
+        "splashsurf",
     ] {
         assert!(out.contains(name), "`stages` lacks {name}:\n{out}");
     }

@@ -20,7 +20,7 @@ pub use load::{load_pipeline, parse_pipeline};
 pub use overrides::apply_overrides;
 pub use paths::{check_files, pipeline_dir, pipeline_files, resolve_paths};
 pub use render::{CameraSpec, ColorBy, PhaseColors, RenderSettings};
-pub use run::{ExportSettings, RunSettings};
+pub use run::{ExportSettings, RunSettings, SurfaceExport, SurfaceFormat};
 pub use sample::SampleSettings;
 pub use scene::{FluidBlock, Scene, SolidSpec};
 pub use sph::{

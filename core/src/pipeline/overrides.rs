@@ -7,7 +7,9 @@ use ron::Value;
 /// The path walks struct keys and list indices (`scene.fluid.0.max`); a key that does not
 /// exist is refused with the keys that do. The value is RON (`0.01`, `(1, 2, 3)`, `true`);
 /// anything that does not parse as RON is taken as a string, so `--set
-/// sph.neighbor_search.kind=hash_grid` needs no quotes. The result is type-checked as a whole.
+/// sph.neighbor_search.kind=hash_grid` needs no quotes; `()` for an optional section
+/// (`--set export.surface=()`) switches it on with its defaults. The result is type-checked
+/// as a whole.
 pub fn apply_overrides(pipeline: &Pipeline, sets: &[String]) -> Result<Pipeline> {
     if sets.is_empty() {
         return Ok(pipeline.clone());
@@ -30,6 +32,11 @@ pub fn apply_overrides(pipeline: &Pipeline, sets: &[String]) -> Result<Pipeline>
             find_slot(&mut root, &path).map_err(|m| Error::Invalid(format!("--set {set}: {m}")))?;
         *slot = match (&*slot, value) {
             (Value::Option(_), v @ Value::Option(_)) => v,
+            // `--set render=()`: an optional section switched on with its defaults, as
+            // `render: ()` reads in a file.
+            (Value::Option(_), Value::Unit) => {
+                Value::Option(Some(Box::new(Value::Map(Default::default()))))
+            }
             (Value::Option(_), v) => Value::Option(Some(Box::new(v))),
             (_, v) => v,
         };
@@ -134,6 +141,21 @@ mod tests {
         assert_eq!(q.scene.fluid[0].max, glam::Vec3::new(0.3, 0.2, 0.1));
         assert_eq!(q.run.max_steps, Some(10));
         assert_eq!(q.name, "x y");
+    }
+
+    #[test]
+    fn unit_switches_an_optional_section_on_with_its_defaults() {
+        let p = Pipeline::default();
+        let q = apply_overrides(&p, &["export.surface=()".into(), "render=()".into()]).unwrap();
+        assert_eq!(q.export.surface, Some(Default::default()));
+        assert_eq!(q.render, Some(Default::default()));
+        let q = apply_overrides(&q, &["export.surface.format=ply".into()]).unwrap();
+        assert_eq!(
+            q.export.surface.map(|s| s.format),
+            Some(crate::pipeline::SurfaceFormat::Ply)
+        );
+        let q = apply_overrides(&p, &["export.surface=None".into()]).unwrap();
+        assert_eq!(q.export.surface, None);
     }
 
     #[test]

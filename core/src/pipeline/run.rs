@@ -1,3 +1,4 @@
+use super::StageSpec;
 use serde::{Deserialize, Serialize};
 
 /// How long to simulate and how often to write a frame.
@@ -39,6 +40,9 @@ pub struct ExportSettings {
     pub skip_boundary: bool,
     /// Write snapshots every this many frames.
     pub every: u32,
+    /// Surface meshes per frame (fluid, and the solid where the run has one) for Blender and
+    /// ParaView, which render surfaces rather than particles; `None` writes none.
+    pub surface: Option<SurfaceExport>,
 }
 
 impl Default for ExportSettings {
@@ -49,6 +53,52 @@ impl Default for ExportSettings {
             vtk: false,
             skip_boundary: true,
             every: 1,
+            surface: None,
+        }
+    }
+}
+
+crate::string_enum! {
+    /// File format of a reconstructed surface mesh.
+    pub enum SurfaceFormat {
+        /// Wavefront OBJ (`v`, `vn`, `f a//a ...`): Blender, ParaView and MeshLab open it.
+        #[default]
+        Obj => "obj",
+        /// Binary little-endian PLY with `nx ny nz` per vertex: smaller and faster to read.
+        Ply => "ply",
+    }
+}
+
+impl SurfaceFormat {
+    /// The file extension, without the dot.
+    pub fn extension(self) -> &'static str {
+        self.as_str()
+    }
+}
+
+/// `export.surface`: which reconstructor turns each frame's particles into a mesh, and for
+/// which phases. Meshes go to `surface/frame_NNNNN.<ext>` (fluid) and
+/// `surface/solid_NNNNN.<ext>` (the solid, as erosion leaves it).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SurfaceExport {
+    /// The reconstructor (kind `surface`; `spherode stages` lists them).
+    pub reconstructor: StageSpec,
+    /// OBJ or PLY.
+    pub format: SurfaceFormat,
+    /// Mesh the fluid.
+    pub fluid: bool,
+    /// Mesh the solid particles too, in frames that have any.
+    pub solid: bool,
+}
+
+impl Default for SurfaceExport {
+    fn default() -> Self {
+        SurfaceExport {
+            reconstructor: StageSpec::named("splashsurf"),
+            format: SurfaceFormat::Obj,
+            fluid: true,
+            solid: true,
         }
     }
 }

@@ -17,7 +17,7 @@ mod variants;
 use crate::exit::Interrupted;
 use crate::out::outln;
 use crate::pipeline_input::load_checked;
-use crate::progress;
+use crate::progress::Progress;
 use anyhow::Context;
 use spherode_core::{Image, Registry};
 use std::path::PathBuf;
@@ -45,6 +45,10 @@ pub struct CompareArgs {
     /// Output folder (default: out/<pipeline name>/compare).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Print the comparison as one JSON object on stdout (every variant with the columns of
+    /// summary.csv) instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// What a comparison measures, from the keys it varies.
@@ -138,10 +142,12 @@ pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Resul
         let flag = interrupted.clone();
         let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
     }
-    let pb = progress::bar(
+    let mut pb = Progress::new(
         combos.len() as u64,
         quiet,
         "{elapsed_precise} [{bar:30}] {pos}/{len} {msg}",
+        "compare",
+        true,
     );
     let mut results: Vec<VariantResult> = Vec::new();
     for (combo, p) in combos.iter().zip(&pipelines) {
@@ -149,7 +155,7 @@ pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Resul
             break;
         }
         let label = variants::label(combo);
-        pb.set_message(label.clone());
+        pb.update(results.len() as u64, || label.clone());
         let r = match mode {
             Mode::Simulation => sim_variant::measure(p, reg, &label, args, &interrupted)?,
             Mode::Sampling => sample_variant::measure(p, reg, &label, args)?,
@@ -158,9 +164,9 @@ pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Resul
         let Some(r) = r else { break };
         results.push(r);
         report::write(&out, &axes, &results, args)?;
-        pb.inc(1);
+        pb.inc(|| format!("done {label}"));
     }
-    pb.finish_and_clear();
+    pb.finish();
     let stopped = interrupted.load(Ordering::SeqCst);
     if results.is_empty() {
         let msg = "interrupted before the first variant finished";
@@ -170,8 +176,12 @@ pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Resul
         anyhow::bail!(msg);
     }
     plots::write(&out, &results)?;
-    if !quiet {
+    if args.json {
+        outln!("{}", report::json(&out, &axes, &results, args))?;
+    } else if !quiet {
         outln!("{}", report::table(&results))?;
+    }
+    if !quiet {
         eprintln!(
             "wrote summary.csv, report.md and plots to {}",
             out.display()

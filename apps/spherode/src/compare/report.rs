@@ -47,6 +47,50 @@ pub fn write(
     Ok(())
 }
 
+/// The comparison as one JSON object: the pipeline, the axes, the output folder, and one
+/// object per variant with the columns of `summary.csv` (numbers as numbers, empty cells as
+/// null).
+pub fn json(
+    out: &Path,
+    axes: &[Axis],
+    rows: &[VariantResult],
+    args: &CompareArgs,
+) -> serde_json::Value {
+    let (header, lines) = csv_rows(rows);
+    let names: Vec<&str> = header.split(',').collect();
+    let variants: Vec<serde_json::Value> = rows
+        .iter()
+        .zip(lines)
+        .map(|(r, line)| {
+            let mut obj = serde_json::Map::new();
+            obj.insert("variant".into(), r.label.clone().into());
+            for (name, cell) in names.iter().zip(line.split(',')) {
+                let value = match cell.parse::<f64>() {
+                    Ok(x) if x.is_finite() => serde_json::json!(x),
+                    _ if cell.is_empty() => serde_json::Value::Null,
+                    _ => serde_json::json!(cell),
+                };
+                obj.insert((*name).to_string(), value);
+            }
+            serde_json::Value::Object(obj)
+        })
+        .collect();
+    serde_json::json!({
+        "pipeline": args.pipeline,
+        "out": out,
+        "mode": match rows[0].measured {
+            Measured::Sim(_) => "simulation",
+            Measured::Sample(_) => "sampling",
+            Measured::Render(_) => "rendering",
+        },
+        "varied": axes.iter().map(|a| serde_json::json!({"key": a.key, "values": a.values})).collect::<Vec<_>>(),
+        "repeats": args.repeat,
+        "build_profile": build_profile(),
+        "threads": rayon::current_num_threads(),
+        "variants": variants,
+    })
+}
+
 fn explanation(m: &Measured) -> &'static str {
     match m {
         Measured::Sim(_) => {

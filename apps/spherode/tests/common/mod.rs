@@ -1,8 +1,21 @@
 //! Helpers shared by the CLI test files (each file is its own crate and uses some of them).
 #![allow(dead_code)]
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+/// The repository root (where `assets/` and `pipelines/` are).
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A fresh, empty temporary folder `spherode-<suite>-<pid>-<name>`.
+pub fn fresh_dir(suite: &str, name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("spherode-{suite}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
 
 /// Runs the built `spherode` in the folder `cwd`.
 pub fn spherode_in(cwd: &Path, args: &[&str]) -> Output {

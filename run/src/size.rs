@@ -1,0 +1,263 @@
+//! How big a scene or a sampled cloud will be, worked out before anything is built, so a
+//! spacing typed one digit too small gets a warning with the count and the memory instead of
+//! an hour of swapping.
+
+use glam::Vec3;
+use spherode_core::pipeline::BoundaryKind;
+use spherode_core::{Mesh, Pipeline, Result, SampleRequest};
+
+/// More points than this earns a warning.
+pub const WARN_POINTS: u64 = 10_000_000;
+/// More bytes than this (2 GB) earns a warning.
+pub const WARN_BYTES: u64 = 2_000_000_000;
+
+/// Memory per simulated particle: the particle arrays (about 105 B), the neighbour lists (a
+/// lattice particle has about 33 neighbours within two spacings, at 4 B each) and the
+/// solver's per-particle scratch (sort keys, permutation buffers). Peak resident memory over
+/// particles of `spherode bench sph` at 308k and 1.18M particles (walls included) is 740 B.
+pub const BYTES_PER_PARTICLE: u64 = 750;
+/// Memory per sampled point: position and normal, three f32 each, as kept in memory and
+/// written to PLY.
+pub const BYTES_PER_POINT: u64 = 24;
+
+/// An estimate of what something will hold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SizeEstimate {
+    /// What is counted: "particles" or "points".
+    pub unit: &'static str,
+    /// How many.
+    pub count: u64,
+    /// About how many bytes of memory they take.
+    pub bytes: u64,
+}
+
+impl SizeEstimate {
+    /// True past either limit.
+    pub fn is_large(&self) -> bool {
+        self.count > WARN_POINTS || self.bytes > WARN_BYTES
+    }
+
+    /// The warning for `what` (e.g. "scene.spacing = 0.001"), when the estimate is past a
+    /// limit: the count, the memory, and `hint` (what to change).
+    pub fn warning(&self, what: &str, hint: &str) -> Option<String> {
+        self.is_large().then(|| {
+            format!(
+                "{what} makes about {} {}, about {} of memory; expect a long wait and a large file, or {hint}",
+                thousands(self.count),
+                self.unit,
+                bytes(self.bytes)
+            )
+        })
+    }
+}
+
+/// The hint for a lattice too fine.
+pub const SPACING_HINT: &str =
+    "use a coarser spacing (twice the spacing gives an eighth of the points)";
+/// The hint for a count too high.
+pub const COUNT_HINT: &str = "ask for fewer points";
+
+/// The particles `p`'s scene will have: its fluid lattices, its wall layers, and its solids
+/// filled at the scene spacing (their meshes are read to get their volume).
+pub fn scene_estimate(p: &Pipeline) -> Result<SizeEstimate> {
+    let s = p.scene.spacing;
+    let lattice = |min: Vec3, max: Vec3| ((max - min) / s + 1e-3).floor().max(Vec3::ONE);
+    let mut count = 0.0f64;
+    for b in &p.scene.fluid {
+        let n = lattice(b.min, b.max);
+        count += n.x as f64 * n.y as f64 * n.z as f64;
+    }
+    if p.sph.boundary.kind == BoundaryKind::Particles {
+        let n = lattice(p.scene.domain.min, p.scene.domain.max);
+        let l = p.sph.boundary.layers as f64;
+        let [x, y, z] = [n.x as f64, n.y as f64, n.z as f64];
+        let mut walls = (x + 2.0 * l) * (y + 2.0 * l) * (z + 2.0 * l) - x * y * z;
+        if p.sph.boundary.open_top {
+            walls -= (x + 2.0 * l) * l * (z + 2.0 * l);
+        }
+        count += walls;
+    }
+    for solid in &p.scene.solids {
+        let mesh = spherode_sampling::load_mesh(&solid.mesh)?;
+        let volume = mesh.signed_volume().abs() * (solid.scale as f64).powi(3);
+        count += volume / (s as f64).powi(3);
+    }
+    let count = count.max(0.0) as u64;
+    Ok(SizeEstimate {
+        unit: "particles",
+        count,
+        bytes: count.saturating_mul(BYTES_PER_PARTICLE),
+    })
+}
+
+/// The points sampler `sampler` will make of `mesh` for `request`: the count for surface
+/// samplers, the mesh's volume over the spacing cubed for `volume`.
+pub fn cloud_estimate(mesh: &Mesh, sampler: &str, request: &SampleRequest) -> SizeEstimate {
+    // `volume` fills the mesh at the spacing; every other sampler makes `count` points.
+    let count = match (sampler, request.spacing) {
+        ("volume", Some(d)) if d > 0.0 => (mesh.signed_volume().abs() / (d as f64).powi(3)) as u64,
+        _ => request.count as u64,
+    };
+    SizeEstimate {
+        unit: "points",
+        count,
+        bytes: count.saturating_mul(BYTES_PER_POINT),
+    }
+}
+
+/// The estimate for a benchmark or scene of `count` particles.
+pub fn particles_estimate(count: u64) -> SizeEstimate {
+    SizeEstimate {
+        unit: "particles",
+        count,
+        bytes: count.saturating_mul(BYTES_PER_PARTICLE),
+    }
+}
+
+/// `12,345,678`.
+fn thousands(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// `1.8 GB`, `640 MB`.
+fn bytes(b: u64) -> String {
+    let b = b as f64;
+    if b >= 1e9 {
+        format!("{:.1} GB", b / 1e9)
+    } else {
+        format!("{:.0} MB", b / 1e6)
+    }
+}
+
+/// The warning for sampler `name` making `estimate` for `request`, if it is large: the
+/// spacing is blamed for `volume`, the count for the others.
+pub fn sample_warning(
+    name: &str,
+    request: &SampleRequest,
+    estimate: &SizeEstimate,
+) -> Option<String> {
+    match (name, request.spacing) {
+        ("volume", Some(d)) => estimate.warning(
+            &format!("sampling with volume at spacing {d}"),
+            SPACING_HINT,
+        ),
+        _ => estimate.warning(
+            &format!("sampling {} points with {name}", request.count),
+            COUNT_HINT,
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spherode_core::pipeline::FluidBlock;
+
+    #[test]
+    fn numbers_read_well() {
+        assert_eq!(thousands(0), "0");
+        assert_eq!(thousands(999), "999");
+        assert_eq!(thousands(1000), "1,000");
+        assert_eq!(thousands(12_345_678), "12,345,678");
+        assert_eq!(bytes(1_800_000_000), "1.8 GB");
+        assert_eq!(bytes(640_000_000), "640 MB");
+    }
+
+    #[test]
+    fn a_fine_scene_warns_and_a_coarse_one_does_not() {
+        let mut p = Pipeline::default();
+        p.scene.fluid = vec![FluidBlock {
+            min: Vec3::ZERO,
+            max: Vec3::splat(0.5),
+            ..FluidBlock::default()
+        }];
+        p.scene.spacing = 0.02;
+        let coarse = scene_estimate(&p).unwrap();
+        // 25³ fluid plus the walls of a 50³ box, two layers, open top.
+        let walls = 54u64.pow(3) - 50u64.pow(3) - 54 * 2 * 54;
+        assert_eq!(coarse.count, 25u64.pow(3) + walls);
+        assert!(coarse.warning("x", SPACING_HINT).is_none());
+        p.scene.spacing = 0.002;
+        let fine = scene_estimate(&p).unwrap();
+        assert!(fine.count > 15_000_000, "{fine:?}");
+        let w = fine.warning("scene.spacing = 0.002", SPACING_HINT).unwrap();
+        assert!(w.contains("particles") && w.contains("GB"), "{w}");
+    }
+
+    #[test]
+    fn volume_sampling_counts_the_mesh_volume() {
+        // A unit cube as 12 triangles, wound outward.
+        let v = [
+            [0., 0., 0.],
+            [1., 0., 0.],
+            [1., 1., 0.],
+            [0., 1., 0.],
+            [0., 0., 1.],
+            [1., 0., 1.],
+            [1., 1., 1.],
+            [0., 1., 1.],
+        ];
+        let mesh = Mesh {
+            positions: v.iter().map(|&p| Vec3::from_array(p)).collect(),
+            triangles: vec![
+                [0, 2, 1],
+                [0, 3, 2],
+                [4, 5, 6],
+                [4, 6, 7],
+                [0, 1, 5],
+                [0, 5, 4],
+                [2, 3, 7],
+                [2, 7, 6],
+                [1, 2, 6],
+                [1, 6, 5],
+                [0, 4, 7],
+                [0, 7, 3],
+            ],
+            ..Mesh::default()
+        };
+        assert!((mesh.signed_volume() - 1.0).abs() < 1e-9);
+        let request = SampleRequest {
+            count: 5,
+            spacing: Some(0.004),
+            seed: 1,
+            normals: spherode_core::NormalSource::Face,
+        };
+        let e = cloud_estimate(&mesh, "volume", &request);
+        // 1 / 0.004³, give or take the rounding of 0.004 to f32.
+        assert!(e.count.abs_diff(15_625_000) < 10, "{e:?}");
+        assert!(e.warning("--spacing 0.004", SPACING_HINT).is_some());
+        assert_eq!(cloud_estimate(&mesh, "alias", &request).count, 5);
+    }
+
+    #[test]
+    fn the_readme_volume_example_is_sized_right() {
+        let bunny = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/bunny.obj");
+        let mesh = spherode_sampling::load_mesh(std::path::Path::new(bunny)).unwrap();
+        let request = |d: f32| SampleRequest {
+            count: 100_000,
+            spacing: Some(d),
+            seed: 1,
+            normals: spherode_core::NormalSource::Face,
+        };
+        // The spacing the README once showed: tens of millions of points.
+        let fine = cloud_estimate(&mesh, "volume", &request(0.002));
+        let w = sample_warning("volume", &request(0.002), &fine).expect("0.002 warns");
+        assert!(w.contains("spacing 0.002") && w.contains("coarser"), "{w}");
+        // The README's spacing now: well under a million.
+        let readme = cloud_estimate(&mesh, "volume", &request(0.01));
+        assert!(readme.count < 1_000_000, "{readme:?}");
+        assert!(sample_warning("volume", &request(0.01), &readme).is_none());
+        println!(
+            "bunny volume fill: {} points at 0.002, {} at 0.01",
+            fine.count, readme.count
+        );
+    }
+}
