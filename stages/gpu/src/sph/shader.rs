@@ -64,3 +64,48 @@ impl KernelSources {
         format!("{}\n{kernels}\n{body}", include_str!("shaders/common.wgsl"))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spherode_core::Registry;
+
+    /// Parses and validates WGSL with naga: no adapter needed, so a broken shader fails
+    /// here on any machine, not only where a GPU is found.
+    fn validate(name: &str, src: &str) {
+        let module = naga::front::wgsl::parse_str(src)
+            .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(src)));
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::all(),
+        )
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{name}: {e:?}"));
+    }
+
+    #[test]
+    fn every_pass_validates_with_every_builtin_kernel() {
+        let mut reg = Registry::new();
+        spherode_sph::register_builtin(&mut reg);
+        for kernel in ["poly6", "spiky", "viscosity", "cubic_spline"] {
+            let mut p = spherode_core::Pipeline::default();
+            p.sph.kernels.density = kernel.into();
+            p.sph.kernels.pressure = kernel.into();
+            let h = 0.02;
+            let set = KernelSet::resolve(&p.sph.kernels, h, &reg).unwrap();
+            let sources = KernelSources::new(&set).unwrap();
+            for pass in [
+                "count",
+                "scan_blocks",
+                "scan_sums",
+                "add_offsets",
+                "scatter",
+                "density",
+                "forces",
+                "integrate",
+            ] {
+                validate(&format!("{pass} with {kernel}"), &sources.pass_source(pass));
+            }
+        }
+    }
+}

@@ -216,3 +216,28 @@ impl Pipelines {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every renderer's shader parses and validates with naga, no adapter needed.
+    #[test]
+    fn every_render_shader_validates() {
+        for (name, body) in [
+            ("splat", SPLAT),
+            ("sphere_impostor", IMPOSTOR),
+            ("hq_splat", HQ),
+        ] {
+            let src = format!("{COMMON}\n{body}");
+            let module = naga::front::wgsl::parse_str(&src)
+                .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&src)));
+            naga::valid::Validator::new(
+                naga::valid::ValidationFlags::all(),
+                naga::valid::Capabilities::all(),
+            )
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        }
+    }
+}
