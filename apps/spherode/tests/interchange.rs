@@ -126,12 +126,33 @@ endsolid t
 
 const TETRA_OBJ: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
 
+/// The same tetrahedron as an ASCII PLY mesh.
+const TETRA_PLY: &str = "ply
+format ascii 1.0
+element vertex 4
+property float x
+property float y
+property float z
+element face 4
+property list uchar int vertex_indices
+end_header
+0 0 0
+1 0 0
+0 1 0
+0 0 1
+3 0 2 1
+3 0 1 3
+3 0 3 2
+3 1 2 3
+";
+
 #[test]
-fn an_stl_samples_like_the_obj_it_was_written_from() {
+fn stl_and_ply_meshes_sample_like_the_obj_they_were_written_from() {
     let dir = fresh_dir("interchange", "stl");
     std::fs::write(dir.join("t.stl"), TETRA_STL).unwrap();
     std::fs::write(dir.join("t.obj"), TETRA_OBJ).unwrap();
-    for mesh in ["t.obj", "t.stl"] {
+    std::fs::write(dir.join("t.ply"), TETRA_PLY).unwrap();
+    for mesh in ["t.obj", "t.stl", "t.ply"] {
         let out = format!("{mesh}.ply");
         ok(&spherode_in(
             &dir,
@@ -141,9 +162,15 @@ fn an_stl_samples_like_the_obj_it_was_written_from() {
         ));
     }
     let a = spherode_export::read_cloud_ply(&dir.join("t.obj.ply")).unwrap();
-    let b = spherode_export::read_cloud_ply(&dir.join("t.stl.ply")).unwrap();
+    for other in ["t.stl.ply", "t.ply.ply"] {
+        let b = spherode_export::read_cloud_ply(&dir.join(other)).unwrap();
+        same_statistics(&a, &b);
+    }
+}
+
+/// Same triangles with the same areas: the same statistics (per-face shares, centroid).
+fn same_statistics(a: &spherode_core::PointCloud, b: &spherode_core::PointCloud) {
     assert_eq!(a.positions.len(), b.positions.len());
-    // Same triangles with the same areas: the same statistics (per-face shares, centroid).
     let stats = |c: &spherode_core::PointCloud| {
         let n = c.positions.len() as f32;
         let centroid = c.positions.iter().copied().sum::<glam::Vec3>() / n;
