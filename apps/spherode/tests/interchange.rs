@@ -182,7 +182,7 @@ fn same_statistics(a: &spherode_core::PointCloud, b: &spherode_core::PointCloud)
             / n;
         (centroid, slanted)
     };
-    let ((ca, sa), (cb, sb)) = (stats(&a), stats(&b));
+    let ((ca, sa), (cb, sb)) = (stats(a), stats(b));
     assert!((ca - cb).length() < 0.01, "{ca} vs {cb}");
     assert!((sa - sb).abs() < 0.02, "{sa} vs {sb}");
     // The slanted face holds √3/(3 + √3) of the area.

@@ -185,14 +185,7 @@ impl CpuSolver {
         if !st.fresh {
             e.lists_and_density(p);
             let t = Instant::now();
-            with_kernel!(&e.density_k, |k| dfsph::gradient_pass(
-                k,
-                &e.nbrs,
-                p,
-                &e.cfg,
-                &mut st.grads
-            ));
-            dfsph::factor_pass(&e.nbrs, p, &st.grads, &mut st.factor);
+            dfsph_factors(e, p, st);
             e.times.density += t.elapsed().as_secs_f64() * 1e3;
         }
         // Non-pressure accelerations: the force pass with every pressure zero.
@@ -229,14 +222,7 @@ impl CpuSolver {
         e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
         e.lists_and_density(p);
         let t = Instant::now();
-        with_kernel!(&e.density_k, |k| dfsph::gradient_pass(
-            k,
-            &e.nbrs,
-            p,
-            &e.cfg,
-            &mut st.grads
-        ));
-        dfsph::factor_pass(&e.nbrs, p, &st.grads, &mut st.factor);
+        dfsph_factors(e, p, st);
         let divergence = if params.divergence_solver {
             dfsph::solve(
                 &e.nbrs,
@@ -380,6 +366,18 @@ impl Solver for CpuSolver {
         stats.times = times;
         Ok(stats)
     }
+}
+
+/// The per-pair gradients and the factors α of DFSPH for the lists `e` holds.
+fn dfsph_factors(e: &Engine, p: &spherode_core::Particles, st: &mut dfsph::DfsphState) {
+    with_kernel!(&e.density_k, |k| dfsph::gradient_pass(
+        k,
+        &e.nbrs,
+        p,
+        &e.cfg,
+        &mut st.grads
+    ));
+    dfsph::factor_pass(&e.nbrs, p, &st.grads, &mut st.factor);
 }
 
 /// Counts particles of each phase (fluid, solid, sediment, boundary).
