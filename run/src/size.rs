@@ -51,6 +51,89 @@ impl SizeEstimate {
     }
 }
 
+/// The most memory (and, optionally, particles or points) a request may take: past it, the
+/// request is refused before anything is allocated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Bytes of memory the estimate may reach.
+    pub max_bytes: u64,
+    /// Particles or points the estimate may reach (none: only the memory limit counts).
+    pub max_count: Option<u64>,
+}
+
+/// Used when `/proc/meminfo` cannot be read: 8 GB.
+pub const FALLBACK_MAX_BYTES: u64 = 8_000_000_000;
+
+/// Half of the machine's memory (`MemTotal` in `/proc/meminfo`), or [`FALLBACK_MAX_BYTES`]
+/// where that file is missing or unreadable.
+pub fn default_max_bytes() -> u64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|t| mem_total_bytes(&t))
+        .map(|b| b / 2)
+        .unwrap_or(FALLBACK_MAX_BYTES)
+}
+
+/// `MemTotal:  24683540 kB` → bytes.
+fn mem_total_bytes(meminfo: &str) -> Option<u64> {
+    let line = meminfo.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb.saturating_mul(1024))
+}
+
+impl Limits {
+    /// The limits for this machine, with `max_bytes` and `max_count` overriding the defaults
+    /// (half the machine's memory, no count limit) where given.
+    pub fn new(max_bytes: Option<u64>, max_count: Option<u64>) -> Self {
+        Limits {
+            max_bytes: max_bytes.unwrap_or_else(default_max_bytes),
+            max_count,
+        }
+    }
+
+    /// Refuses `estimate` past a limit, with `what` (e.g. "scene.spacing = 0.00001") and
+    /// `hint` (what to change) in the message.
+    pub fn check(&self, estimate: &SizeEstimate, what: &str, hint: &str) -> Result<()> {
+        let over_count = self.max_count.is_some_and(|m| estimate.count > m);
+        if estimate.bytes <= self.max_bytes && !over_count {
+            return Ok(());
+        }
+        let limit = match self.max_count {
+            Some(m) if over_count => format!(
+                "the limit of {} {} (--max-particles)",
+                thousands(m),
+                estimate.unit
+            ),
+            _ => format!(
+                "the limit of {} (--max-memory {}; half this machine's memory by default)",
+                bytes(self.max_bytes),
+                self.max_bytes
+            ),
+        };
+        Err(spherode_core::Error::Invalid(format!(
+            "{what} would make about {} {}, about {} of memory, past {limit}; refused before allocating anything: {hint}, or raise the limit",
+            thousands(estimate.count),
+            estimate.unit,
+            bytes(estimate.bytes)
+        )))
+    }
+}
+
+/// `1,234 particles, about 1 MB of memory`.
+pub fn describe(estimate: &SizeEstimate) -> String {
+    format!(
+        "{} {}, about {} of memory",
+        thousands(estimate.count),
+        estimate.unit,
+        bytes(estimate.bytes)
+    )
+}
+
+/// The printed form of a byte count: `1.8 GB`, `640 MB`.
+pub fn format_bytes(b: u64) -> String {
+    bytes(b)
+}
+
 /// The hint for a lattice too fine.
 pub const SPACING_HINT: &str =
     "use a coarser spacing (twice the spacing gives an eighth of the points)";
@@ -71,7 +154,10 @@ pub fn scene_estimate(p: &Pipeline) -> Result<SizeEstimate> {
         let n = lattice(p.scene.domain.min, p.scene.domain.max);
         let l = p.sph.boundary.layers as f64;
         let [x, y, z] = [n.x as f64, n.y as f64, n.z as f64];
-        let mut walls = (x + 2.0 * l) * (y + 2.0 * l) * (z + 2.0 * l) - x * y * z;
+        // The shell as a sum of slabs, not a difference of boxes, so a huge domain does not
+        // cancel to zero.
+        let mut walls =
+            2.0 * l * (y + 2.0 * l) * (z + 2.0 * l) + x * 2.0 * l * (z + 2.0 * l) + x * y * 2.0 * l;
         if p.sph.boundary.open_top {
             walls -= (x + 2.0 * l) * l * (z + 2.0 * l);
         }
@@ -95,7 +181,9 @@ pub fn scene_estimate(p: &Pipeline) -> Result<SizeEstimate> {
 pub fn cloud_estimate(mesh: &Mesh, sampler: &str, request: &SampleRequest) -> SizeEstimate {
     // `volume` fills the mesh at the spacing; every other sampler makes `count` points.
     let count = match (sampler, request.spacing) {
+        // A spacing of 0 or below is refused by the sampler itself; as a count it is endless.
         ("volume", Some(d)) if d > 0.0 => (mesh.signed_volume().abs() / (d as f64).powi(3)) as u64,
+        ("volume", Some(_)) => u64::MAX,
         _ => request.count as u64,
     };
     SizeEstimate {
@@ -132,8 +220,10 @@ fn bytes(b: u64) -> String {
     let b = b as f64;
     if b >= 1e9 {
         format!("{:.1} GB", b / 1e9)
-    } else {
+    } else if b >= 1e6 {
         format!("{:.0} MB", b / 1e6)
+    } else {
+        format!("{:.0} kB", b / 1e3)
     }
 }
 
@@ -169,6 +259,22 @@ mod tests {
         assert_eq!(thousands(12_345_678), "12,345,678");
         assert_eq!(bytes(1_800_000_000), "1.8 GB");
         assert_eq!(bytes(640_000_000), "640 MB");
+        assert_eq!(bytes(64_000), "64 kB");
+    }
+
+    #[test]
+    fn meminfo_is_read_and_limits_refuse() {
+        let t = "MemTotal:       24683540 kB\nMemFree: 1 kB\n";
+        assert_eq!(mem_total_bytes(t), Some(24_683_540 * 1024));
+        assert_eq!(mem_total_bytes("nothing"), None);
+        assert!(default_max_bytes() > 0);
+        let l = Limits::new(Some(1_000_000), None);
+        assert!(l.check(&particles_estimate(1000), "x", "y").is_ok());
+        let e = l.check(&particles_estimate(10_000), "x", "y").unwrap_err();
+        assert!(e.to_string().contains("--max-memory"), "{e}");
+        let l = Limits::new(None, Some(10));
+        let e = l.check(&particles_estimate(11), "x", "y").unwrap_err();
+        assert!(e.to_string().contains("--max-particles"), "{e}");
     }
 
     #[test]

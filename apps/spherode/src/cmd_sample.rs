@@ -41,6 +41,9 @@ pub struct SampleArgs {
     /// Print one JSON summary object on stdout instead of the text line.
     #[arg(long)]
     pub json: bool,
+    /// Memory and point limits.
+    #[command(flatten)]
+    pub limits: crate::limits::LimitArgs,
 }
 
 fn parse_normals(s: &str) -> Result<NormalSource, String> {
@@ -69,6 +72,16 @@ pub fn run(args: &SampleArgs, registry: &Registry, quiet: bool) -> anyhow::Resul
         normals: args.normals,
     };
     let size = spherode_run::size::cloud_estimate(&mesh, &args.sampler, &request);
+    let (what, hint) = match args.spacing {
+        Some(d) if args.sampler == "volume" => {
+            (format!("--spacing {d}"), spherode_run::size::SPACING_HINT)
+        }
+        _ => (
+            format!("-n {} with {}", args.count, args.sampler),
+            spherode_run::size::COUNT_HINT,
+        ),
+    };
+    args.limits.limits().check(&size, &what, hint)?;
     if let Some(w) = spherode_run::size::sample_warning(&args.sampler, &request, &size) {
         eprintln!("warning: {w}");
     }

@@ -10,6 +10,7 @@ mod cmd_surface;
 mod cmd_validate;
 mod compare;
 mod exit;
+mod limits;
 mod out;
 mod out_dir;
 mod output_path;

@@ -38,6 +38,9 @@ pub struct RunArgs {
     /// it completed) as one JSON object on stdout, also when interrupted.
     #[arg(long)]
     pub json: bool,
+    /// Memory and particle limits.
+    #[command(flatten)]
+    pub limits: crate::limits::LimitArgs,
 }
 
 /// Runs the pipeline; Ctrl-C writes a checkpoint and stops with [`Interrupted`] (exit 130).
@@ -45,12 +48,16 @@ pub fn run(args: &RunArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()
     let (pipeline, out, resume) = match &args.resume {
         Some(dir) => {
             let p = load_checked(&dir.join(out_dir::PIPELINE_FILE), &args.sets, reg)?;
+            crate::limits::check_pipeline(&p, reg, &args.limits.limits())?;
             let c = checkpoint::load(dir)?;
             (p, dir.clone(), Some(c))
         }
         None => {
             let path = args.pipeline.as_ref().expect("clap requires a pipeline");
             let p = load_checked(path, &args.sets, reg)?;
+            // Decided before the output folder is made, so a refusal leaves nothing behind.
+            crate::limits::check_pipeline(&p, reg, &args.limits.limits())
+                .with_context(|| format!("{}", path.display()))?;
             let out = match &args.out {
                 Some(dir) => dir.clone(),
                 None => out_dir::default_for(&p)?,

@@ -28,13 +28,25 @@ pub fn validate_stages(p: &Pipeline, registry: &Registry) -> Result<()> {
     Ok(())
 }
 
+/// The most wall layers `sph.boundary.layers` may ask for (a kernel reaches at most a few).
+pub const MAX_BOUNDARY_LAYERS: u32 = 16;
+
 /// Checks physical and logical sanity, so a run fails at once with a reason rather than
 /// after minutes with garbage.
 pub fn validate_physics(p: &Pipeline) -> Result<()> {
     let bad = |m: String| Err(Error::Invalid(m));
     let s = &p.scene;
     if !(s.spacing.is_finite() && s.spacing > 0.0) {
-        return bad(format!("scene.spacing must be positive, got {}", s.spacing));
+        return bad(format!(
+            "scene.spacing must be positive and finite, got {}",
+            s.spacing
+        ));
+    }
+    if !(s.domain.min.is_finite() && s.domain.max.is_finite()) {
+        return bad(format!(
+            "scene.domain must be finite, got {:?}..{:?}",
+            s.domain.min, s.domain.max
+        ));
     }
     if s.domain.is_empty() || s.domain.volume() <= 0.0 {
         return bad("scene.domain is empty (min must be below max on every axis)".into());
@@ -53,6 +65,9 @@ pub fn validate_physics(p: &Pipeline) -> Result<()> {
         return bad("the scene has no fluid block, no solid and no sample section".into());
     }
     for (i, b) in s.fluid.iter().enumerate() {
+        if !(b.min.is_finite() && b.max.is_finite()) {
+            return bad(format!("scene.fluid[{i}] must be finite"));
+        }
         let block = crate::Aabb::new(b.min, b.max);
         if block.is_empty() {
             return bad(format!(
@@ -97,12 +112,27 @@ pub fn validate_physics(p: &Pipeline) -> Result<()> {
     if sph.boundary.kind == BoundaryKind::Particles && sph.boundary.layers == 0 {
         return bad("sph.boundary.layers must be at least 1 for particle walls".into());
     }
+    if sph.boundary.layers > MAX_BOUNDARY_LAYERS {
+        return bad(format!(
+            "sph.boundary.layers must be at most {MAX_BOUNDARY_LAYERS}, got {}",
+            sph.boundary.layers
+        ));
+    }
     if !(sph.max_speed.is_finite() && sph.max_speed > 0.0) {
         return bad("sph.max_speed must be positive".into());
     }
     let r = &p.run;
-    if !(r.duration > 0.0 && r.fps > 0.0) {
-        return bad("run.duration and run.fps must be positive".into());
+    if !(r.duration.is_finite() && r.duration > 0.0) {
+        return bad(format!(
+            "run.duration must be positive and finite, got {}",
+            r.duration
+        ));
+    }
+    if !(r.fps.is_finite() && r.fps > 0.0) {
+        return bad(format!(
+            "run.fps must be positive and finite, got {}",
+            r.fps
+        ));
     }
     if let Some(render) = &p.render {
         if render.width == 0 || render.height == 0 {
