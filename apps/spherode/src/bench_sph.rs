@@ -24,6 +24,9 @@ pub struct BenchSphArgs {
     /// Neighbor searches to compare (comma separated).
     #[arg(long, value_delimiter = ',', default_value = "sorted_grid,hash_grid")]
     pub neighbor_search: Vec<String>,
+    /// Pressure solvers to compare (comma separated): `wcsph`, `dfsph`.
+    #[arg(long, value_delimiter = ',', default_value = "wcsph")]
+    pub pressure_solver: Vec<String>,
     /// Pipeline to scale instead of the built-in bench_32k.
     #[arg(long)]
     pub pipeline: Option<PathBuf>,
@@ -32,7 +35,8 @@ pub struct BenchSphArgs {
     pub json: bool,
 }
 
-/// Runs the benchmark and prints one line per (particle count, neighbor search).
+/// Runs the benchmark and prints one line per (particle count, neighbor search, pressure
+/// solver).
 pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
     let base = match &args.pipeline {
         Some(path) => spherode_core::pipeline::load_pipeline(path)?,
@@ -46,9 +50,9 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
             args.warmup
         )?;
         outln!(
-            "{:>9} {:>9} {:>13} {:>9} {:>12} {:>10} | ms/step: {:>9} {:>8} {:>8} {:>9} | {:>8} | {:>12}",
-            "fluid", "total", "search", "steps/s", "Mpart-st/s", "ns/pt-st", "neighbors", "density", "forces", "integrate",
-            "find ms", "cpu ms/step"
+            "{:>9} {:>9} {:>13} {:>6} {:>9} {:>12} {:>10} | ms/step: {:>9} {:>8} {:>8} {:>9} | {:>8} | {:>12} | {:>9}",
+            "fluid", "total", "search", "solver", "steps/s", "Mpart-st/s", "ns/pt-st", "neighbors", "density", "forces", "integrate",
+            "find ms", "cpu ms/step", "s/sim-s"
         )?;
     }
     let mut rows = Vec::new();
@@ -59,11 +63,18 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
         if let Some(w) = size.warning(&what, spherode_run::size::COUNT_HINT) {
             eprintln!("warning: {w}");
         }
-        for search in &args.neighbor_search {
+        for (search, solver) in args
+            .neighbor_search
+            .iter()
+            .flat_map(|s| args.pressure_solver.iter().map(move |v| (s, v)))
+        {
             let mut p = p0.clone();
             if &p.sph.neighbor_search.kind != search {
                 // Another search: its own default params, not the pipeline's.
                 p.sph.neighbor_search = spherode_core::pipeline::StageSpec::named(search);
+            }
+            if &p.sph.pressure_solver.kind != solver {
+                p.sph.pressure_solver = spherode_core::pipeline::StageSpec::named(solver);
             }
             // The run's own set-up and step (frame schedule included), writing nothing, so
             // these figures are what `spherode run` gets.
@@ -75,6 +86,7 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
             }
             let mut times = PhaseTimes::default();
             let cpu0 = cpu_seconds();
+            let t0 = sim.world.time;
             let start = Instant::now();
             for _ in 0..args.steps {
                 times.accumulate(&sim.step()?.times);
@@ -84,6 +96,8 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                 .zip(cpu0)
                 .map(|(b, a)| (b - a) * 1e3 / args.steps as f64);
             let steps_per_s = args.steps as f64 / secs;
+            // The figure a user measures: wall seconds per simulated second.
+            let per_sim_s = secs / (sim.world.time - t0).max(1e-12);
             let pps = steps_per_s * fluid as f64;
             let per = |x: f64| x / args.steps as f64;
             sim.sync()?;
@@ -94,6 +108,8 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                     "fluid": fluid,
                     "total": sim.world.particles.len(),
                     "search": search,
+                    "pressure_solver": solver,
+                    "wall_seconds_per_simulated_second": per_sim_s,
                     "steps_per_second": steps_per_s,
                     "m_particle_steps_per_second": pps / 1e6,
                     "ns_per_particle_step": 1e9 / pps,
@@ -110,10 +126,11 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                 continue;
             }
             outln!(
-                "{:>9} {:>9} {:>13} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>9.2} | {:>8.2} | {:>12}",
+                "{:>9} {:>9} {:>13} {:>6} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>9.2} | {:>8.2} | {:>12} | {:>9.1}",
                 fluid,
                 sim.world.particles.len(),
                 search,
+                solver,
                 steps_per_s,
                 pps / 1e6,
                 1e9 / pps,
@@ -123,6 +140,7 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                 per(times.integrate + times.erosion),
                 find_ms,
                 cpu_ms.map(|c| format!("{c:.2}")).unwrap_or_else(|| "n/a".into()),
+                per_sim_s,
             )?;
         }
     }
