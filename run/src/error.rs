@@ -40,6 +40,23 @@ pub enum Error {
         #[source]
         source: serde_json::Error,
     },
+    /// The checkpoint parses but cannot be trusted: its content hash or step does not match,
+    /// or its arrays disagree in length or hold non-finite or far-away values.
+    #[error("{}: damaged checkpoint: {reason}", path.display())]
+    DamagedCheckpoint {
+        /// The checkpoint file.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The checkpoint belongs to another pipeline than the one it would continue with.
+    #[error("{}: {reason}; refused, since resuming would mix two runs", path.display())]
+    CheckpointPipeline {
+        /// The checkpoint file.
+        path: PathBuf,
+        /// What does not match.
+        reason: String,
+    },
     /// Something asked to write files of a simulation built without an output folder.
     #[error("this simulation writes no outputs, so it cannot save {0}")]
     NoOutputs(&'static str),

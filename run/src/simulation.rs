@@ -128,6 +128,7 @@ impl Simulation {
                     deposited_mass: 0.0,
                     initial_solid_mass,
                     rows: Vec::new(),
+                    pipeline_hash: None,
                 }
             }
         };
@@ -339,6 +340,7 @@ impl Simulation {
             deposited_mass: self.deposited_mass,
             initial_solid_mass: self.initial_solid_mass,
             rows: self.rows.clone(),
+            pipeline_hash: Some(checkpoint::pipeline_hash(&self.pipeline)),
         })
     }
 

@@ -47,9 +47,21 @@ pub struct RunArgs {
 pub fn run(args: &RunArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()> {
     let (pipeline, out, resume) = match &args.resume {
         Some(dir) => {
+            // A resumed run continues the same physics: only its length may change.
+            for set in &args.sets {
+                let key = set.split_once('=').map_or(set.as_str(), |(k, _)| k).trim();
+                if !checkpoint::RESUME_KEYS.contains(&key) {
+                    anyhow::bail!(
+                        "--set {key} with --resume would change the run the checkpoint continues; \
+                         only {} may be set on resume (start a new run with --out for anything else)",
+                        checkpoint::RESUME_KEYS.join(" and ")
+                    );
+                }
+            }
             let p = load_checked(&dir.join(out_dir::PIPELINE_FILE), &args.sets, reg)?;
-            crate::limits::check_pipeline(&p, reg, &args.limits.limits())?;
             let c = checkpoint::load(dir)?;
+            checkpoint::check_pipeline(&c, &p, dir)?;
+            crate::limits::check_pipeline(&p, reg, &args.limits.limits())?;
             (p, dir.clone(), Some(c))
         }
         None => {
