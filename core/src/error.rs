@@ -3,8 +3,52 @@
 //! Every variant that comes from a file carries a [`Location`], so a user sees
 //! `pipelines/x.ron:12:7: ...` and can jump straight to the mistake.
 
+use std::borrow::Cow;
 use std::fmt;
 use std::path::PathBuf;
+
+/// The most characters of input text (a token, a word, a `--set`) an error message quotes.
+pub const QUOTE_CHARS: usize = 80;
+
+/// The most characters a parse error's message keeps, whatever a parser put in it.
+pub const MESSAGE_CHARS: usize = 1000;
+
+/// `text` as an error message quotes it: whole up to [`QUOTE_CHARS`] characters, else its
+/// first [`QUOTE_CHARS`] characters, `…` and its length, so a 5 MB token gives a short line.
+pub fn quote(text: &str) -> Cow<'_, str> {
+    cap(text, QUOTE_CHARS)
+}
+
+/// `text` with every whitespace-free run longer than [`QUOTE_CHARS`] characters cut as
+/// [`quote`] cuts it, for messages that a parser (ron, serde) built around the user's input
+/// (`Unexpected field named `…``); the rest is kept as it is.
+pub fn cap_tokens(text: &str) -> Cow<'_, str> {
+    if text
+        .split_whitespace()
+        .all(|t| t.chars().nth(QUOTE_CHARS).is_none())
+    {
+        return Cow::Borrowed(text);
+    }
+    let mut out = String::new();
+    let mut rest = text;
+    while !rest.is_empty() {
+        let ws = rest.len() - rest.trim_start().len();
+        out.push_str(&rest[..ws]);
+        rest = &rest[ws..];
+        let end = rest.find(char::is_whitespace).unwrap_or(rest.len());
+        out.push_str(&quote(&rest[..end]));
+        rest = &rest[end..];
+    }
+    Cow::Owned(out)
+}
+
+/// `text` cut to its first `max` characters plus `… (N bytes in all)` when longer.
+pub fn cap(text: &str, max: usize) -> Cow<'_, str> {
+    match text.char_indices().nth(max) {
+        None => Cow::Borrowed(text),
+        Some((i, _)) => Cow::Owned(format!("{}… ({} bytes in all)", &text[..i], text.len())),
+    }
+}
 
 /// Where in which file something went wrong; line and column are 1-based and optional
 /// because not every format (or every error) has them.
@@ -72,7 +116,7 @@ pub enum Error {
         message: String,
     },
     /// A stage name that the registry does not know; lists the names that exist.
-    #[error("unknown {kind} '{name}'; known: {known}")]
+    #[error("unknown {kind} '{}'; known: {known}", quote(name))]
     UnknownStage {
         /// The stage kind, e.g. `neighbor_search`.
         kind: String,
@@ -146,14 +190,42 @@ impl Error {
         }
     }
 
-    /// A parse error at `location`.
+    /// A parse error at `location`; a message longer than [`MESSAGE_CHARS`] (a parser that
+    /// quoted a huge token) is cut.
     pub fn parse(location: Location, message: impl Into<String>) -> Self {
-        Error::Parse {
-            location,
-            message: message.into(),
-        }
+        let message = message.into();
+        let message = match cap(&cap_tokens(&message), MESSAGE_CHARS) {
+            Cow::Borrowed(_) if message.len() <= MESSAGE_CHARS => message,
+            cut => cut.into_owned(),
+        };
+        Error::Parse { location, message }
     }
 }
 
 /// Result with spherode's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod quote_tests {
+    use super::*;
+
+    #[test]
+    fn long_input_is_quoted_short_with_its_length() {
+        assert_eq!(quote("abc"), "abc");
+        let long = "é".repeat(100);
+        let q = quote(&long);
+        assert!(
+            q.starts_with(&"é".repeat(80)) && q.ends_with("… (200 bytes in all)"),
+            "{q}"
+        );
+        let m = format!("Unexpected field named `{}` here", "x".repeat(5_000_000));
+        let c = cap_tokens(&m);
+        assert!(
+            c.len() < 200 && c.starts_with("Unexpected field named `x") && c.ends_with(" here"),
+            "{c}"
+        );
+        assert_eq!(cap_tokens("short words stay"), "short words stay");
+        let e = Error::parse(Location::file("f"), m);
+        assert!(e.to_string().len() < 200, "{e}");
+    }
+}

@@ -233,7 +233,7 @@ pub fn parse_params<T: DeserializeOwned + Default>(
         .map_err(|e| Error::StageParams {
             kind: kind.to_string(),
             name: name.to_string(),
-            message: e.to_string(),
+            message: crate::error::cap_tokens(&e.to_string()).into_owned(),
         })
 }
 

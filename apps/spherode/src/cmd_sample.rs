@@ -61,8 +61,12 @@ pub fn run(args: &SampleArgs, registry: &Registry, quiet: bool) -> anyhow::Resul
         PathBuf::from(stem).with_extension("ply")
     });
     output_path::check(&output, &args.mesh)?;
-    let params: ron::Value = ron::from_str(&args.params)
-        .with_context(|| format!("--params is not RON: {}", args.params))?;
+    let params: ron::Value = ron::from_str(&args.params).with_context(|| {
+        format!(
+            "--params is not RON: {}",
+            spherode_core::error::quote(&args.params)
+        )
+    })?;
     let sampler = registry.create::<SamplerKind>(&args.sampler, &params)?;
     let mesh = spherode_sampling::load_obj(&args.mesh)?;
     let request = SampleRequest {

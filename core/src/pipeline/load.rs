@@ -44,7 +44,7 @@ pub fn parse_pipeline(text: &str, file: &Path) -> Result<Pipeline> {
             let mut message = if key.is_empty() || key == "." {
                 inner.code.to_string()
             } else {
-                format!("at `{key}`: {}", inner.code)
+                format!("at `{}`: {}", crate::error::quote(&key), inner.code)
             };
             // Kernel roles take a name or a stage, so a bare word there fails as an untagged
             // enum rather than as "Expected string"; the fix is the same.
@@ -82,7 +82,7 @@ fn quote_hint(text: &str, at: ron::error::Position) -> Option<String> {
         .map_or(line.len(), |i| start + i);
     let word = &line[start..end];
     word.starts_with(|c: char| c.is_alphabetic())
-        .then(|| format!("; quote the choice: \"{word}\""))
+        .then(|| format!("; quote the choice: \"{}\"", crate::error::quote(word)))
 }
 
 #[cfg(test)]

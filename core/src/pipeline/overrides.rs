@@ -1,5 +1,5 @@
 use super::Pipeline;
-use crate::error::{Error, Result};
+use crate::error::{cap, cap_tokens, quote, Error, Result, MESSAGE_CHARS};
 use ron::Value;
 
 /// Applies `key.path=value` overrides (the CLI's `--set`) to a pipeline.
@@ -17,9 +17,9 @@ pub fn apply_overrides(pipeline: &Pipeline, sets: &[String]) -> Result<Pipeline>
     let text = ron::to_string(pipeline).expect("pipelines always serialize");
     let mut root: Value = ron::from_str(&text).expect("serialized pipeline parses");
     for set in sets {
-        let (path, raw) = set
-            .split_once('=')
-            .ok_or_else(|| Error::Invalid(format!("--set {set}: expected key.path=value")))?;
+        let (path, raw) = set.split_once('=').ok_or_else(|| {
+            Error::Invalid(format!("--set {}: expected key.path=value", quote(set)))
+        })?;
         let value = match ron::from_str::<Value>(raw) {
             // A bare word parses as a unit value in RON; the user meant a string.
             Ok(Value::Unit) if raw.trim() != "()" => Value::String(raw.to_string()),
@@ -28,8 +28,13 @@ pub fn apply_overrides(pipeline: &Pipeline, sets: &[String]) -> Result<Pipeline>
         };
         // `solids[0].scale` and `solids.0.scale` name the same key.
         let path = path.replace('[', ".").replace(']', "");
-        let slot =
-            find_slot(&mut root, &path).map_err(|m| Error::Invalid(format!("--set {set}: {m}")))?;
+        let slot = find_slot(&mut root, &path).map_err(|m| {
+            Error::Invalid(format!(
+                "--set {}: {}",
+                quote(set),
+                cap(&cap_tokens(&m), MESSAGE_CHARS)
+            ))
+        })?;
         *slot = match (&*slot, value) {
             (Value::Option(_), v @ Value::Option(_)) => v,
             // `--set render=()`: an optional section switched on with its defaults, as
@@ -41,8 +46,13 @@ pub fn apply_overrides(pipeline: &Pipeline, sets: &[String]) -> Result<Pipeline>
             (_, v) => v,
         };
     }
-    root.into_rust::<Pipeline>()
-        .map_err(|e| Error::Invalid(format!("--set {}: {e}", sets.join(" --set "))))
+    root.into_rust::<Pipeline>().map_err(|e| {
+        Error::Invalid(format!(
+            "--set {}: {}",
+            quote(&sets.join(" --set ")),
+            cap(&cap_tokens(&e.to_string()), MESSAGE_CHARS)
+        ))
+    })
 }
 
 fn find_slot<'a>(

@@ -4,6 +4,7 @@
 //! files faster with `bunny.obj:1207: ...`, so before tobj parses, this scan checks every `v`
 //! and `f` record and reports the first bad one with its 1-based line.
 
+use spherode_core::error::quote;
 use spherode_core::{Error, Location, Result};
 use std::path::Path;
 
@@ -96,14 +97,18 @@ fn check_vertex<'a>(
         let value: f64 = tok.parse().map_err(|_| {
             Error::parse(
                 Location::at(file, line_no, None),
-                format!("vertex component {} is not a number: '{tok}'", k + 1),
+                format!(
+                    "vertex component {} is not a number: '{}'",
+                    k + 1,
+                    quote(tok)
+                ),
             )
         })?;
         // Values beyond f32's range become infinite once stored, so they are refused too.
         if !value.is_finite() || !(value as f32).is_finite() {
             return Err(Error::parse(
                 Location::at(file, line_no, None),
-                format!("vertex component {} is not finite: '{tok}'", k + 1),
+                format!("vertex component {} is not finite: '{}'", k + 1, quote(tok)),
             ));
         }
     }
@@ -126,7 +131,7 @@ fn parse_index(tok: &str, file: &Path, line_no: usize) -> Result<i64> {
         Ok(i) => Ok(i),
         Err(_) => Err(Error::parse(
             Location::at(file, line_no, None),
-            format!("face vertex '{tok}' is not an index"),
+            format!("face vertex '{}' is not an index", quote(tok)),
         )),
     }
 }

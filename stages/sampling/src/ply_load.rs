@@ -102,7 +102,10 @@ pub fn parse_ply_mesh(bytes: &[u8], file: &Path) -> Result<Mesh> {
         .ok_or_else(|| bad("PLY has no vertex element".into()))?;
     for p in ["x", "y", "z"] {
         if !vertex_def.properties.contains_key(p) {
-            return Err(bad(format!("PLY vertex element has no '{p}' property")));
+            return Err(bad(format!(
+                "PLY vertex element has no '{}' property",
+                spherode_core::error::quote(p)
+            )));
         }
     }
     let Some(face_def) = header.elements.get("face") else {
