@@ -110,11 +110,19 @@ impl Limits {
                 self.max_bytes
             ),
         };
+        // A count that saturated (a domain of 1e30 m) is past any number worth printing.
+        let size = if estimate.count == u64::MAX {
+            format!("more {} than can be counted", estimate.unit)
+        } else {
+            format!(
+                "about {} {}, about {} of memory",
+                thousands(estimate.count),
+                estimate.unit,
+                bytes(estimate.bytes)
+            )
+        };
         Err(spherode_core::Error::Invalid(format!(
-            "{what} would make about {} {}, about {} of memory, past {limit}; refused before allocating anything: {hint}, or raise the limit",
-            thousands(estimate.count),
-            estimate.unit,
-            bytes(estimate.bytes)
+            "{what} would make {size}, past {limit}; refused before allocating anything: {hint}, or raise the limit"
         )))
     }
 }
