@@ -276,6 +276,20 @@ fn push_walls(p: &mut Particles, d: &Aabb, s: f32, gap: f32, layers: u32, open_t
                     coord(k, n[2], d.min.z),
                 );
                 p.push(x.into(), Vec3A::ZERO, 0.0, Phase::Boundary);
+                // The wall's inward normal (summed over the faces an edge or corner joins),
+                // which the floor's hydrostatic push reads.
+                let face = |i: i64, n: i64| {
+                    if i < 0 {
+                        1.0
+                    } else if i >= n {
+                        -1.0
+                    } else {
+                        0.0
+                    }
+                };
+                let normal = Vec3A::new(face(i, n[0]), face(j, n[1]), face(k, n[2]));
+                let last = p.len() - 1;
+                p.normal[last] = normal.normalize_or_zero();
             }
         }
     }

@@ -45,6 +45,11 @@ pub(crate) struct Config {
     pub restitution: f32,
     /// κ of the wall weights ψ_b = κ ρ0 / Σ W.
     pub wall_weight: f32,
+    /// The half layer of hydrostatic pressure, ρ0 |g| s / 2 (Pa), a floor adds to the
+    /// pressure it pushes with (see [`super::forces::wall_accel`]).
+    pub floor_pressure: f32,
+    /// The unit vector against gravity (zero without gravity).
+    pub up: Vec3A,
     /// Collect the fluid's force on static particles: only an erosion model reads it, and
     /// the serial pass over every particle touching a wall costs a tenth of a step.
     pub traction: bool,
@@ -90,6 +95,8 @@ impl Config {
             restitution: b.restitution,
             wall_weight: setup.walls.weight,
             traction: setup.erosion.is_some(),
+            floor_pressure: 0.5 * sph.rest_density * sph.gravity.length() * setup.spacing,
+            up: (-Vec3A::from(sph.gravity)).normalize_or_zero(),
         }
     }
 }

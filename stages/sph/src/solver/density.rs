@@ -34,7 +34,7 @@ pub(crate) fn density_pass<D: SphKernel>(
     aux: &mut Vec<Aux>,
 ) {
     aux.resize(p.len(), Aux::default());
-    let (pos, mass, phase, psi) = (&p.position, &p.mass, &p.phase, &p.psi);
+    let (pos, mass, phase, psi, normal) = (&p.position, &p.mass, &p.phase, &p.psi, &p.normal);
     (&mut p.density, &mut p.pressure, &mut aux[..])
         .into_par_iter()
         .with_min_len(256)
@@ -43,7 +43,13 @@ pub(crate) fn density_pass<D: SphKernel>(
             let ph = phase[i];
             if !ph.is_dynamic() {
                 *rho = cfg.rho0;
-                *pr = 0.0;
+                // A floor's hydrostatic increment (see `forces::wall_accel`); zero for side
+                // walls, ceilings and solids.
+                *pr = if ph == spherode_core::Phase::Boundary {
+                    cfg.floor_pressure * normal[i].dot(cfg.up).max(0.0)
+                } else {
+                    0.0
+                };
                 *ax = Aux::default();
                 return;
             }

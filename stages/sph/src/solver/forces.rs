@@ -14,11 +14,15 @@ use spherode_core::pipeline::PressureForm;
 use spherode_core::{Neighborhoods, Particles, Phase};
 
 /// Acceleration of dynamic particle i from static particle b at offset `d` = x_i − x_b:
-/// −(ρ0_i/ρ0) ψ_b (p_i/ρ_i²) ∇W_ib, Akinci et al. 2012's boundary pressure (the gradient of
-/// the wall's share of the summed density, so with it the scheme conserves energy; ψ_b is
+/// −(ρ0_i/ρ0) ψ_b ((p_i + P_b)/ρ_i²) ∇W_ib, Akinci et al. 2012's boundary pressure (the
+/// gradient of the wall's share of the density, so the scheme conserves energy; ψ_b is
 /// calibrated, [`crate::setup::WallModel`], so a flat wall pushes as the fluid it replaces),
 /// plus wall friction in the form of eq. 14 with the wall's volume ψ_b/ρ0 and zero wall
-/// velocity. The same function gives the reaction on b, so the two cancel exactly.
+/// velocity. P_b is the floor's hydrostatic increment: the fluid a floor stands in for is half
+/// a layer deeper than the layer it holds, which the p_i-only push lacks, and the first layer
+/// above a floor then carries ρ0 g s more than ρ0 g (H − y) (+6 % of ρ0 g H measured at 20
+/// layers); P_b = ρ0 |g| s/2 scaled by how much the wall faces up (the density pass stores it
+/// as the static particle's pressure), a constant, so the force is still a gradient. The same function gives the reaction on b, so the two cancel exactly.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn wall_accel<P: SphKernel, V: SphKernel>(
@@ -29,12 +33,14 @@ pub(crate) fn wall_accel<P: SphKernel, V: SphKernel>(
     r: f32,
     psi_b: f32,
     wall: bool,
+    lift_b: f32,
     p_i: f32,
     rho_i: f32,
     rest_i: f32,
     v_i: Vec3A,
 ) -> Vec3A {
-    let pressure = kp.grad(d, r) * (-(rest_i / cfg.rho0) * psi_b * p_i / (rho_i * rho_i));
+    let pressure =
+        kp.grad(d, r) * (-(rest_i / cfg.rho0) * psi_b * (p_i + lift_b) / (rho_i * rho_i));
     // Friction acts through the wall's own Akinci volume: the calibrated weight is a
     // pressure correction, not more wall.
     let volume_b = if wall { psi_b / cfg.wall_weight } else { psi_b };
@@ -97,7 +103,9 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                 if !phase[j].is_dynamic() {
                     wall = true;
                     let wall_j = phase[j] == Phase::Boundary;
-                    a_w += wall_accel(kp, kv, cfg, d, r, psi[j], wall_j, pi, ri, rest_i, vi);
+                    a_w += wall_accel(
+                        kp, kv, cfg, d, r, psi[j], wall_j, pres[j], pi, ri, rest_i, vi,
+                    );
                     continue;
                 }
                 let (mj, aj) = (mass[j], aux[j]);
@@ -170,6 +178,7 @@ pub(crate) fn traction_pass<P: SphKernel, V: SphKernel>(
                 d.length(),
                 p.psi[b],
                 p.phase[b] == Phase::Boundary,
+                p.pressure[b],
                 pi,
                 ri,
                 rest_i,
