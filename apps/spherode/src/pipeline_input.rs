@@ -19,7 +19,20 @@ pub fn load_checked(path: &Path, sets: &[String], reg: &mut Registry) -> anyhow:
     spherode_surface::check_pipeline(&p, reg).with_context(|| format!("{}", path.display()))?;
     validate_physics(&p).with_context(|| format!("{}", path.display()))?;
     check_files(&p).with_context(|| format!("{}", path.display()))?;
+    if !crate::sample_pipeline::is_sample_only(&p) {
+        check_solver(&p, reg).with_context(|| format!("{}", path.display()))?;
+    }
     Ok(p)
+}
+
+/// Resolves the SPH set-up the way a run will (every solver stage with its params, the
+/// pressure solver and the backend included) and asks the backend whether it honours it, so
+/// `validate` refuses what the run would refuse, before any set-up time is spent.
+fn check_solver(p: &Pipeline, reg: &Registry) -> anyhow::Result<()> {
+    let setup = spherode_sph::SphSetup::resolve(p, reg)?;
+    let backend = reg.create::<spherode_sph::BackendKind>(&setup.backend, &ron::Value::Unit)?;
+    backend.check(&setup)?;
+    Ok(())
 }
 
 /// Loads the plugins a pipeline names that are not loaded yet.

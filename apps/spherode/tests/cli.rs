@@ -288,3 +288,21 @@ fn validate_names_the_key_of_a_missing_mesh() {
         "nothing printed for a refused pipeline: {out}"
     );
 }
+
+/// `validate` resolves the solver as a run would: an unknown pressure solver and a setting
+/// the chosen backend would not honour are refused with the key, before any run.
+#[test]
+fn validate_refuses_what_the_solver_would_refuse() {
+    let dam = "pipelines/dam_break.ron";
+    let o = spherode(&[
+        "validate",
+        dam,
+        "--set",
+        "sph.pressure_solver.kind=\"nope\"",
+    ]);
+    let err = common::refused(&o);
+    assert!(err.contains("nope") && err.contains("dfsph"), "{err}");
+    let o = spherode(&["validate", dam, "--set", "sph.backend=\"wgpu\""]);
+    let err = common::refused(&o);
+    assert!(err.contains("sph.integrator"), "{err}");
+}
