@@ -306,3 +306,17 @@ fn validate_refuses_what_the_solver_would_refuse() {
     let err = common::refused(&o);
     assert!(err.contains("sph.integrator"), "{err}");
 }
+
+/// `--plugin NAME` without a slash is the file NAME in the current folder, the one that was
+/// checked: a junk `libm.so.6` there is refused as not a library, and the system's libm is
+/// never loaded in its place.
+#[test]
+fn a_bare_plugin_name_is_the_file_in_the_current_folder() {
+    let dir = std::env::temp_dir().join(format!("spherode-cli-{}-plugin", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("libm.so.6"), b"not a library").unwrap();
+    let o = common::spherode_in(&dir, &["--plugin", "libm.so.6", "stages"]);
+    let err = common::refused(&o);
+    assert!(err.contains("not a loadable library"), "{err}");
+}

@@ -27,9 +27,13 @@ pub(crate) fn open(path: &Path) -> Result<Checked> {
         };
         return Err(plugin_error(path, what));
     }
+    // What was checked is what is loaded: a name without a slash is a file in the current
+    // folder (as `path.is_file()` saw it), never a search of the system's library path,
+    // which `dlopen` would do for a bare name.
+    let resolved = std::fs::canonicalize(path).map_err(|e| plugin_error(path, e.to_string()))?;
     // SAFETY: loading a library runs its initializers; that is the trust a user gives a
     // plugin by naming it. Nothing else of it runs before the checks below.
-    let lib = unsafe { libloading::Library::new(path) }
+    let lib = unsafe { libloading::Library::new(&resolved) }
         .map_err(|e| plugin_error(path, format!("not a loadable library: {e}")))?;
     // Never unloaded: vtables, strings and handles point into it for the rest of the process,
     // and unloading Rust code that may have registered thread-local destructors is unsound.
