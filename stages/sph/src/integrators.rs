@@ -14,7 +14,10 @@ const GRAIN: usize = 1024;
 
 /// Applies `update(i, x, v, a)` to every dynamic particle in parallel: the one loop every
 /// scheme's kicks and drifts are made of.
-fn for_dynamic(p: &mut Particles, update: impl Fn(usize, &mut Vec3A, &mut Vec3A, Vec3A) + Sync) {
+pub(crate) fn for_dynamic(
+    p: &mut Particles,
+    update: impl Fn(usize, &mut Vec3A, &mut Vec3A, Vec3A) + Sync,
+) {
     let phase = &p.phase;
     (&mut p.position, &mut p.velocity, &p.acceleration)
         .into_par_iter()

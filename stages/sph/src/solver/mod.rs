@@ -193,13 +193,7 @@ impl CpuSolver {
         e.aux.iter_mut().for_each(|a| a.vol2p = 0.0);
         e.forces(p);
         let t = Instant::now();
-        let phase = &p.phase;
-        p.velocity
-            .iter_mut()
-            .zip(&p.acceleration)
-            .zip(phase)
-            .filter(|(_, ph)| ph.is_dynamic())
-            .for_each(|((v, a), _)| *v += *a * dt);
+        crate::integrators::for_dynamic(p, |_, _, v, a| *v += a * dt);
         let (rate, scratch) = (&mut self.dfsph_rate, &mut self.dfsph_scratch);
         let (density, _) = dfsph::solve(
             &e.nbrs,
@@ -212,13 +206,7 @@ impl CpuSolver {
             rate,
             scratch,
         );
-        let phase = &p.phase;
-        p.position
-            .iter_mut()
-            .zip(&p.velocity)
-            .zip(phase)
-            .filter(|(_, ph)| ph.is_dynamic())
-            .for_each(|((x, v), _)| *x += *v * dt);
+        crate::integrators::for_dynamic(p, |_, x, v, _| *x += *v * dt);
         e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
         e.lists_and_density(p);
         let t = Instant::now();
