@@ -13,6 +13,25 @@ pub const QUOTE_CHARS: usize = 80;
 /// The most characters a parse error's message keeps, whatever a parser put in it.
 pub const MESSAGE_CHARS: usize = 1000;
 
+/// An error and its causes on one line, each said once: a cause whose text the previous
+/// piece already contains is dropped (an OS error wrapped with its own text), and one that
+/// extends the previous piece replaces it. Every place that shows a chain to a user (the
+/// CLI, the Python exceptions, nested library errors) uses this, so none prints a cause twice.
+pub fn chain_message(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut pieces: Vec<String> = Vec::new();
+    let mut cur: Option<&(dyn std::error::Error + 'static)> = Some(e);
+    while let Some(c) = cur {
+        let text = c.to_string();
+        match pieces.last_mut() {
+            Some(last) if last.contains(&text) => {}
+            Some(last) if text.starts_with(last.as_str()) => *last = text,
+            _ => pieces.push(text),
+        }
+        cur = c.source();
+    }
+    pieces.join(": ")
+}
+
 /// `text` as an error message quotes it: whole up to [`QUOTE_CHARS`] characters, else its
 /// first [`QUOTE_CHARS`] characters, `…` and its length, so a 5 MB token gives a short line.
 pub fn quote(text: &str) -> Cow<'_, str> {

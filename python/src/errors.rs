@@ -6,6 +6,7 @@ use pyo3::exceptions::{
     PyException, PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError,
 };
 use pyo3::prelude::*;
+use spherode_core::error::chain_message as chain;
 use spherode_core::Error as CoreError;
 use spherode_run::Error as RunError;
 
@@ -170,16 +171,4 @@ pub(crate) fn run(e: RunError) -> PyErr {
         RunError::NoCheckpoint { .. } => PyFileNotFoundError::new_err(chain(&e)),
         other => SpherodeError::new_err(chain(&other)),
     }
-}
-
-/// An error and its causes, each once.
-fn chain(e: &dyn std::error::Error) -> String {
-    let mut s = e.to_string();
-    let mut cur = e.source();
-    while let Some(c) = cur {
-        s.push_str(": ");
-        s.push_str(&c.to_string());
-        cur = c.source();
-    }
-    s
 }

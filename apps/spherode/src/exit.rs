@@ -50,16 +50,7 @@ pub fn report(result: anyhow::Result<()>) -> ExitCode {
 /// and again as its source), and a cause that repeats the previous piece and adds to it
 /// replaces it (a context naming a file, then an error that starts with that file).
 pub fn message(e: &anyhow::Error) -> String {
-    let mut pieces: Vec<String> = Vec::new();
-    for cause in e.chain() {
-        let text = cause.to_string();
-        match pieces.last_mut() {
-            Some(last) if last.contains(&text) => {}
-            Some(last) if text.starts_with(last.as_str()) => *last = text,
-            _ => pieces.push(text),
-        }
-    }
-    pieces.join(": ")
+    spherode_core::error::chain_message(e.as_ref())
 }
 
 #[cfg(test)]

@@ -24,25 +24,39 @@ impl LimitArgs {
     }
 }
 
+/// The cloud a sample-only pipeline will make: its sampler's name, its request, and the
+/// estimate (`None` for a pipeline that simulates). The one place both the size warnings and
+/// the limits look a sample section up.
+pub fn sample_estimate(
+    p: &Pipeline,
+    reg: &Registry,
+) -> anyhow::Result<Option<(String, spherode_core::stages::SampleRequest, SizeEstimate)>> {
+    if !sample_pipeline::is_sample_only(p) {
+        return Ok(None);
+    }
+    let job = sample_pipeline::sample_job(p, reg)?;
+    let kind = p
+        .sample
+        .as_ref()
+        .expect("a sample-only pipeline samples")
+        .sampler
+        .kind
+        .clone();
+    let estimate = size::cloud_estimate(&job.mesh, &kind, &job.request);
+    Ok(Some((kind, job.request, estimate)))
+}
+
 /// What `p` will make (its sample section's cloud, or its scene's particles), what to blame
 /// and the hint: worked out from the pipeline and its meshes only.
 pub fn pipeline_estimate(
     p: &Pipeline,
     reg: &Registry,
 ) -> anyhow::Result<(SizeEstimate, String, &'static str)> {
-    if sample_pipeline::is_sample_only(p) {
-        let job = sample_pipeline::sample_job(p, reg)?;
-        let kind = &p
-            .sample
-            .as_ref()
-            .expect("a sample-only pipeline samples")
-            .sampler
-            .kind;
-        let estimate = size::cloud_estimate(&job.mesh, kind, &job.request);
-        let (what, hint) = match job.request.spacing {
+    if let Some((kind, request, estimate)) = sample_estimate(p, reg)? {
+        let (what, hint) = match request.spacing {
             Some(d) if kind == "volume" => (format!("sample.spacing = {d}"), size::SPACING_HINT),
             _ => (
-                format!("sample.count = {}", job.request.count),
+                format!("sample.count = {}", request.count),
                 size::COUNT_HINT,
             ),
         };

@@ -199,16 +199,8 @@ fn with_out(
 pub fn size_warnings(p: &spherode_core::Pipeline, reg: &Registry) -> anyhow::Result<Vec<String>> {
     use spherode_run::size;
     let mut out = Vec::new();
-    if sample_pipeline::is_sample_only(p) {
-        let job = sample_pipeline::sample_job(p, reg)?;
-        let kind = &p
-            .sample
-            .as_ref()
-            .expect("a sample-only pipeline samples")
-            .sampler
-            .kind;
-        let estimate = size::cloud_estimate(&job.mesh, kind, &job.request);
-        out.extend(size::sample_warning(kind, &job.request, &estimate));
+    if let Some((kind, request, estimate)) = crate::limits::sample_estimate(p, reg)? {
+        out.extend(size::sample_warning(&kind, &request, &estimate));
     } else {
         let estimate = size::scene_estimate(p)?;
         let what = format!("scene.spacing = {}", p.scene.spacing);

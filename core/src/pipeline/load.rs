@@ -46,10 +46,13 @@ pub fn parse_pipeline(text: &str, file: &Path) -> Result<Pipeline> {
             } else {
                 format!("at `{}`: {}", crate::error::quote(&key), inner.code)
             };
-            // Kernel roles take a name or a stage, so a bare word there fails as an untagged
-            // enum rather than as "Expected string"; the fix is the same.
+            // Kernel roles take a name or a stage, so a bare word there fails with what a
+            // role takes rather than as "Expected string"; the fix is the same.
             let wants_string = inner.code == ron::Error::ExpectedString
-                || inner.code.to_string().contains("untagged enum");
+                || inner
+                    .code
+                    .to_string()
+                    .contains(super::sph::KERNEL_CHOICE_EXPECTED);
             if let Some(hint) = wants_string
                 .then(|| quote_hint(text, inner.position))
                 .flatten()
@@ -151,6 +154,18 @@ mod tests {
         assert!(e.contains("quote the choice: \"spiky\""), "{e}");
         let e = err("(name: 5)");
         assert!(e.contains("Expected string") && !e.contains("quote"), "{e}");
+        // A kernel role says what it takes; a stage spec there still parses.
+        let e = err("(sph: (kernels: (density: 3)))");
+        assert!(
+            e.contains("sph.kernels.density") && e.contains("kind:"),
+            "{e}"
+        );
+        let p = parse_pipeline(
+            "(sph: (kernels: (density: (kind: \"poly6\"))))",
+            Path::new("k.ron"),
+        )
+        .unwrap();
+        assert_eq!(p.sph.kernels.density.kind(), "poly6");
     }
 
     #[test]

@@ -112,7 +112,7 @@ impl Default for KernelRoles {
 }
 
 /// A kernel named by a bare string, or a full stage spec when it takes params.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum KernelChoice {
     /// A registered kernel with its default params.
@@ -135,6 +135,26 @@ impl KernelChoice {
         match self {
             KernelChoice::Name(_) => ron::Value::Unit,
             KernelChoice::Spec(s) => s.params.clone(),
+        }
+    }
+}
+
+/// What a kernel role accepts, for the message when it gets something else.
+pub const KERNEL_CHOICE_EXPECTED: &str =
+    "expected a quoted kernel name (\"cubic_spline\") or (kind: \"...\", params: (...))";
+
+impl<'de> Deserialize<'de> for KernelChoice {
+    /// A string is a name, a struct a stage spec; anything else is refused with what a role
+    /// takes (an untagged enum would only say that no variant matched).
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error as _;
+        match ron::Value::deserialize(d)? {
+            ron::Value::String(name) => Ok(KernelChoice::Name(name)),
+            v @ ron::Value::Map(_) => v
+                .into_rust::<StageSpec>()
+                .map(KernelChoice::Spec)
+                .map_err(|e| D::Error::custom(format!("{KERNEL_CHOICE_EXPECTED}: {e}"))),
+            _ => Err(D::Error::custom(KERNEL_CHOICE_EXPECTED)),
         }
     }
 }

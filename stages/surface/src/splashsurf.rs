@@ -7,6 +7,7 @@
 
 use crate::SurfaceReconstructor;
 use glam::Vec3;
+use spherode_core::error::chain_message as chain;
 use spherode_core::registry::StageKind;
 use spherode_core::{Error, Mesh, Result};
 use splashsurf_lib::nalgebra::Vector3;
@@ -211,16 +212,4 @@ impl SurfaceReconstructor for Splashsurf {
         self.workspace.mesh = mesh;
         Ok(out)
     }
-}
-
-/// An error and its causes on one line (splashsurf's errors nest their detail).
-fn chain(e: &dyn std::error::Error) -> String {
-    let mut s = e.to_string();
-    let mut cur = e.source();
-    while let Some(c) = cur {
-        s.push_str(": ");
-        s.push_str(&c.to_string());
-        cur = c.source();
-    }
-    s
 }
