@@ -4,6 +4,7 @@
 //! | --- | --- |
 //! | 0 | done; also when stdout's reader went away (`spherode stages \| head -1`), as ripgrep does |
 //! | 1 | an error, printed as `error: ...` on stderr |
+//! | 3 | `spherode view` found no display to open its window on |
 //! | 130 | interrupted by Ctrl-C (128 + SIGINT) after saving what it could (a checkpoint) |
 
 use crate::out::StdoutError;
@@ -25,6 +26,21 @@ impl fmt::Display for Interrupted {
 
 impl std::error::Error for Interrupted {}
 
+/// Exit code of `spherode view` on a machine without a display.
+pub const NO_DISPLAY: u8 = 3;
+
+/// No window can be opened; the message says what to run instead.
+#[derive(Debug)]
+pub struct NoDisplay(pub String);
+
+impl fmt::Display for NoDisplay {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for NoDisplay {}
+
 /// Prints what `result` calls for on stderr and returns the exit code.
 pub fn report(result: anyhow::Result<()>) -> ExitCode {
     let Err(e) = result else {
@@ -33,6 +49,10 @@ pub fn report(result: anyhow::Result<()>) -> ExitCode {
     if let Some(i) = e.downcast_ref::<Interrupted>() {
         eprintln!("{i}");
         return ExitCode::from(INTERRUPTED);
+    }
+    if let Some(d) = e.downcast_ref::<NoDisplay>() {
+        eprintln!("error: {d}");
+        return ExitCode::from(NO_DISPLAY);
     }
     let closed = e.chain().any(|c| {
         c.downcast_ref::<StdoutError>()

@@ -53,7 +53,7 @@ enum Command {
     Render(cmd_render::RenderArgs),
     /// Reconstruct surface meshes (OBJ/PLY) from a run's particle snapshots or one cloud.
     Surface(cmd_surface::SurfaceArgs),
-    /// Look at a point cloud or a run's snapshots in a window (orbit, zoom, play).
+    /// Watch a pipeline simulate live (variants side by side), or look at a run or a cloud.
     View(view::ViewArgs),
     /// Run variants of a pipeline side by side and report speed and accuracy.
     Compare(compare::CompareArgs),
@@ -93,7 +93,7 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Sample(args) => cmd_sample::run(&args, &reg, quiet),
         Command::Render(args) => cmd_render::run(&args, &reg, quiet),
         Command::Surface(args) => cmd_surface::run(&args, &reg, quiet),
-        Command::View(args) => view::run(&args, &reg),
+        Command::View(args) => view::run(&args, &mut reg),
         Command::Compare(args) => compare::run(&args, &mut reg, quiet),
         Command::Bench(BenchCommand::Sample(args)) => bench_sample::run(&args, &reg),
         Command::Bench(BenchCommand::Sph(args)) => bench_sph::run(&args, &reg),

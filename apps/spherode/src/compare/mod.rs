@@ -12,7 +12,7 @@ mod render_variant;
 mod report;
 mod sample_variant;
 mod sim_variant;
-mod variants;
+pub(crate) mod variants;
 
 use crate::exit::Interrupted;
 use crate::out::outln;

@@ -1,4 +1,5 @@
-//! An orbit camera: drag to turn around the target, scroll to move in and out.
+//! An orbit camera: drag to turn around the target, right-drag to pan, scroll to move in
+//! and out.
 
 use glam::Vec3;
 use spherode_core::{Aabb, Camera};
@@ -23,7 +24,13 @@ const PITCH_LIMIT: f32 = 1.5;
 impl Orbit {
     /// Frames `bounds` the way [`Camera::fit`] does, so the first view matches `render`.
     pub fn fit(bounds: &Aabb, fov: f32) -> Orbit {
-        let cam = Camera::fit(bounds, 16, 9, fov);
+        Orbit::fit_view(bounds, fov, 16, 9)
+    }
+
+    /// Frames `bounds` in a view of `width` × `height` (a narrow split view stands back
+    /// further than a wide one).
+    pub fn fit_view(bounds: &Aabb, fov: f32, width: u32, height: u32) -> Orbit {
+        let cam = Camera::fit(bounds, width.max(1), height.max(1), fov);
         let d = cam.eye - cam.target;
         let distance = d.length().max(1e-3);
         Orbit {
@@ -39,6 +46,17 @@ impl Orbit {
     pub fn drag(&mut self, dx: f32, dy: f32) {
         self.yaw -= dx * 0.008;
         self.pitch = (self.pitch + dy * 0.008).clamp(-PITCH_LIMIT, PITCH_LIMIT);
+    }
+
+    /// Slides the target (and eye) across the view by a drag of (dx, dy) pixels in a view
+    /// `height` pixels tall, so the point under the cursor stays under it.
+    pub fn pan(&mut self, dx: f32, dy: f32, height: u32) {
+        let forward = (self.target - self.eye()).normalize_or(Vec3::NEG_Z);
+        let right = forward.cross(Vec3::Y).normalize_or(Vec3::X);
+        let up = right.cross(forward);
+        let per_px =
+            2.0 * self.distance * (0.5 * self.fov.to_radians()).tan() / height.max(1) as f32;
+        self.target += (-dx * right + dy * up) * per_px;
     }
 
     /// Moves in (positive steps) or out.
@@ -95,5 +113,9 @@ mod tests {
         assert!(o.pitch <= PITCH_LIMIT);
         o.zoom(1.0);
         assert!(o.distance < d);
+        let (t, p) = (o.target, o.pitch);
+        o.pan(10.0, 0.0, 100);
+        assert!((o.target - t).length() > 0.0 && o.pitch == p);
+        assert!((o.target - t).y.abs() < 1e-6, "a sideways pan stays level");
     }
 }

@@ -1,23 +1,21 @@
 //! The winit window: events drive an orbit camera and the frame clock; each redraw renders
-//! an image and copies it into the window's surface.
+//! an image and copies it into the window's surface ([`Gfx`]).
 
 use super::orbit::Orbit;
 use super::source::Source;
-use anyhow::Context;
-use spherode_core::{Image, Renderer, SplatCloud};
-use std::sync::Arc;
+use super::surface::Gfx;
+use spherode_core::{Renderer, SplatCloud};
 use std::time::{Duration, Instant};
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalPosition;
 use winit::event::{ElementState, KeyEvent, MouseButton, MouseScrollDelta, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{Key, NamedKey};
-use winit::window::{Window, WindowId};
+use winit::window::WindowId;
 
 /// Runs the event loop until the window closes; errors inside it end the loop and return.
 pub fn show(source: Source, renderer: Box<dyn Renderer>, fps: f64) -> anyhow::Result<()> {
-    let event_loop = EventLoop::new()
-        .context("cannot open a window (no display?); `spherode render` writes PNGs without one")?;
+    let event_loop = EventLoop::new().map_err(super::display::unavailable)?;
     let orbit = Orbit::fit(&source.bounds, source.settings().fov);
     let mut app = Viewer {
         home: orbit,
@@ -39,13 +37,6 @@ pub fn show(source: Source, renderer: Box<dyn Renderer>, fps: f64) -> anyhow::Re
         Some(e) => Err(e),
         None => Ok(()),
     }
-}
-
-struct Gfx {
-    window: Arc<Window>,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
-    bgra: bool,
 }
 
 struct Viewer {
@@ -71,61 +62,7 @@ impl Viewer {
     }
 
     fn open(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
-        let ctx = spherode_gpu::context().context("the viewer needs a graphics adapter")?;
-        let window = Arc::new(
-            event_loop.create_window(
-                Window::default_attributes()
-                    .with_title("spherode view")
-                    .with_inner_size(winit::dpi::LogicalSize::new(1280, 720)),
-            )?,
-        );
-        let surface = ctx
-            .instance
-            .create_surface(window.clone())
-            .context("creating the window surface")?;
-        let caps = surface.get_capabilities(&ctx.adapter);
-        if !caps.usages.contains(wgpu::TextureUsages::COPY_DST) {
-            anyhow::bail!(
-                "the window surface on {} cannot be copied into",
-                ctx.describe()
-            );
-        }
-        let format = [
-            wgpu::TextureFormat::Rgba8Unorm,
-            wgpu::TextureFormat::Bgra8Unorm,
-        ]
-        .into_iter()
-        .chain([
-            wgpu::TextureFormat::Rgba8UnormSrgb,
-            wgpu::TextureFormat::Bgra8UnormSrgb,
-        ])
-        .find(|f| caps.formats.contains(f))
-        .context("the window surface offers no 8-bit RGBA or BGRA format")?;
-        let size = window.inner_size();
-        let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::COPY_DST,
-            format,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: wgpu::PresentMode::Fifo,
-            desired_maximum_frame_latency: 2,
-            alpha_mode: caps.alpha_modes[0],
-            view_formats: vec![],
-            color_space: wgpu::SurfaceColorSpace::Auto,
-        };
-        spherode_gpu::checked(ctx, "configuring the window surface", |d| {
-            surface.configure(d, &config)
-        })?;
-        let bgra = matches!(
-            format,
-            wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
-        );
-        self.gfx = Some(Gfx {
-            window,
-            surface,
-            config,
-            bgra,
-        });
+        self.gfx = Some(Gfx::open(event_loop, "spherode view", 1280, 720)?);
         self.update_title();
         Ok(())
     }
@@ -147,39 +84,14 @@ impl Viewer {
         let Some(g) = &mut self.gfx else {
             return Ok(());
         };
-        let (w, h) = (g.config.width, g.config.height);
+        let (w, h) = g.size();
         let camera = self.orbit.camera(w, h, &self.source.bounds);
         let image =
             self.renderer
                 .render(&self.splats, &camera, &self.source.settings().lighting)?;
-        let ctx = spherode_gpu::context()?;
-        let texture = match g.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                g.surface.configure(&ctx.device, &g.config);
-                g.window.request_redraw();
-                return Ok(());
-            }
-            _ => return Ok(()),
-        };
-        let pixels = to_surface_bytes(&image, g.bgra);
-        ctx.queue.write_texture(
-            texture.texture.as_image_copy(),
-            &pixels,
-            wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(4 * w),
-                rows_per_image: Some(h),
-            },
-            wgpu::Extent3d {
-                width: w,
-                height: h,
-                depth_or_array_layers: 1,
-            },
-        );
-        ctx.queue.present(texture);
-        ctx.health()?;
+        if !g.present(&image)? {
+            g.window.request_redraw();
+        }
         Ok(())
     }
 
@@ -223,18 +135,6 @@ impl Viewer {
     }
 }
 
-/// The image as the surface wants it: tightly packed rows, BGRA swizzled when needed. The
-/// surface was configured at the image's size, so rows already match `bytes_per_row`.
-fn to_surface_bytes(image: &Image, bgra: bool) -> Vec<u8> {
-    let mut px = image.rgba.clone();
-    if bgra {
-        for p in px.chunks_exact_mut(4) {
-            p.swap(0, 2);
-        }
-    }
-    px
-}
-
 impl ApplicationHandler for Viewer {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.gfx.is_none() {
@@ -251,10 +151,8 @@ impl ApplicationHandler for Viewer {
                 Ok(())
             }
             WindowEvent::Resized(size) => {
-                if let (Some(g), Ok(ctx)) = (&mut self.gfx, spherode_gpu::context()) {
-                    g.config.width = size.width.max(1);
-                    g.config.height = size.height.max(1);
-                    g.surface.configure(&ctx.device, &g.config);
+                if let Some(g) = &mut self.gfx {
+                    g.resize(size.width, size.height);
                 }
                 self.request_redraw();
                 Ok(())

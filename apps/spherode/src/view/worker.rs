@@ -1,0 +1,385 @@
+//! The simulation thread of one variant: it owns a [`Simulation`], steps it while the window
+//! lets it, and publishes snapshots into its [`Mailbox`] whenever the window has taken the
+//! last one (so copying the particles never outpaces drawing them).
+//!
+//! Variants share one clock ([`Clock`]), so split views show the same moment: stepping
+//! freely, a variant that is ahead in simulated time waits for the others; asked for steps,
+//! the first variant takes them and the others step until they reach its time.
+
+use super::reach::{self, Reach};
+use super::snapshot::{Figures, Mailbox, PhaseMs, RunState, Snapshot};
+use spherode_core::pipeline::{apply_overrides, validate_physics, validate_stages};
+use spherode_core::{Particles, Pipeline, Registry, StepStats};
+use spherode_run::Simulation;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, TryRecvError};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::Duration;
+
+/// What the window asks of a simulation thread; every command carries an id that comes back
+/// as [`Snapshot::served`] once it is done.
+#[derive(Debug, Clone)]
+pub enum Command {
+    /// Step freely.
+    Play,
+    /// Stop stepping.
+    Pause,
+    /// Advance the shared clock by this many steps of the first variant (the others step
+    /// until they reach its time), also while paused, then publish.
+    Steps(u64),
+    /// Start again from t = 0.
+    Restart,
+    /// Apply `key=value` overrides: a new solver from the current world, or a restart when
+    /// the world itself changes ([`reach`]).
+    Set(Vec<String>),
+    /// End the thread.
+    Quit,
+}
+
+/// The variants' shared clock.
+pub struct Clock {
+    /// The simulated time of every variant stepping freely (f64 bits; +∞ for one that is
+    /// not, so it holds nobody back).
+    times: Vec<AtomicU64>,
+    /// The first variant's time after the last [`Command::Steps`] it finished, by command id.
+    lead: Mutex<Lead>,
+    led: Condvar,
+}
+
+#[derive(Clone, Copy)]
+struct Lead {
+    id: u64,
+    time: f64,
+    /// The first variant's thread has ended; nobody waits for it any more.
+    closed: bool,
+}
+
+impl Clock {
+    /// A clock for `n` variants.
+    pub fn new(n: usize) -> Clock {
+        Clock {
+            times: (0..n)
+                .map(|_| AtomicU64::new(f64::INFINITY.to_bits()))
+                .collect(),
+            lead: Mutex::new(Lead {
+                id: 0,
+                time: 0.0,
+                closed: false,
+            }),
+            led: Condvar::new(),
+        }
+    }
+
+    fn set_lead(&self, id: u64, time: f64, closed: bool) {
+        if let Ok(mut l) = self.lead.lock() {
+            *l = Lead {
+                id: id.max(l.id),
+                time,
+                closed: closed || l.closed,
+            };
+        }
+        self.led.notify_all();
+    }
+
+    /// The first variant's time once it has finished command `id`; `None` if it never will.
+    fn wait_lead(&self, id: u64) -> Option<f64> {
+        let guard = self.lead.lock().ok()?;
+        let l = self
+            .led
+            .wait_while(guard, |l| l.id < id && !l.closed)
+            .ok()?;
+        (l.id >= id).then_some(l.time)
+    }
+
+    fn set(&self, i: usize, t: f64) {
+        self.times[i].store(t.to_bits(), Ordering::SeqCst);
+    }
+
+    /// True when variant `i` at time `t` is ahead of some other variant.
+    fn ahead(&self, i: usize, t: f64) -> bool {
+        self.times
+            .iter()
+            .enumerate()
+            .any(|(j, a)| j != i && f64::from_bits(a.load(Ordering::SeqCst)) < t)
+    }
+}
+
+/// Runs variant `index` of `pipeline` until [`Command::Quit`] (or the window hangs up).
+pub fn run(
+    index: usize,
+    pipeline: Pipeline,
+    reg: &Registry,
+    commands: Receiver<(u64, Command)>,
+    mailbox: &Mailbox,
+    clock: &Clock,
+    playing: bool,
+) {
+    let mut w = Worker {
+        index,
+        reg,
+        mailbox,
+        clock,
+        pipeline: pipeline.clone(),
+        sim: None,
+        state: if playing {
+            RunState::Running
+        } else {
+            RunState::Paused
+        },
+        notice: None,
+        served: 0,
+        last: StepStats::default(),
+        since: (0, spherode_core::PhaseTimes::default()),
+        ms: PhaseMs::default(),
+    };
+    w.restart(pipeline);
+    w.publish();
+    loop {
+        let stepping = w.state == RunState::Running;
+        let t = if stepping { w.time() } else { f64::INFINITY };
+        w.clock.set(index, t);
+        let next = if !stepping {
+            match commands.recv() {
+                Ok(c) => Some(c),
+                Err(_) => break,
+            }
+        } else if w.clock.ahead(index, t) {
+            // Another variant is behind: wait for it (or for the window).
+            match commands.recv_timeout(Duration::from_millis(2)) {
+                Ok(c) => Some(c),
+                Err(RecvTimeoutError::Timeout) => continue,
+                Err(RecvTimeoutError::Disconnected) => break,
+            }
+        } else {
+            match commands.try_recv() {
+                Ok(c) => Some(c),
+                Err(TryRecvError::Empty) => None,
+                Err(TryRecvError::Disconnected) => break,
+            }
+        };
+        match next {
+            Some((_, Command::Quit)) => break,
+            Some((id, cmd)) => {
+                w.handle(id, cmd);
+                w.served = id;
+                w.publish();
+            }
+            None => {
+                let stepped = w.step_once();
+                if !stepped || w.mailbox.is_empty() {
+                    w.publish();
+                }
+            }
+        }
+    }
+    clock.set(index, f64::INFINITY);
+    if index == 0 {
+        clock.set_lead(0, w.time(), true);
+    }
+}
+
+struct Worker<'a> {
+    index: usize,
+    reg: &'a Registry,
+    mailbox: &'a Mailbox,
+    clock: &'a Clock,
+    /// The pipeline of the current run (with every `:set` so far).
+    pipeline: Pipeline,
+    sim: Option<Simulation>,
+    state: RunState,
+    notice: Option<String>,
+    served: u64,
+    last: StepStats,
+    /// Steps and phase times since the last snapshot.
+    since: (u64, spherode_core::PhaseTimes),
+    ms: PhaseMs,
+}
+
+impl Worker<'_> {
+    fn time(&self) -> f64 {
+        self.sim.as_ref().map_or(0.0, |s| s.world.time)
+    }
+
+    /// A fresh run of `p`; on failure the old run (if any) is dropped and the error shown.
+    fn restart(&mut self, p: Pipeline) {
+        self.sim = None;
+        self.last = StepStats::default();
+        match Simulation::without_outputs(p.clone(), self.reg) {
+            Ok(sim) => {
+                self.sim = Some(sim);
+                self.pipeline = p;
+                if matches!(self.state, RunState::Finished | RunState::Failed(_)) {
+                    self.state = RunState::Paused;
+                }
+            }
+            Err(e) => self.fail(format!(
+                "building the run: {}",
+                crate::exit::message(&anyhow::Error::from(e))
+            )),
+        }
+    }
+
+    fn fail(&mut self, msg: String) {
+        self.state = RunState::Failed(msg);
+    }
+
+    /// One step, or the state that says why not.
+    fn step_once(&mut self) -> bool {
+        let Some(sim) = &mut self.sim else {
+            return false;
+        };
+        if !sim.running() {
+            self.state = RunState::Finished;
+            return false;
+        }
+        match sim.step() {
+            Ok(stats) => {
+                self.since.0 += 1;
+                self.since.1.accumulate(&stats.times);
+                self.last = stats;
+                if self.state == RunState::Running {
+                    self.clock.set(self.index, sim.world.time);
+                }
+                true
+            }
+            Err(e) => {
+                let msg = crate::exit::message(&anyhow::Error::from(e));
+                self.fail(msg);
+                false
+            }
+        }
+    }
+
+    fn handle(&mut self, id: u64, cmd: Command) {
+        match cmd {
+            Command::Play => {
+                if self.state == RunState::Paused {
+                    self.state = RunState::Running;
+                }
+            }
+            Command::Pause => {
+                if self.state == RunState::Running {
+                    self.state = RunState::Paused;
+                }
+            }
+            Command::Steps(n) if self.index == 0 => {
+                for _ in 0..n {
+                    if !self.step_once() {
+                        break;
+                    }
+                }
+                self.clock.set_lead(id, self.time(), false);
+            }
+            Command::Steps(_) => {
+                if let Some(t) = self.clock.wait_lead(id) {
+                    while self.time() < t && self.step_once() {}
+                }
+            }
+            Command::Restart => {
+                let p = self.pipeline.clone();
+                let playing = self.state == RunState::Running;
+                self.state = RunState::Paused;
+                self.restart(p);
+                if playing && self.state == RunState::Paused {
+                    self.state = RunState::Running;
+                }
+                self.notice = Some("restarted".into());
+            }
+            Command::Set(sets) => self.set(&sets),
+            Command::Quit => {}
+        }
+    }
+
+    fn set(&mut self, sets: &[String]) {
+        let what = sets.join(" ");
+        let checked = reach::of_sets(sets).and_then(|r| {
+            let p = apply_overrides(&self.pipeline, sets)?;
+            validate_stages(&p, self.reg)?;
+            validate_physics(&p)?;
+            Ok((r, p))
+        });
+        let (reach, p) = match checked {
+            Ok(x) => x,
+            Err(e) => {
+                self.notice = Some(format!("{what}: {}", crate::exit::message(&e)));
+                return;
+            }
+        };
+        let at_start = self.sim.as_ref().is_none_or(|s| s.world.step == 0);
+        match reach {
+            Reach::View | Reach::Schedule => {
+                if let Some(sim) = &mut self.sim {
+                    sim.pipeline = p.clone();
+                }
+                self.pipeline = p;
+                if self.state == RunState::Finished {
+                    self.state = RunState::Paused;
+                }
+                self.notice = Some(format!("{what}: applied"));
+            }
+            Reach::Solver if !at_start => {
+                let rebuilt = self
+                    .sim
+                    .as_mut()
+                    .ok_or_else(|| anyhow::anyhow!("no run to rebuild"))
+                    .and_then(|sim| Ok(sim.checkpoint()?))
+                    .and_then(|c| Ok(Simulation::resume_without_outputs(p.clone(), self.reg, c)?));
+                match rebuilt {
+                    Ok(sim) => {
+                        let t = sim.world.time;
+                        self.sim = Some(sim);
+                        self.pipeline = p;
+                        self.notice = Some(format!("{what}: solver rebuilt at t = {t:.4} s"));
+                    }
+                    Err(e) => {
+                        self.notice =
+                            Some(format!("{what}: not applied: {}", crate::exit::message(&e)));
+                    }
+                }
+            }
+            Reach::Solver | Reach::World => {
+                let playing = self.state == RunState::Running;
+                self.state = RunState::Paused;
+                self.restart(p);
+                if playing && self.state == RunState::Paused {
+                    self.state = RunState::Running;
+                }
+                self.notice = Some(if reach == Reach::World {
+                    format!("{what}: needs a new world, the run restarted")
+                } else {
+                    format!("{what}: applied from t = 0")
+                });
+            }
+        }
+    }
+
+    fn publish(&mut self) {
+        let (particles, spacing, mut figures) = match &self.sim {
+            Some(sim) => {
+                let p = &sim.world.particles;
+                let mut f = Figures::count(p, &self.last);
+                f.time = sim.world.time;
+                f.steps = sim.world.step;
+                (Arc::new(p.clone()), sim.pipeline.scene.spacing, f)
+            }
+            None => (
+                Arc::new(Particles::default()),
+                self.pipeline.scene.spacing,
+                Figures::default(),
+            ),
+        };
+        if self.since.0 > 0 {
+            self.ms = PhaseMs::mean(&self.since.1, self.since.0);
+            self.since = (0, spherode_core::PhaseTimes::default());
+        }
+        figures.ms = self.ms;
+        self.mailbox.deliver(Snapshot {
+            particles,
+            spacing,
+            figures,
+            state: self.state.clone(),
+            notice: self.notice.clone(),
+            served: self.served,
+        });
+    }
+}
