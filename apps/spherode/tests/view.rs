@@ -294,3 +294,30 @@ fn without_a_display_it_says_what_to_run_instead() {
     assert!(!dir.join("x.png").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_solver_setting_applies_live_and_a_scene_setting_restarts_the_run() {
+    let Some(x) = window_env("live set") else {
+        return;
+    };
+    let dir = fresh_dir("view", "set");
+    let notice = |s: &serde_json::Value| s["views"][0]["notice"].as_str().unwrap_or("").to_string();
+    let steps = |s: &serde_json::Value| s["views"][0]["figures"]["steps"].as_u64();
+    // Two frames of 5 steps, then the viscosity changes: the run goes on from step 10.
+    let keys = "-,-,:set sph.viscosity=0.02";
+    let (_, _, s) = view(&x, &dir, "visc.png", &["--frames", "4", "--keys", keys]);
+    assert!(notice(&s).contains("solver rebuilt at t = "), "{s}");
+    assert_eq!(steps(&s), Some(20));
+    // The spacing needs a new world: the run restarts with fewer particles and says so.
+    let keys = "-,-,:set scene.spacing=0.07";
+    let (_, _, s) = view(&x, &dir, "spacing.png", &["--frames", "4", "--keys", keys]);
+    assert!(notice(&s).contains("the run restarted"), "{s}");
+    assert_eq!(steps(&s), Some(10));
+    assert_eq!(s["views"][0]["figures"]["fluid"].as_u64(), Some(1331));
+    // A key that does not exist is refused in the overlay, and the run goes on.
+    let keys = "-,:set sph.no_such_key=1";
+    let (_, _, s) = view(&x, &dir, "bad.png", &["--frames", "3", "--keys", keys]);
+    assert!(notice(&s).contains("no_such_key"), "{s}");
+    assert_eq!(steps(&s), Some(15));
+    std::fs::remove_dir_all(&dir).ok();
+}

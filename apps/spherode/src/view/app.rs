@@ -240,6 +240,7 @@ impl<'r> LiveApp<'r> {
             Action::Restart => self.send_all(Command::Restart),
             Action::Quit => self.done = true,
             Action::Command(line) => self.run_command(&line),
+            Action::Nothing => {}
         }
     }
 

@@ -17,11 +17,7 @@ pub struct Canvas {
 impl Canvas {
     /// A frame filled with `background`.
     pub fn new(width: u32, height: u32, background: [u8; 3]) -> Canvas {
-        let n = width as usize * height as usize;
-        let mut rgb = Vec::with_capacity(n * 3);
-        for _ in 0..n {
-            rgb.extend_from_slice(&background);
-        }
+        let rgb = background.repeat(width as usize * height as usize);
         Canvas { width, height, rgb }
     }
 
@@ -30,15 +26,17 @@ impl Canvas {
         let (x0, y0, rw, rh) = rect;
         let w = rw.min(image.width).min(self.width.saturating_sub(x0));
         let h = rh.min(image.height).min(self.height.saturating_sub(y0));
+        let (w, h) = (w as usize, h as usize);
         for y in 0..h {
-            for x in 0..w {
-                let s = ((y * image.width + x) * 4) as usize;
-                let d = (((y0 + y) * self.width + x0 + x) * 3) as usize;
-                if let (Some(src), Some(dst)) =
-                    (image.rgba.get(s..s + 3), self.rgb.get_mut(d..d + 3))
-                {
-                    dst.copy_from_slice(src);
-                }
+            let s = y * image.width as usize * 4;
+            let d = ((y0 as usize + y) * self.width as usize + x0 as usize) * 3;
+            let (Some(src), Some(dst)) =
+                (image.rgba.get(s..s + 4 * w), self.rgb.get_mut(d..d + 3 * w))
+            else {
+                continue;
+            };
+            for (o, i) in dst.chunks_exact_mut(3).zip(src.chunks_exact(4)) {
+                o.copy_from_slice(&i[..3]);
             }
         }
     }
@@ -46,10 +44,14 @@ impl Canvas {
     /// Fills `rect` with one colour (a view with nothing to draw yet).
     pub fn fill(&mut self, rect: Rect, color: [u8; 3]) {
         let (x0, y0, rw, rh) = rect;
+        let x1 = (x0 + rw).min(self.width) as usize;
         for y in y0..(y0 + rh).min(self.height) {
-            for x in x0..(x0 + rw).min(self.width) {
-                let d = ((y * self.width + x) * 3) as usize;
-                self.rgb[d..d + 3].copy_from_slice(&color);
+            let row = (y * self.width) as usize;
+            let span = (row + x0 as usize) * 3..(row + x1) * 3;
+            if let Some(dst) = self.rgb.get_mut(span) {
+                for o in dst.chunks_exact_mut(3) {
+                    o.copy_from_slice(&color);
+                }
             }
         }
     }

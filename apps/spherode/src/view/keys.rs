@@ -2,8 +2,8 @@
 //!
 //! `--keys` is a comma-separated list applied one per frame, in order, from the first frame
 //! (any still pending at the last frame are applied before it is drawn, so the screenshot
-//! always shows them): `space`, `.`, `r`, `c`, `b`, `s`, `home`, `backspace`, `esc`, and
-//! `:` lines as typed in the window (`:set sph.viscosity=0.02`), which run to the next comma
+//! always shows them): `space`, `.`, `r`, `c`, `b`, `s`, `home`, `backspace`, `esc`, `-`
+//! (nothing this frame), and `:` lines as typed in the window (`:set sph.viscosity=0.02`), which run to the next comma
 //! outside brackets, so `:set sph.gravity=(0,-9.81,0)` stays one item.
 
 use winit::keyboard::{Key, NamedKey};
@@ -31,6 +31,8 @@ pub enum Action {
     Quit,
     /// A `:` command line, without its colon.
     Command(String),
+    /// `-` in a script: no key this frame.
+    Nothing,
 }
 
 /// The action of a key pressed in the window (outside the command line); `None` for keys
@@ -73,8 +75,9 @@ pub fn parse_script(script: &str) -> anyhow::Result<Vec<Action>> {
                 "home" => Action::ResetCamera,
                 "backspace" => Action::Restart,
                 "esc" => Action::Quit,
+                "-" => Action::Nothing,
                 other => anyhow::bail!(
-                    "--keys: unknown key '{}'; known: space . r c b s home backspace esc :COMMAND",
+                    "--keys: unknown key '{}'; known: space . r c b s home backspace esc - :COMMAND",
                     other.chars().take(40).collect::<String>()
                 ),
             })

@@ -47,9 +47,10 @@ pub struct ViewArgs {
     /// figures); also where `s` saves.
     #[arg(long)]
     pub screenshot: Option<PathBuf>,
-    /// Keys pressed in scripted mode, one per frame: `space . r c b s home backspace esc`
-    /// and `:set KEY=VALUE` lines, comma-separated (`--keys "r,c"`).
-    #[arg(long, default_value = "")]
+    /// Keys pressed in scripted mode, one per frame from the first (those left at the last
+    /// frame are pressed before it): `space . r c b s home backspace esc`, `-` for none, and
+    /// `:set KEY=VALUE` lines, comma-separated (`--keys "r,c"`, `--keys "-,-,:set sph.viscosity=0.02"`).
+    #[arg(long, default_value = "", allow_hyphen_values = true)]
     pub keys: String,
     /// Scripted lockstep: every frame waits for this many more steps of every variant, so
     /// the picture does not depend on the machine's speed.
