@@ -46,6 +46,8 @@ stage_kind!(/// Renderers.
     RendererKind, dyn Renderer, "renderer");
 stage_kind!(/// Erosion models.
     ErosionKind, dyn ErosionModel, "erosion");
+stage_kind!(/// Erosion laws: how fast a bed under shear stress wears.
+    ErosionLawKind, dyn ErosionLaw, "erosion_law");
 stage_kind!(/// Frame exporters.
     ExporterKind, dyn Exporter, "exporter");
 
@@ -81,10 +83,18 @@ pub struct StageInfo {
     pub origin: Origin,
 }
 
+/// Registers a loaded plugin's stages of one kind that core cannot name (its kind type lives
+/// in another crate, e.g. `pressure_solver` in spherode-sph); the crate adds it with
+/// [`Registry::add_plugin_hook`] when it registers its built-ins, and
+/// [`crate::plugin_host::load_plugin`] runs it after the name checks.
+pub type PluginHook =
+    Arc<dyn Fn(&crate::plugin_host::LoadedPlugin, &mut Registry) -> Result<()> + Send + Sync>;
+
 /// Maps (kind, name) to factories.
 #[derive(Default)]
 pub struct Registry {
     kinds: BTreeMap<&'static str, BTreeMap<String, Entry>>,
+    hooks: Vec<(&'static str, PluginHook)>,
 }
 
 impl std::fmt::Debug for Registry {
@@ -167,6 +177,26 @@ impl Registry {
         self.kinds
             .get(K::KIND)
             .is_some_and(|t| t.contains_key(name))
+    }
+
+    /// Adds the hook that registers plugin stages of kind `kind` (see [`PluginHook`]).
+    pub fn add_plugin_hook(&mut self, kind: &'static str, hook: PluginHook) {
+        self.hooks.push((kind, hook));
+    }
+
+    /// True when some crate registers plugin stages of `kind` through a hook.
+    pub fn has_plugin_hook(&self, kind: &str) -> bool {
+        self.hooks.iter().any(|(k, _)| *k == kind)
+    }
+
+    /// The hooks, in the order they were added.
+    pub fn plugin_hooks(&self) -> Vec<PluginHook> {
+        self.hooks.iter().map(|(_, h)| h.clone()).collect()
+    }
+
+    /// Where `name` of the kind called `kind` came from, if it is registered.
+    pub fn origin_of(&self, kind: &str, name: &str) -> Option<&Origin> {
+        self.kinds.get(kind)?.get(name).map(|e| &e.origin)
     }
 
     /// Where `name` of kind `K` came from.

@@ -417,6 +417,9 @@ fn exporters(p: &Pipeline, reg: &Registry) -> Result<Vec<Box<dyn Exporter>>> {
         let params = params([("skip_boundary", ex.skip_boundary)]);
         out.push(reg.create::<ExporterKind>("vtk", &params)?);
     }
+    for e in &ex.exporters {
+        out.push(reg.create::<ExporterKind>(&e.kind, &e.params)?);
+    }
     Ok(out)
 }
 

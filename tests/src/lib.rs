@@ -1,5 +1,7 @@
 //! Helpers shared by the end-to-end tests in `tests/tests/`.
 
+pub mod plugin_libs;
+
 use std::path::{Path, PathBuf};
 
 /// The workspace root (where `pipelines/` and `assets/` live).

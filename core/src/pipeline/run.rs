@@ -43,6 +43,9 @@ pub struct ExportSettings {
     /// Surface meshes per frame (fluid, and the solid where the run has one) for Blender and
     /// ParaView, which render surfaces rather than particles; `None` writes none.
     pub surface: Option<SurfaceExport>,
+    /// More exporters by registered name (a plugin's, e.g. `(kind: "csv.particles")`),
+    /// each called every `every` frames with the run's output folder.
+    pub exporters: Vec<super::StageSpec>,
 }
 
 impl Default for ExportSettings {
@@ -54,6 +57,7 @@ impl Default for ExportSettings {
             skip_boundary: true,
             every: 1,
             surface: None,
+            exporters: Vec::new(),
         }
     }
 }

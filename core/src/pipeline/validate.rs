@@ -25,6 +25,9 @@ pub fn validate_stages(p: &Pipeline, registry: &Registry) -> Result<()> {
     if let Some(r) = &p.render {
         registry.check::<RendererKind>(&r.renderer.kind)?;
     }
+    for e in &p.export.exporters {
+        registry.check::<crate::registry::ExporterKind>(&e.kind)?;
+    }
     Ok(())
 }
 

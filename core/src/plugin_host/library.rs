@@ -3,8 +3,9 @@
 use super::call::{c_str, plugin_error};
 use crate::error::Result;
 use spherode_plugin_abi::{
-    EntryFn, KernelVTable, NeighborSearchVTable, PluginHeader, PluginInfo, SamplerVTable,
-    ABI_VERSION, ENTRY_SYMBOL,
+    EntryFn, EosVTable, ErosionVTable, ExporterVTable, IntegratorVTable, KernelVTable,
+    NeighborSearchVTable, PluginHeader, PluginInfo, PressureSolverVTable, RendererVTable,
+    SamplerVTable, SurfaceVTable, ABI_VERSION, ENTRY_SYMBOL,
 };
 use std::path::Path;
 
@@ -15,6 +16,68 @@ pub(crate) struct Checked {
     pub(crate) kernels: &'static [KernelVTable],
     pub(crate) searches: &'static [NeighborSearchVTable],
     pub(crate) samplers: &'static [SamplerVTable],
+    pub(crate) integrators: &'static [IntegratorVTable],
+    pub(crate) eos: &'static [EosVTable],
+    pub(crate) pressure_solvers: &'static [PressureSolverVTable],
+    pub(crate) erosion: &'static [ErosionVTable],
+    pub(crate) exporters: &'static [ExporterVTable],
+    pub(crate) renderers: &'static [RendererVTable],
+    pub(crate) surfaces: &'static [SurfaceVTable],
+}
+
+/// A stage table: every one starts with its own size, then its name and summary.
+pub(crate) trait StageTable: 'static {
+    /// `struct_size` as the plugin wrote it.
+    fn struct_size(&self) -> u32;
+    /// The stage name and summary (static C strings of the plugin).
+    fn strings(&self) -> (*const std::ffi::c_char, *const std::ffi::c_char);
+}
+
+macro_rules! sized {
+    ($($t:ty),*) => {$(
+        impl StageTable for $t {
+            fn struct_size(&self) -> u32 {
+                self.struct_size
+            }
+            fn strings(&self) -> (*const std::ffi::c_char, *const std::ffi::c_char) {
+                (self.name, self.summary)
+            }
+        }
+    )*};
+}
+sized!(
+    KernelVTable,
+    NeighborSearchVTable,
+    SamplerVTable,
+    IntegratorVTable,
+    EosVTable,
+    PressureSolverVTable,
+    ErosionVTable,
+    ExporterVTable,
+    RendererVTable,
+    SurfaceVTable
+);
+
+/// The `n` tables at `p`, each checked to have this host's size.
+///
+/// # Safety
+/// For n > 0, `p` must point to `n` tables in static memory whose first field is their size.
+unsafe fn checked_tables<T: StageTable>(
+    path: &Path,
+    p: *const T,
+    n: usize,
+    kind: &str,
+    what: &str,
+) -> Result<&'static [T]> {
+    // SAFETY: forwarded from the caller.
+    let tables = unsafe { table(path, p, n, kind)? };
+    check_sizes(
+        path,
+        tables.iter().map(StageTable::struct_size),
+        size_of::<T>(),
+        what,
+    )?;
+    Ok(tables)
 }
 
 /// Opens `path`, finds the entry point, checks version and size, and reads the table.
@@ -89,43 +152,77 @@ pub(crate) fn open(path: &Path) -> Result<Checked> {
             ),
         ));
     }
-    // SAFETY: the arrays are static and hold the stated number of tables.
-    let (kernels, searches, samplers) = unsafe {
-        (
-            table(path, info.kernels, info.n_kernels, "kernel")?,
-            table(
+    // SAFETY (every call): the arrays are static, hold the stated number of tables, and
+    // every table starts with its size, which is checked before the rest is used.
+    unsafe {
+        Ok(Checked {
+            name,
+            kernels: checked_tables(path, info.kernels, info.n_kernels, "kernel", "KernelVTable")?,
+            searches: checked_tables(
                 path,
                 info.neighbor_searches,
                 info.n_neighbor_searches,
                 "neighbor_search",
+                "NeighborSearchVTable",
             )?,
-            table(path, info.samplers, info.n_samplers, "sampler")?,
-        )
-    };
-    check_sizes(
-        path,
-        kernels.iter().map(|t| t.struct_size),
-        size_of::<KernelVTable>(),
-        "KernelVTable",
-    )?;
-    check_sizes(
-        path,
-        searches.iter().map(|t| t.struct_size),
-        size_of::<NeighborSearchVTable>(),
-        "NeighborSearchVTable",
-    )?;
-    check_sizes(
-        path,
-        samplers.iter().map(|t| t.struct_size),
-        size_of::<SamplerVTable>(),
-        "SamplerVTable",
-    )?;
-    Ok(Checked {
-        name,
-        kernels,
-        searches,
-        samplers,
-    })
+            samplers: checked_tables(
+                path,
+                info.samplers,
+                info.n_samplers,
+                "sampler",
+                "SamplerVTable",
+            )?,
+            integrators: checked_tables(
+                path,
+                info.integrators,
+                info.n_integrators,
+                "integrator",
+                "IntegratorVTable",
+            )?,
+            eos: checked_tables(
+                path,
+                info.equations_of_state,
+                info.n_equations_of_state,
+                "eos",
+                "EosVTable",
+            )?,
+            pressure_solvers: checked_tables(
+                path,
+                info.pressure_solvers,
+                info.n_pressure_solvers,
+                "pressure_solver",
+                "PressureSolverVTable",
+            )?,
+            erosion: checked_tables(
+                path,
+                info.erosion_models,
+                info.n_erosion_models,
+                "erosion",
+                "ErosionVTable",
+            )?,
+            exporters: checked_tables(
+                path,
+                info.exporters,
+                info.n_exporters,
+                "exporter",
+                "ExporterVTable",
+            )?,
+            renderers: checked_tables(
+                path,
+                info.renderers,
+                info.n_renderers,
+                "renderer",
+                "RendererVTable",
+            )?,
+            surfaces: checked_tables(
+                path,
+                info.surfaces,
+                info.n_surfaces,
+                "surface",
+                "SurfaceVTable",
+            )?,
+        })
+    }
 }
 
 fn is_plugin_name(s: &str) -> bool {

@@ -1,3 +1,4 @@
+use crate::error::Error;
 use crate::particles::Particles;
 
 /// Advances particles by one time step, calling `forces` to refresh accelerations as many
@@ -10,4 +11,10 @@ pub trait Integrator: Send + Sync {
     fn name(&self) -> &str;
     /// Takes one step of `dt` seconds; moves only dynamic particles.
     fn step(&self, particles: &mut Particles, dt: f32, forces: &mut dyn FnMut(&mut Particles));
+    /// Why the last [`Integrator::step`] was refused, if it was (a plugin integrator whose
+    /// result failed the host's checks); the solver asks after every step and stops with
+    /// it. Built-ins cannot fail and keep the default.
+    fn take_error(&self) -> Option<Error> {
+        None
+    }
 }

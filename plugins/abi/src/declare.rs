@@ -11,12 +11,30 @@ macro_rules! plugin_info {
         $(, kernels: [$($k:ty),* $(,)?])?
         $(, neighbor_searches: [$($s:ty),* $(,)?])?
         $(, samplers: [$($m:ty),* $(,)?])?
+        $(, integrators: [$($i:ty),* $(,)?])?
+        $(, equations_of_state: [$($e:ty),* $(,)?])?
+        $(, pressure_solvers: [$($p:ty),* $(,)?])?
+        $(, erosion_models: [$($x:ty),* $(,)?])?
+        $(, exporters: [$($o:ty),* $(,)?])?
+        $(, renderers: [$($r:ty),* $(,)?])?
+        $(, surfaces: [$($f:ty),* $(,)?])?
         $(,)?
     ) => {{
         const KERNELS: &[$crate::KernelVTable] = &[$($($crate::kernel_vtable::<$k>()),*)?];
         const SEARCHES: &[$crate::NeighborSearchVTable] =
             &[$($($crate::neighbor_search_vtable::<$s>()),*)?];
         const SAMPLERS: &[$crate::SamplerVTable] = &[$($($crate::sampler_vtable::<$m>()),*)?];
+        const INTEGRATORS: &[$crate::IntegratorVTable] =
+            &[$($($crate::integrator_vtable::<$i>()),*)?];
+        const EOS: &[$crate::EosVTable] = &[$($($crate::eos_vtable::<$e>()),*)?];
+        const PRESSURE: &[$crate::PressureSolverVTable] =
+            &[$($($crate::pressure_solver_vtable::<$p>()),*)?];
+        const EROSION: &[$crate::ErosionVTable] = &[$($($crate::erosion_vtable::<$x>()),*)?];
+        const EXPORTERS: &[$crate::ExporterVTable] =
+            &[$($($crate::exporter_vtable::<$o>()),*)?];
+        const RENDERERS: &[$crate::RendererVTable] =
+            &[$($($crate::renderer_vtable::<$r>()),*)?];
+        const SURFACES: &[$crate::SurfaceVTable] = &[$($($crate::surface_vtable::<$f>()),*)?];
         $crate::PluginInfo {
             abi_version: $crate::ABI_VERSION,
             struct_size: ::core::mem::size_of::<$crate::PluginInfo>() as u32,
@@ -27,6 +45,20 @@ macro_rules! plugin_info {
             n_neighbor_searches: SEARCHES.len(),
             samplers: SAMPLERS.as_ptr(),
             n_samplers: SAMPLERS.len(),
+            integrators: INTEGRATORS.as_ptr(),
+            n_integrators: INTEGRATORS.len(),
+            equations_of_state: EOS.as_ptr(),
+            n_equations_of_state: EOS.len(),
+            pressure_solvers: PRESSURE.as_ptr(),
+            n_pressure_solvers: PRESSURE.len(),
+            erosion_models: EROSION.as_ptr(),
+            n_erosion_models: EROSION.len(),
+            exporters: EXPORTERS.as_ptr(),
+            n_exporters: EXPORTERS.len(),
+            renderers: RENDERERS.as_ptr(),
+            n_renderers: RENDERERS.len(),
+            surfaces: SURFACES.as_ptr(),
+            n_surfaces: SURFACES.len(),
         }
     }};
 }
@@ -69,8 +101,10 @@ macro_rules! plugin_info {
 /// assert_eq!((info.abi_version, info.n_kernels), (spherode_plugin_abi::ABI_VERSION, 1));
 /// ```
 ///
-/// Each list (`kernels`, `neighbor_searches`, `samplers`) is optional but they must appear in
-/// that order. Stages register in the host as `<name>.<stage NAME>`.
+/// Each list is optional but they must appear in this order: `kernels`, `neighbor_searches`,
+/// `samplers`, `integrators`, `equations_of_state`, `pressure_solvers`, `erosion_models`,
+/// `exporters`, `renderers`, `surfaces`. Stages register in the host as
+/// `<name>.<stage NAME>`.
 #[macro_export]
 macro_rules! declare_plugin {
     ($($body:tt)*) => {

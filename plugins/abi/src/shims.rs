@@ -65,7 +65,7 @@ pub unsafe fn guarded(
 ///
 /// # Safety
 /// For n > 0, `p` must be valid for `n` reads of `T` for `'a`.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
     if n == 0 {
         &[]
     } else {
@@ -78,7 +78,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
 ///
 /// # Safety
 /// For n > 0, `p` must be valid for `n` writes of `T` for `'a`, not aliased.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
     if n == 0 {
         &mut []
     } else {
@@ -88,7 +88,7 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
 }
 
 /// Shared `create`: parses the params text and boxes `make`'s result as the handle.
-unsafe fn create_with<T>(
+pub(crate) unsafe fn create_with<T>(
     params: *const c_char,
     err: *mut c_char,
     err_len: usize,
@@ -111,7 +111,7 @@ unsafe fn create_with<T>(
     }
 }
 
-unsafe extern "C" fn destroy<T>(handle: *mut c_void) {
+pub(crate) unsafe extern "C" fn destroy<T>(handle: *mut c_void) {
     if !handle.is_null() {
         // SAFETY: the handle came from `create_with::<T>` and is destroyed once. A panic in
         // T's Drop must not unwind into the host.

@@ -4,11 +4,16 @@
 //! pointers, fixed-size integers and floats crosses it. Every table starts with its own size so
 //! the host can refuse a plugin built against a different layout before reading further.
 
+use crate::tables_output::{ExporterVTable, RendererVTable, SurfaceVTable};
+use crate::tables_step::{EosVTable, ErosionVTable, IntegratorVTable, PressureSolverVTable};
 use std::ffi::{c_char, c_void};
 
 /// The ABI version this crate speaks. Bumped on every change to a table's layout or meaning;
 /// the host refuses a plugin that reports another one.
-pub const ABI_VERSION: u32 = 1;
+///
+/// 1: kernels, neighbor searches, samplers. 2: adds integrators, equations of state,
+/// pressure solvers, erosion models, exporters, renderers and surface reconstructors.
+pub const ABI_VERSION: u32 = 2;
 
 /// The symbol every plugin exports: `extern "C" fn spherode_plugin_entry() -> *const PluginInfo`.
 pub const ENTRY_SYMBOL: &str = "spherode_plugin_entry";
@@ -61,6 +66,34 @@ pub struct PluginInfo {
     pub samplers: *const SamplerVTable,
     /// Length of `samplers`.
     pub n_samplers: usize,
+    /// `n_integrators` integrator tables (ABI 2).
+    pub integrators: *const IntegratorVTable,
+    /// Length of `integrators`.
+    pub n_integrators: usize,
+    /// `n_equations_of_state` equation-of-state tables (ABI 2).
+    pub equations_of_state: *const EosVTable,
+    /// Length of `equations_of_state`.
+    pub n_equations_of_state: usize,
+    /// `n_pressure_solvers` pressure-solver tables (ABI 2).
+    pub pressure_solvers: *const PressureSolverVTable,
+    /// Length of `pressure_solvers`.
+    pub n_pressure_solvers: usize,
+    /// `n_erosion_models` erosion-model tables (ABI 2).
+    pub erosion_models: *const ErosionVTable,
+    /// Length of `erosion_models`.
+    pub n_erosion_models: usize,
+    /// `n_exporters` exporter tables (ABI 2).
+    pub exporters: *const ExporterVTable,
+    /// Length of `exporters`.
+    pub n_exporters: usize,
+    /// `n_renderers` renderer tables (ABI 2).
+    pub renderers: *const RendererVTable,
+    /// Length of `renderers`.
+    pub n_renderers: usize,
+    /// `n_surfaces` surface-reconstructor tables (ABI 2).
+    pub surfaces: *const SurfaceVTable,
+    /// Length of `surfaces`.
+    pub n_surfaces: usize,
 }
 
 // SAFETY: every pointer in a PluginInfo points to immutable static data (C strings, vtable

@@ -10,6 +10,7 @@
 
 mod frames;
 mod mesh_io;
+mod plugin;
 pub mod splashsurf;
 
 pub use frames::{
@@ -44,8 +45,10 @@ pub trait SurfaceReconstructor: Send + Sync {
     fn reconstruct(&mut self, positions: &[Vec3], spacing: f32) -> Result<Mesh>;
 }
 
-/// Registers `splashsurf` under kind `surface`.
+/// Registers `splashsurf` under kind `surface`, and the hook that registers the
+/// reconstructors of plugins loaded later.
 pub fn register_builtin(reg: &mut Registry) {
+    plugin::register_hook(reg);
     reg.builtin::<SurfaceKind>(
         "splashsurf",
         "marching cubes over the SPH colour field (splashsurf_lib), decimated and Taubin-smoothed, with vertex normals",

@@ -1,6 +1,10 @@
 //! Test-only plugin `testkit`: one stage of each kind that panics, so tests can check the
-//! host reports panics and survives, and a working sampler that exercises the sampler table.
+//! host reports panics and survives, and a working sampler that exercises the sampler table;
+//! [`misbehave`] has the ABI 2 kinds' stages that break one host rule each.
 
+pub mod misbehave;
+
+use misbehave::*;
 use spherode_plugin_abi::*;
 use std::ffi::CStr;
 
@@ -121,4 +125,11 @@ declare_plugin! {
     kernels: [PanickyKernel],
     neighbor_searches: [PanickySearch],
     samplers: [PanickySampler, RoundRobin],
+    integrators: [NanIntegrator, PanickyIntegrator],
+    equations_of_state: [NanEos],
+    pressure_solvers: [ShortPressure, NanPressure],
+    erosion_models: [ImpossiblePhase, GreedyErosion],
+    exporters: [PanickyExporter],
+    renderers: [ShortImage],
+    surfaces: [BadSurface],
 }

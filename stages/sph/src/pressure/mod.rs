@@ -4,7 +4,12 @@
 //! divergence-free solve each step), so the step is bound by the flow speed only.
 //!
 //! The stage object carries the solver's parameters; the CPU solver recognizes it by type
-//! and runs its own monomorphized loops, so nothing is dispatched per particle pair.
+//! and runs its own monomorphized loops, so nothing is dispatched per particle pair. A
+//! plugin's solver ([`PluginPressure`]) is handed the step's arrays in one call per step.
+
+mod plugin;
+
+pub use plugin::PluginPressure;
 
 use serde::Deserialize;
 use spherode_core::registry::{parse_params, StageKind};
@@ -98,8 +103,10 @@ impl PressureSolver for Dfsph {
 #[serde(deny_unknown_fields)]
 struct NoParams {}
 
-/// Registers `wcsph` and `dfsph` (kind `pressure_solver`).
+/// Registers `wcsph` and `dfsph` (kind `pressure_solver`), and the hook that registers the
+/// pressure solvers of plugins loaded later.
 pub fn register(reg: &mut Registry) {
+    plugin::register_hook(reg);
     reg.builtin::<PressureSolverKind>(
         "wcsph",
         "weakly compressible: pressure from the equation of state",

@@ -100,7 +100,8 @@ impl SphSetup {
             particle_volume,
             sph.boundary.layers,
         );
-        let eos = create_eos(p, registry)?;
+        let mut eos = create_eos(p, registry)?;
+        eos.prepare(sph.rest_density)?;
         let c = eos.speed_of_sound(sph.rest_density);
         let integrator =
             registry.create::<IntegratorKind>(&sph.integrator.kind, &sph.integrator.params)?;

@@ -12,6 +12,7 @@ mod density;
 mod dfsph;
 mod engine;
 mod forces;
+mod plugin_pressure;
 mod settle;
 mod timestep;
 
@@ -48,6 +49,11 @@ pub struct CpuSolver {
     dfsph_state: dfsph::DfsphState,
     dfsph_rate: Vec<f32>,
     dfsph_scratch: Vec<Vec3A>,
+    /// A plugin's pressure solver (`None`: a built-in).
+    plugin_pressure: Option<Box<dyn crate::pressure::PressureSolver>>,
+    plugin_scratch: plugin_pressure::PluginPressureScratch,
+    /// Whether the pressure solver is implicit (its step is CFL on v alone).
+    implicit: bool,
 }
 
 impl CpuSolver {
@@ -69,6 +75,16 @@ impl CpuSolver {
             .as_any()
             .downcast_ref::<crate::pressure::Dfsph>()
             .map(|d| d.0);
+        let implicit = setup.pressure_solver.implicit();
+        let plugin_pressure = if setup
+            .pressure_solver
+            .as_any()
+            .is::<crate::pressure::PluginPressure>()
+        {
+            Some(setup.pressure_solver)
+        } else {
+            None
+        };
         let k = setup.kernels;
         let engine = Engine {
             cfg,
@@ -101,6 +117,9 @@ impl CpuSolver {
             dfsph_state: Default::default(),
             dfsph_rate: Vec::new(),
             dfsph_scratch: Vec::new(),
+            plugin_pressure,
+            plugin_scratch: Default::default(),
+            implicit,
         }
     }
 
@@ -311,16 +330,36 @@ impl Solver for CpuSolver {
             dt,
             ..Default::default()
         };
-        match self.dfsph {
-            Some(params) => {
+        let plugin = self
+            .plugin_pressure
+            .as_ref()
+            .and_then(|s| s.as_any().downcast_ref::<crate::pressure::PluginPressure>());
+        match (self.dfsph, plugin) {
+            (_, Some(solver)) => {
+                let (engine, scratch) = (&mut self.engine, &mut self.plugin_scratch);
+                let mut solved = Ok(Default::default());
+                self.integrator.step(&mut world.particles, dt, &mut |p| {
+                    if solved.is_ok() {
+                        solved = plugin_pressure::evaluate(engine, p, dt, solver, scratch);
+                    }
+                });
+                if let Some(e) = self.integrator.take_error() {
+                    return Err(e);
+                }
+                stats.pressure_iterations = solved?.iterations;
+            }
+            (Some(params), None) => {
                 let (density, divergence) = self.dfsph_step(world, dt, &params);
                 stats.pressure_iterations = density;
                 stats.divergence_iterations = divergence;
             }
-            None => {
+            (None, None) => {
                 let engine = &mut self.engine;
                 self.integrator
                     .step(&mut world.particles, dt, &mut |p| engine.evaluate(p));
+                if let Some(e) = self.integrator.take_error() {
+                    return Err(e);
+                }
             }
         }
         world.time += dt as f64;
@@ -330,6 +369,10 @@ impl Solver for CpuSolver {
         if let Some(model) = &self.erosion {
             let t = Instant::now();
             let e = model.update(world, &self.engine.nbrs, &self.erosion_ctx, dt);
+            // A plugin model's refused change list (its trait cannot return the error).
+            if let Some(fault) = spherode_core::plugin_host::take_stage_fault() {
+                return Err(fault);
+            }
             stats.eroded_mass = e.eroded_mass;
             stats.deposited_mass = e.deposited_mass;
             if e.detached + e.settled > 0 {
@@ -342,7 +385,7 @@ impl Solver for CpuSolver {
         }
         let (v_max, a_max) = timestep::extremes(&world.particles);
         // An implicit solver's accelerations hold no stiffness limit: its step is CFL on v.
-        let a_max = if self.dfsph.is_some() { 0.0 } else { a_max };
+        let a_max = if self.implicit { 0.0 } else { a_max };
         world.dt = self.time_step.next(v_max, a_max, world.step, world.time)?;
         stats.max_speed = v_max;
         stats.density_error =
