@@ -38,6 +38,8 @@ pub use pressure::{ForeignPressureSolver, PressureArrays, PressureSolveStats};
 pub use renderer::ForeignRenderer;
 pub use sampler::ForeignSampler;
 pub use search::ForeignNeighborSearch;
+/// The ABI version this host speaks (every loaded plugin's).
+pub use spherode_plugin_abi::ABI_VERSION;
 pub use surface::ForeignSurface;
 
 use crate::error::Result;
@@ -47,7 +49,6 @@ use crate::registry::{
 };
 use call::{c_str, plugin_error};
 use library::StageTable;
-use spherode_plugin_abi::ABI_VERSION;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 

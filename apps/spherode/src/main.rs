@@ -3,6 +3,7 @@
 mod bench_render;
 mod bench_sample;
 mod bench_sph;
+mod cmd_plugin;
 mod cmd_render;
 mod cmd_sample;
 mod cmd_stages;
@@ -60,6 +61,9 @@ enum Command {
     /// Throughput benchmarks.
     #[command(subcommand)]
     Bench(BenchCommand),
+    /// Plugin tools: `plugin new NAME --kind KIND` writes a ready-to-build plugin crate.
+    #[command(subcommand)]
+    Plugin(cmd_plugin::PluginCommand),
 }
 
 #[derive(Subcommand)]
@@ -98,5 +102,6 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Bench(BenchCommand::Sample(args)) => bench_sample::run(&args, &reg),
         Command::Bench(BenchCommand::Sph(args)) => bench_sph::run(&args, &reg),
         Command::Bench(BenchCommand::Render(args)) => bench_render::run(&args, &reg),
+        Command::Plugin(cmd) => cmd_plugin::run(&cmd),
     }
 }

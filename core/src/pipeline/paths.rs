@@ -32,13 +32,13 @@ pub fn pipeline_files(p: &Pipeline) -> Vec<(String, PathBuf)> {
 
 /// Makes every relative file path in `p` relative to `dir` (a pipeline file's folder) and
 /// absolute when `dir` is; empty paths stay empty so the physics check still reports them.
-/// A plugin named by a bare name (no folder part) that is not in `dir` is looked up in the
+/// A plugin named by a bare name (no folder part) that is no file in `dir` is looked up in the
 /// folders of `SPHERODE_PLUGIN_PATH` ([`crate::plugin_host::find_on_plugin_path`]).
 pub fn resolve_paths(p: &mut Pipeline, dir: &Path) {
     for_each_file(p, |key, path| {
         if !path.as_os_str().is_empty() && path.is_relative() {
             let beside = join_clean(dir, path);
-            *path = match key.starts_with("plugins[") && !beside.exists() {
+            *path = match key.starts_with("plugins[") && !beside.is_file() {
                 true => crate::plugin_host::find_on_plugin_path(path).unwrap_or(beside),
                 false => beside,
             };
