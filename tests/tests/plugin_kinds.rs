@@ -11,8 +11,9 @@ use spherode_tests::plugin_libs;
 use std::path::{Path, PathBuf};
 
 /// Every plugin crate these tests load, built in one cargo call.
-const CRATES: [&str; 8] = [
+const CRATES: [&str; 9] = [
     "spherode-plugin-stepper",
+    "spherode-plugin-blobs",
     "spherode-plugin-cole",
     "spherode-plugin-iisph",
     "spherode-plugin-abrasion",
@@ -458,6 +459,26 @@ fn the_csv_exporter_writes_one_row_per_particle() {
     let p = &world.particles;
     assert_eq!(first[0], p.id[0].to_string());
     assert_eq!(first[2].parse::<f32>().unwrap(), p.position[0].x);
+}
+
+#[test]
+fn the_blobs_surface_meshes_every_snapshot_of_a_run() {
+    let reg = registry(&["spherode-plugin-blobs"]);
+    let mut p = dam();
+    p.run.duration = 0.02;
+    p.export.surface = Some(
+        ron::from_str(r#"(reconstructor: (kind: "blobs.tetra", params: (cell: 1.0)))"#).unwrap(),
+    );
+    let dir = spherode_tests::temp_dir("plugin-blobs");
+    let sim = run_with_outputs(p, &reg, &dir);
+    assert!(sim.surface_meshes >= 2, "{} meshes", sim.surface_meshes);
+    let obj = std::fs::read_to_string(dir.join("surface/frame_00000.obj")).unwrap();
+    let faces = obj.lines().filter(|l| l.starts_with("f ")).count();
+    let normals = obj.lines().filter(|l| l.starts_with("vn ")).count();
+    assert!(
+        faces > 100 && normals > 50,
+        "{faces} faces, {normals} normals"
+    );
 }
 
 // ------------------------------------------------------------------ refusals
