@@ -17,7 +17,8 @@ pub enum Phase {
     Fluid = 0,
     /// Erodible solid made from a sampled mesh; static until it erodes.
     Solid = 1,
-    /// Eroded solid carried by the fluid; moves like fluid, heavier than it.
+    /// Eroded solid carried by the fluid: a parcel of grains that drag, buoyancy and gravity
+    /// move through the water (it takes no part in the fluid's density or pressure).
     Sediment = 2,
     /// A static wall particle of the domain box; never erodes.
     Boundary = 3,
@@ -43,6 +44,13 @@ impl Phase {
     /// True for particles that the integrator moves.
     pub fn is_dynamic(self) -> bool {
         matches!(self, Phase::Fluid | Phase::Sediment)
+    }
+
+    /// True for particles that stand still and hold the fluid back (erodible solid and
+    /// walls): the boundary of the SPH sums. Sediment grains are neither fluid nor static:
+    /// they move through the water by drag and buoyancy, outside its pressure sums.
+    pub fn is_static(self) -> bool {
+        matches!(self, Phase::Solid | Phase::Boundary)
     }
 }
 

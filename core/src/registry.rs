@@ -46,6 +46,8 @@ stage_kind!(/// Renderers.
     RendererKind, dyn Renderer, "renderer");
 stage_kind!(/// Erosion models.
     ErosionKind, dyn ErosionModel, "erosion");
+stage_kind!(/// Erosion laws: how fast a bed under shear stress wears.
+    ErosionLawKind, dyn ErosionLaw, "erosion_law");
 stage_kind!(/// Frame exporters.
     ExporterKind, dyn Exporter, "exporter");
 

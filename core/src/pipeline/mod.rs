@@ -6,6 +6,7 @@
 
 mod erosion;
 mod load;
+pub mod materials;
 mod overrides;
 mod paths;
 mod render;

@@ -21,6 +21,9 @@ pub fn validate_stages(p: &Pipeline, registry: &Registry) -> Result<()> {
     }
     if let Some(e) = &p.erosion {
         registry.check::<ErosionKind>(&e.model.kind)?;
+        if let Some(law) = &e.law {
+            registry.check::<ErosionLawKind>(&law.kind)?;
+        }
     }
     if let Some(r) = &p.render {
         registry.check::<RendererKind>(&r.renderer.kind)?;

@@ -41,4 +41,24 @@ pub trait ErosionModel: Send + Sync {
         ctx: &ErosionContext,
         dt: f32,
     ) -> ErosionStats;
+    /// Hands the model the pipeline's erosion law; models that erode by a law keep it and
+    /// return true, others (a plugin with its own law) return false and the law is unused.
+    fn set_law(&mut self, _law: std::sync::Arc<dyn ErosionLaw>) -> bool {
+        false
+    }
+}
+
+/// How fast a bed under shear stress wears: the law a hydraulic engineer would name
+/// (Partheniades for mud, Shields with Meyer-Peter–Müller for sand). Kept apart from the
+/// [`ErosionModel`], which decides where eroded mass goes, so any law pairs with any model.
+///
+/// Batched: one call per step over every exposed particle's stress, never one per particle.
+pub trait ErosionLaw: Send + Sync {
+    /// The registered name.
+    fn name(&self) -> &str;
+    /// The stress τ_c (Pa) at or below which the bed does not erode.
+    fn critical_stress(&self) -> f32;
+    /// Fills `rate[i]` with the erosion rate E (kg/(m²·s)) under shear stress `shear[i]`
+    /// (Pa); 0 at or below τ_c, never negative. Both slices have the same length.
+    fn rates(&self, shear: &[f32], rate: &mut [f32]);
 }

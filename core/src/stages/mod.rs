@@ -15,7 +15,7 @@ mod sampler;
 mod solver;
 
 pub use eos::EquationOfState;
-pub use erosion::{ErosionContext, ErosionModel, ErosionStats};
+pub use erosion::{ErosionContext, ErosionLaw, ErosionModel, ErosionStats};
 pub use exporter::Exporter;
 pub use integrator::Integrator;
 pub use kernel::Kernel;

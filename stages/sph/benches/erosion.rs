@@ -8,7 +8,7 @@ use spherode_core::registry::ErosionKind;
 use spherode_core::{Aabb, ErosionContext, Pipeline, PointCloud, Registry, Solver, Vec3};
 
 const SPACING: f32 = 0.0125;
-const PARAMS: &str = "(critical_stress: 5.0, erodibility: 20.0)";
+const PARAMS: &str = "()";
 
 fn pipeline() -> Pipeline {
     let mut p = Pipeline {
@@ -35,6 +35,7 @@ fn pipeline() -> Pipeline {
             kind: "sediment_transport".into(),
             params: ron::from_str(PARAMS).unwrap(),
         },
+        law: None,
     });
     p
 }

@@ -5,9 +5,12 @@ mod erosion_common;
 
 use erosion_common::*;
 use spherode_core::{ErosionModel, Neighborhoods, Phase, Vec3A};
+use spherode_core::ErosionLaw;
+use spherode_sph::erosion::laws::{Partheniades, PartheniadesParams};
 use spherode_sph::erosion::{
     SedimentTransport, SedimentTransportParams, ShearThreshold, ShearThresholdParams, StressSource,
 };
+use std::sync::Arc;
 
 const N: usize = 8;
 /// Drag 0.01 N per m/s, no pressure, steady flow wrapping over the bed.
@@ -18,33 +21,31 @@ const FLOW: Flow = Flow {
     wrap: N as f32 * SPACING,
 };
 
-fn shear(critical_stress: f32, erodibility: f32) -> ShearThreshold {
-    ShearThreshold::new(ShearThresholdParams {
-        critical_stress,
-        erodibility,
-        ..Default::default()
-    })
-    .unwrap()
+/// Partheniades with τc and k = M/τc (kg/(m²·s·Pa)): E = k (τ − τc).
+fn law(critical_stress: f32, k: f32) -> Arc<dyn ErosionLaw> {
+    Arc::new(
+        Partheniades::new(PartheniadesParams {
+            critical_stress,
+            erosion_rate: k * critical_stress,
+        })
+        .unwrap(),
+    )
 }
 
-fn shear_by_traction(critical_stress: f32, erodibility: f32) -> ShearThreshold {
-    let stress = StressSource::Traction;
+fn shear(critical_stress: f32, k: f32) -> ShearThreshold {
+    ShearThreshold::with_law(Default::default(), law(critical_stress, k)).unwrap()
+}
+
+fn shear_by_traction(critical_stress: f32, k: f32) -> ShearThreshold {
     let p = ShearThresholdParams {
-        critical_stress,
-        erodibility,
-        stress,
+        stress: StressSource::Traction,
         ..Default::default()
     };
-    ShearThreshold::new(p).unwrap()
+    ShearThreshold::with_law(p, law(critical_stress, k)).unwrap()
 }
 
-fn transport(critical_stress: f32, erodibility: f32) -> SedimentTransport {
-    SedimentTransport::new(SedimentTransportParams {
-        critical_stress,
-        erodibility,
-        ..Default::default()
-    })
-    .unwrap()
+fn transport(critical_stress: f32, k: f32) -> SedimentTransport {
+    SedimentTransport::with_law(Default::default(), law(critical_stress, k)).unwrap()
 }
 
 /// Erodible mass spent after `steps` steps of `model` under water at `speed`.
@@ -80,8 +81,8 @@ fn a_critical_stress_above_the_load_erodes_nothing() {
 #[test]
 fn still_water_does_not_erode_whatever_its_pressure() {
     for model in [
-        &shear(0.0, 100.0) as &dyn ErosionModel,
-        &transport(0.0, 100.0),
+        &shear(1e-6, 100.0) as &dyn ErosionModel,
+        &transport(1e-6, 100.0),
     ] {
         let mut w = bed_and_water(N, 3, 3, 0.0);
         let before = w.particles.clone();
@@ -186,14 +187,15 @@ fn spent_solid_detaches_as_sediment_keeping_its_mass() {
 
 #[test]
 fn mass_is_conserved_through_erosion_and_deposition() {
-    let model = SedimentTransport::new(SedimentTransportParams {
-        critical_stress: 2.0,
-        erodibility: 100.0,
-        capacity: 0.5,
-        settling_speed: 0.2,
-        rest_time: 0.01,
-        ..Default::default()
-    })
+    let model = SedimentTransport::with_law(
+        SedimentTransportParams {
+            capacity: 0.5,
+            settling_speed: 0.2,
+            rest_time: 0.01,
+            ..Default::default()
+        },
+        law(2.0, 100.0),
+    )
     .unwrap();
     let mut w = bed_and_water(N, 3, 4, 2.0);
     let m0 = w.particles.total_mass();
@@ -228,11 +230,13 @@ fn mass_is_conserved_through_erosion_and_deposition() {
 
 #[test]
 fn suspended_sediment_in_still_water_settles_onto_the_bed() {
-    let model = SedimentTransport::new(SedimentTransportParams {
-        critical_stress: 1e4,
-        settling_speed: 1.0,
-        ..Default::default()
-    })
+    let model = SedimentTransport::with_law(
+        SedimentTransportParams {
+            settling_speed: 1.0,
+            ..Default::default()
+        },
+        law(1e4, 1.0),
+    )
     .unwrap();
     let mut w = bed_and_water(N, 2, 4, 0.0);
     let p = &mut w.particles;
@@ -267,11 +271,13 @@ fn suspended_sediment_in_still_water_settles_onto_the_bed() {
 
 #[test]
 fn a_resting_grain_deposits_and_a_moving_one_does_not() {
-    let model = SedimentTransport::new(SedimentTransportParams {
-        critical_stress: 1e4,
-        rest_time: 0.02,
-        ..Default::default()
-    })
+    let model = SedimentTransport::with_law(
+        SedimentTransportParams {
+            rest_time: 0.02,
+            ..Default::default()
+        },
+        law(1e4, 1.0),
+    )
     .unwrap();
     let mut w = bed_and_water(N, 2, 0, 0.0);
     let m = RHO_SOLID * SPACING.powi(3);

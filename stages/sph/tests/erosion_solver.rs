@@ -19,8 +19,9 @@ fn bed_spent(before: &World, after: &World) -> f64 {
     erodible(before) - erodible(after)
 }
 
-fn eroded_by(kind: &str, params: &str, speed: f32, t: f64) -> (f64, World) {
-    let p = channel(kind, params, speed, 0.06);
+fn eroded_by(kind: &str, bed: (f32, f32), speed: f32, t: f64) -> (f64, World) {
+    let mut p = channel(kind, "()", speed, 0.06);
+    material(&mut p, bed.0, bed.1);
     let (mut w, mut solver) = solver_for(&p);
     let before = w.clone();
     advance(&mut w, &mut solver, t);
@@ -29,27 +30,27 @@ fn eroded_by(kind: &str, params: &str, speed: f32, t: f64) -> (f64, World) {
 
 #[test]
 fn nothing_erodes_below_a_critical_stress_the_flow_never_reaches() {
-    let (spent, w) = eroded_by("shear_threshold", "(critical_stress: 1e6)", 1.5, 0.1);
+    let (spent, w) = eroded_by("shear_threshold", (1e6, 10.0), 1.5, 0.1);
     assert_eq!(spent, 0.0);
     assert_eq!(w.particles.count(Phase::Sediment), 0);
 }
 
 #[test]
 fn faster_inflow_erodes_more_and_a_stronger_bed_less() {
-    let soft = "(critical_stress: 5.0, erodibility: 10.0)";
+    let soft = (5.0, 10.0);
     let (slow, _) = eroded_by("shear_threshold", soft, 0.5, 0.1);
     let (fast, w) = eroded_by("shear_threshold", soft, 1.5, 0.1);
     assert!(slow > 0.0 && fast > 1.5 * slow, "slow {slow}, fast {fast}");
     let _ = w;
     let (tough, _) = eroded_by(
         "shear_threshold",
-        "(critical_stress: 20.0, erodibility: 10.0)",
+        (20.0, 10.0),
         1.5,
         0.1,
     );
     let (stiff, _) = eroded_by(
         "shear_threshold",
-        "(critical_stress: 5.0, erodibility: 2.5)",
+        (5.0, 2.5),
         1.5,
         0.1,
     );
@@ -65,8 +66,7 @@ fn faster_inflow_erodes_more_and_a_stronger_bed_less() {
 fn the_solid_material_sets_the_solver_model_critical_stress() {
     let run = |critical_stress: f32| {
         let mut p = channel("shear_threshold", "()", 1.5, 0.06);
-        p.scene.solids[0].material.critical_stress = critical_stress;
-        p.scene.solids[0].material.erodibility = 10.0;
+        material(&mut p, critical_stress, 10.0);
         let (mut w, mut solver) = solver_for(&p);
         let before = w.clone();
         advance(&mut w, &mut solver, 0.1);
@@ -112,12 +112,8 @@ fn psi_error(w: &World, kernel: &str) -> f32 {
 fn psi_is_rederived_with_the_density_kernel_after_erosion_changes() {
     let kernel = "cubic_spline";
     // Detachment: a soft bed under a fast flow.
-    let mut p = channel(
-        "shear_threshold",
-        "(critical_stress: 5.0, erodibility: 200.0)",
-        1.5,
-        0.06,
-    );
+    let mut p = channel("shear_threshold", "()", 1.5, 0.06);
+    material(&mut p, 5.0, 200.0);
     p.sph.kernels.density = kernel.into();
     let (mut w, mut solver) = solver_for(&p);
     advance(&mut w, &mut solver, 0.1);
@@ -129,12 +125,8 @@ fn psi_is_rederived_with_the_density_kernel_after_erosion_changes() {
     let e = psi_error(&w, kernel);
     assert!(e < 1e-4, "ψ off by {e} (relative) after detachment");
     // Deposition: grains laid in the water on the bed of a still tank.
-    let mut p = channel(
-        "sediment_transport",
-        "(critical_stress: 1e6, rest_time: 0.02)",
-        0.0,
-        0.08,
-    );
+    let mut p = channel("sediment_transport", "(rest_time: 0.02)", 0.0, 0.08);
+    material(&mut p, 1e6, 1.0);
     p.sph.kernels.density = kernel.into();
     let (mut w, mut solver) = solver_for(&p);
     let grain = RHO_SOLID * SPACING.powi(3);
@@ -157,8 +149,9 @@ fn psi_is_rederived_with_the_density_kernel_after_erosion_changes() {
 
 #[test]
 fn mass_is_conserved_through_erosion_transport_and_deposition() {
-    let params = "(critical_stress: 2.0, erodibility: 20.0, capacity: 0.02, settling_speed: 0.2)";
-    let p = channel("sediment_transport", params, 1.5, 0.06);
+    let params = "(capacity: 0.02, settling_speed: 0.2)";
+    let mut p = channel("sediment_transport", params, 1.5, 0.06);
+    material(&mut p, 2.0, 20.0);
     let (mut w, mut solver) = solver_for(&p);
     let m0 = w.particles.total_mass();
     let (eroded, deposited) = advance(&mut w, &mut solver, 0.15);
@@ -177,8 +170,8 @@ fn mass_is_conserved_through_erosion_transport_and_deposition() {
 
 #[test]
 fn sediment_in_still_water_settles_and_deposits() {
-    let params = "(critical_stress: 1e6, rest_time: 0.02)";
-    let p = channel("sediment_transport", params, 0.0, 0.08);
+    let mut p = channel("sediment_transport", "(rest_time: 0.02)", 0.0, 0.08);
+    material(&mut p, 1e6, 1.0);
     let (mut w, mut solver) = solver_for(&p);
     // Turn water particles into grains of the solid's density: some high in the tank, some
     // in the layer on the bed.
@@ -230,50 +223,13 @@ fn sediment_in_still_water_settles_and_deposits() {
     eprintln!("grains high in the water: mean height {y0} → {y1}");
 }
 
-/// Grains released high in still water sink. Ignored: a grain one particle in size is held
-/// by the water's particle lattice. Buoyancy itself is right (density, pressure and the
-/// multiphase momentum form give a grain the water's pressure force, and XSPH no longer
-/// couples the phases), but as the grain sinks a fraction of a spacing the particles under it
-/// compress until their pair pressure carries its whole weight (measured with grains of
-/// 4000 kg/m³ at 4 cm depth: pressure force = g to 1 %, water just below at 3–4 kPa against
-/// 0.5 kPa hydrostatic), and a weakly compressible lattice at positive pressure resists the
-/// rearrangement that would let water flow up around the grain. So grains sink ~2 mm in
-/// 0.4 s (density 1600) and then rest in their cells. The fix left is a grain model that is
-/// not a lattice particle: two-way coupled SPH–DEM (drag plus −V∇p on sub-resolution
-/// grains), or drift at the settling speed.
-#[test]
-#[ignore = "one-particle grains are caged by the water's particle lattice; needs a grain model (see doc)"]
-fn grains_sink_through_still_water() {
-    let p = channel("sediment_transport", "(critical_stress: 1e6)", 0.0, 0.08);
-    let (mut w, mut solver) = solver_for(&p);
-    let grain = RHO_SOLID * SPACING.powi(3);
-    let mut n = 0;
-    for i in 0..w.particles.len() {
-        if w.particles.phase[i] == Phase::Fluid && w.particles.position[i].y > 0.1 && n < 20 {
-            w.particles.phase[i] = Phase::Sediment;
-            w.particles.mass[i] = grain;
-            n += 1;
-        }
-    }
-    let height = |w: &World| {
-        let p = &w.particles;
-        let ys: Vec<f32> = (0..p.len())
-            .filter(|&i| p.phase[i] != Phase::Fluid && p.mass[i] == grain)
-            .map(|i| p.position[i].y)
-            .collect();
-        ys.iter().sum::<f32>() / ys.len() as f32
-    };
-    let y0 = height(&w);
-    advance(&mut w, &mut solver, 0.4);
-    let y1 = height(&w);
-    assert!(y1 < y0 - 0.02, "mean grain height {y0} → {y1}");
-}
+// Grains sinking through still water, at the Ferguson–Church speed: tests/settling.rs.
 
 #[test]
 fn the_same_seed_gives_the_same_run() {
-    let params = "(critical_stress: 2.0, erodibility: 20.0, capacity: 0.02)";
     let run = || {
-        let p = channel("sediment_transport", params, 1.5, 0.06);
+        let mut p = channel("sediment_transport", "(capacity: 0.02)", 1.5, 0.06);
+        material(&mut p, 2.0, 20.0);
         let (mut w, mut solver) = solver_for(&p);
         advance(&mut w, &mut solver, 0.05);
         w

@@ -1,21 +1,23 @@
-//! The erosion law both models share: an exposed solid particle under shear stress τ above
-//! the critical stress τ_c loses erodible mass at the rate k·(τ − τ_c)·A, A = spacing².
+//! The erosion step both models share: an exposed solid particle under shear stress τ loses
+//! erodible mass at the rate E(τ)·A, A = spacing², E from the pipeline's erosion law.
 
-use super::params::ShearThresholdParams;
-use super::surface::{load_on, Load, LoadSetup};
+use super::params::StressParams;
+use super::scratch::Scratch;
+use super::surface::{load_on, LoadSetup};
 use rayon::prelude::*;
-use spherode_core::{ErosionContext, Neighborhoods, Particles, Phase};
+use spherode_core::{ErosionContext, ErosionLaw, Neighborhoods, Particles, Phase};
 
-/// The shear stress τ (Pa) on every exposed solid particle under `law`'s measure, 0 elsewhere;
-/// for calibrating τ_c against a scene and for colouring solids by wall shear.
+/// The shear stress τ (Pa) on every exposed solid particle under `stress`'s measure, 0
+/// elsewhere; for checking the measure against flows with a known wall stress, calibrating
+/// τ_c against a scene and colouring solids by wall shear.
 pub fn shear_field(
     p: &Particles,
     nbrs: &Neighborhoods,
     ctx: &ErosionContext,
-    law: &ShearThresholdParams,
+    stress: &StressParams,
     out: &mut [f32],
 ) {
-    let setup = load_setup(ctx, law);
+    let setup = load_setup(ctx, stress);
     out.par_iter_mut().enumerate().for_each(|(b, tau)| {
         *tau = 0.0;
         if p.phase[b] == Phase::Solid {
@@ -26,7 +28,7 @@ pub fn shear_field(
     });
 }
 
-fn load_setup(ctx: &ErosionContext, law: &ShearThresholdParams) -> LoadSetup {
+fn load_setup(ctx: &ErosionContext, law: &StressParams) -> LoadSetup {
     LoadSetup {
         stress: law.stress,
         h: ctx.h,
@@ -38,39 +40,47 @@ fn load_setup(ctx: &ErosionContext, law: &ShearThresholdParams) -> LoadSetup {
 
 /// Fills `spent[b]` with the erodible mass each solid particle loses in a step of `dt`
 /// (never more than it has left) and `fluid_weight[b]` with the Σ weight over its fluid
-/// neighbours (0 when it is not exposed). Other phases get zeros.
+/// neighbours (0 when it is not exposed); the stress goes to `shear` and the law's rate to
+/// `rate`. Other phases get zeros. The law is called once, over every particle.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn erosion_pass(
     p: &Particles,
     nbrs: &Neighborhoods,
     ctx: &ErosionContext,
     dt: f32,
-    law: &ShearThresholdParams,
-    spent: &mut [f32],
-    fluid_weight: &mut [f32],
+    stress: &StressParams,
+    law: &dyn ErosionLaw,
+    s: &mut Scratch,
 ) {
-    let area = ctx.spacing * ctx.spacing;
-    let setup = load_setup(ctx, law);
-    spent
-        .par_iter_mut()
-        .zip(fluid_weight.par_iter_mut())
+    let setup = load_setup(ctx, stress);
+    (&mut s.shear[..], &mut s.share[..])
+        .into_par_iter()
+        .with_min_len(256)
         .enumerate()
-        .for_each(|(b, (spent, fw))| {
-            *spent = 0.0;
+        .for_each(|(b, (tau, fw))| {
+            *tau = 0.0;
             *fw = 0.0;
             if p.phase[b] != Phase::Solid || p.sediment[b] <= 0.0 {
                 return;
             }
-            if let Some(Load {
-                shear,
-                fluid_weight,
-            }) = load_on(p, nbrs.of(b), b, &setup)
-            {
-                *fw = fluid_weight;
-                let excess = shear - law.critical_stress;
-                if excess > 0.0 {
-                    *spent = (law.erodibility * excess * area * dt).min(p.sediment[b]);
-                }
+            if let Some(load) = load_on(p, nbrs.of(b), b, &setup) {
+                *tau = load.shear;
+                *fw = load.fluid_weight;
             }
+        });
+    law.rates(&s.shear, &mut s.rate);
+    let area = ctx.spacing * ctx.spacing;
+    let (rate, share) = (&s.rate, &s.share);
+    s.spent
+        .par_iter_mut()
+        .with_min_len(256)
+        .enumerate()
+        .for_each(|(b, spent)| {
+            *spent = if share[b] > 0.0 && rate[b] > 0.0 {
+                (rate[b] * area * dt).min(p.sediment[b])
+            } else {
+                0.0
+            };
         });
 }
 

@@ -1,20 +1,16 @@
 //! The RON parameters of the erosion models, with the defaults the demo is tuned for.
 //!
-//! Particles do not record which solid they were sampled from, so the material numbers that
-//! act per particle during the run (critical stress, erodibility) are model parameters.
-//! [`super::create_model`] fills any that the pipeline leaves out from the scene's
-//! `solids[..].material`, so a pipeline states a material once, where the solid is. The
-//! material's density (particle mass) and erodible fraction (initial erodible mass) act when
-//! `build_world` makes the solid particles.
+//! The material's numbers (τc, M, grain size and density) belong to the erosion law and to
+//! the grains' settling; the models' own parameters say how stress is measured and how mass
+//! moves. [`super::create_model`] fills `settling_speed` from the scene's solid material.
 
 use serde::{Deserialize, Serialize};
-use spherode_core::pipeline::Material;
 use spherode_core::{Error, Result};
 
 spherode_core::string_enum! {
     /// How a solid particle's shear stress is measured.
     pub enum StressSource {
-        /// From the near-wall flow: τ = μ|ū_t|/d̄ + ρ0·C_f·|ū_t|² (zero in still water).
+        /// From the near-wall flow: τ = max(μ|ū_t|/d̄, ρ0·C_f·|ū_t|²) (zero in still water).
         #[default]
         Velocity => "velocity",
         /// From the solver's traction: its tangential part per particle area.
@@ -26,41 +22,33 @@ spherode_core::string_enum! {
 /// typical of flow over a rough bed.
 pub const DEFAULT_FRICTION: f32 = 0.01;
 
-/// Parameters of `shear_threshold`.
+/// How a model measures the shear stress on the bed; all of `shear_threshold`'s parameters.
+/// How fast that stress erodes is the erosion law's business (`erosion.law`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct ShearThresholdParams {
-    /// Critical shear stress τ_c (Pa): a solid particle under less tangential stress keeps
-    /// all its mass. Default: [`Material`]'s.
-    pub critical_stress: f32,
-    /// Erodibility k (kg/(m²·s·Pa), i.e. s/m): erodible mass lost per particle area and second
-    /// per pascal above τ_c. Default: [`Material`]'s.
-    pub erodibility: f32,
+pub struct StressParams {
     /// How the shear stress is measured.
     pub stress: StressSource,
     /// Friction coefficient C_f of the quadratic wall friction law (for `velocity`).
     pub friction_coefficient: f32,
 }
 
-impl Default for ShearThresholdParams {
+/// Parameters of `shear_threshold`: only how the stress is measured.
+pub type ShearThresholdParams = StressParams;
+
+impl Default for StressParams {
     fn default() -> Self {
-        let m = Material::default();
-        ShearThresholdParams {
-            critical_stress: m.critical_stress,
-            erodibility: m.erodibility,
+        StressParams {
             stress: StressSource::default(),
             friction_coefficient: DEFAULT_FRICTION,
         }
     }
 }
 
-impl ShearThresholdParams {
+impl StressParams {
     /// Refuses values that make no physical sense, naming the key.
     pub fn validate(&self) -> Result<()> {
-        let n = "shear_threshold";
-        non_negative(n, "critical_stress", self.critical_stress)?;
-        non_negative(n, "erodibility", self.erodibility)?;
-        non_negative(n, "friction_coefficient", self.friction_coefficient)
+        non_negative("shear_threshold", "friction_coefficient", self.friction_coefficient)
     }
 }
 
@@ -68,10 +56,6 @@ impl ShearThresholdParams {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SedimentTransportParams {
-    /// Critical shear stress τ_c (Pa). Default: [`Material`]'s.
-    pub critical_stress: f32,
-    /// Erodibility k (kg/(m²·s·Pa)). Default: [`Material`]'s.
-    pub erodibility: f32,
     /// How the shear stress is measured.
     pub stress: StressSource,
     /// Friction coefficient C_f of the quadratic wall friction law (for `velocity`).
@@ -83,8 +67,9 @@ pub struct SedimentTransportParams {
     /// Transport capacity K_c (s/m): a fluid particle of mass m moving at speed |v| carries
     /// up to K_c·|v|·m of sediment; what it carries beyond that settles out.
     pub capacity: f32,
-    /// Speed (m/s) at which suspended sediment above capacity sinks through the fluid toward
-    /// the bed and deposits on it.
+    /// Speed w_s (m/s) at which suspended sediment above capacity sinks through the fluid
+    /// toward the bed and deposits on it. Default: Ferguson & Church (2004) for the solid
+    /// material's grains in the pipeline's fluid (filled in by `create_model`).
     pub settling_speed: f32,
     /// A `Sediment` grain slower than this (m/s) that rests on the bed becomes `Solid` again.
     pub deposition_speed: f32,
@@ -99,10 +84,7 @@ pub struct SedimentTransportParams {
 
 impl Default for SedimentTransportParams {
     fn default() -> Self {
-        let m = Material::default();
         SedimentTransportParams {
-            critical_stress: m.critical_stress,
-            erodibility: m.erodibility,
             stress: StressSource::default(),
             friction_coefficient: DEFAULT_FRICTION,
             suspended_fraction: 0.5,
@@ -120,8 +102,6 @@ impl SedimentTransportParams {
     /// Refuses values that make no physical sense, naming the key.
     pub fn validate(&self) -> Result<()> {
         let n = "sediment_transport";
-        non_negative(n, "critical_stress", self.critical_stress)?;
-        non_negative(n, "erodibility", self.erodibility)?;
         non_negative(n, "friction_coefficient", self.friction_coefficient)?;
         non_negative(n, "capacity", self.capacity)?;
         non_negative(n, "settling_speed", self.settling_speed)?;
@@ -148,11 +128,9 @@ impl SedimentTransportParams {
         Ok(())
     }
 
-    /// The erosion part alone, shared with `shear_threshold`.
-    pub fn shear(&self) -> ShearThresholdParams {
-        ShearThresholdParams {
-            critical_stress: self.critical_stress,
-            erodibility: self.erodibility,
+    /// How the stress is measured, shared with `shear_threshold`.
+    pub fn shear(&self) -> StressParams {
+        StressParams {
             stress: self.stress,
             friction_coefficient: self.friction_coefficient,
         }
@@ -183,12 +161,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_follow_the_material_defaults_and_validate() {
-        let m = Material::default();
-        let s = SedimentTransportParams::default();
-        assert_eq!(s.critical_stress, m.critical_stress);
-        assert_eq!(s.erodibility, m.erodibility);
-        s.validate().unwrap();
+    fn defaults_validate() {
+        SedimentTransportParams::default().validate().unwrap();
         ShearThresholdParams::default().validate().unwrap();
     }
 
@@ -204,13 +178,13 @@ mod tests {
             .to_string()
             .contains("suspended_fraction"));
         let t = ShearThresholdParams {
-            erodibility: -1.0,
+            friction_coefficient: -1.0,
             ..Default::default()
         };
         assert!(t
             .validate()
             .unwrap_err()
             .to_string()
-            .contains("erodibility"));
+            .contains("friction_coefficient"));
     }
 }

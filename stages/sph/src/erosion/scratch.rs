@@ -21,6 +21,10 @@ pub(crate) struct Scratch {
     pub rest: Vec<f32>,
     /// For a grain that may deposit: the Akinci volume weight ψ it gets as a solid.
     pub psi: Vec<f32>,
+    /// Shear stress on each exposed solid particle (Pa).
+    pub shear: Vec<f32>,
+    /// The erosion law's rate under that stress (kg/(m²·s)).
+    pub rate: Vec<f32>,
 }
 
 impl Scratch {
@@ -34,6 +38,8 @@ impl Scratch {
             &mut self.gain,
             &mut self.rest,
             &mut self.psi,
+            &mut self.shear,
+            &mut self.rate,
         ] {
             v.resize(n, 0.0);
         }

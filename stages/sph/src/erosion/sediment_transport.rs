@@ -2,7 +2,7 @@
 //! Křivánek & Šťava 2009, "Hydraulic Erosion Using Smoothed Particle Hydrodynamics".
 //!
 //! One step:
-//! 1. Erosion: each exposed solid particle spends erodible mass at k·(τ − τ_c)·A. A share
+//! 1. Erosion: each exposed solid particle spends erodible mass at E(τ)·A (the erosion law). A share
 //!    (`suspended_fraction`) of it leaves the particle into the `sediment` carried by its
 //!    fluid neighbours; the rest stays with it. When its erodible mass is spent it detaches as
 //!    a `Sediment` grain that keeps the mass it still has.
@@ -22,14 +22,15 @@ use super::scratch::Scratch;
 use super::transport::{gather_pass, give_pass, TransportSetup};
 use glam::Vec3A;
 use spherode_core::{
-    ErosionContext, ErosionModel, ErosionStats, Neighborhoods, Particles, Phase, World,
+    ErosionContext, ErosionLaw, ErosionModel, ErosionStats, Neighborhoods, Particles, Phase,
+    World,
 };
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 /// The `sediment_transport` model.
-#[derive(Debug)]
 pub struct SedimentTransport {
     params: SedimentTransportParams,
+    law: Arc<dyn ErosionLaw>,
     scratch: Mutex<Scratch>,
 }
 
@@ -39,8 +40,16 @@ impl SedimentTransport {
         params.validate()?;
         Ok(SedimentTransport {
             params,
+            law: super::laws::default_law(),
             scratch: Mutex::new(Scratch::default()),
         })
+    }
+
+    /// A model with these (validated) parameters that erodes by `law`.
+    pub fn with_law(params: SedimentTransportParams, law: Arc<dyn ErosionLaw>) -> spherode_core::Result<Self> {
+        let mut model = Self::new(params)?;
+        model.law = law;
+        Ok(model)
     }
 
     /// The parameters in force.
@@ -59,7 +68,8 @@ impl SedimentTransport {
                 Vec3A::ZERO
             },
             capacity: q.capacity,
-            settle_share: (q.settling_speed * dt / ctx.spacing).min(1.0),
+            settle_depth: q.settling_speed * dt,
+            spacing: ctx.spacing,
             suspended_fraction: q.suspended_fraction,
             deposition_speed: q.deposition_speed,
             contact: q.contact_distance * ctx.spacing,
@@ -88,7 +98,7 @@ impl ErosionModel for SedimentTransport {
         let t = self.setup(ctx, dt);
         s.prepare(p.len());
         let law = self.params.shear();
-        erosion_pass(p, neighbors, ctx, dt, &law, &mut s.spent, &mut s.share);
+        erosion_pass(p, neighbors, ctx, dt, &law, self.law.as_ref(), s);
         give_pass(
             p,
             neighbors,
@@ -101,6 +111,11 @@ impl ErosionModel for SedimentTransport {
         );
         gather_pass(p, neighbors, t.h, t.down, &s.out, &s.share, &mut s.gain);
         apply(p, s, self.params.rest_time)
+    }
+
+    fn set_law(&mut self, law: Arc<dyn ErosionLaw>) -> bool {
+        self.law = law;
+        true
     }
 }
 

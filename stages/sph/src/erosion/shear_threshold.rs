@@ -1,19 +1,21 @@
 //! `shear_threshold`: solid wears away grain by grain under shear above a critical stress.
 //!
-//! Each exposed solid particle spends its erodible mass at k·(τ − τ_c)·A; when none is left
-//! it detaches whole and becomes a `Sediment` grain that the fluid carries. No mass changes
-//! hands, so total mass is conserved exactly.
+//! Each exposed solid particle spends its erodible mass at E(τ)·A (E from the erosion law);
+//! when none is left it detaches whole and becomes a `Sediment` grain that the fluid carries.
+//! No mass changes hands, so total mass is conserved exactly.
 
 use super::erode::{detach, erosion_pass, spends_all};
 use super::params::ShearThresholdParams;
 use super::scratch::Scratch;
-use spherode_core::{ErosionContext, ErosionModel, ErosionStats, Neighborhoods, World};
-use std::sync::Mutex;
+use spherode_core::{
+    ErosionContext, ErosionLaw, ErosionModel, ErosionStats, Neighborhoods, World,
+};
+use std::sync::{Arc, Mutex};
 
 /// The `shear_threshold` model.
-#[derive(Debug)]
 pub struct ShearThreshold {
     params: ShearThresholdParams,
+    law: Arc<dyn ErosionLaw>,
     scratch: Mutex<Scratch>,
 }
 
@@ -23,8 +25,16 @@ impl ShearThreshold {
         params.validate()?;
         Ok(ShearThreshold {
             params,
+            law: super::laws::default_law(),
             scratch: Mutex::new(Scratch::default()),
         })
+    }
+
+    /// A model with these (validated) parameters that erodes by `law`.
+    pub fn with_law(params: ShearThresholdParams, law: Arc<dyn ErosionLaw>) -> spherode_core::Result<Self> {
+        let mut model = Self::new(params)?;
+        model.law = law;
+        Ok(model)
     }
 
     /// The parameters in force.
@@ -49,15 +59,7 @@ impl ErosionModel for ShearThreshold {
         let s = &mut *guard;
         let p = &mut world.particles;
         s.prepare(p.len());
-        erosion_pass(
-            p,
-            neighbors,
-            ctx,
-            dt,
-            &self.params,
-            &mut s.spent,
-            &mut s.share,
-        );
+        erosion_pass(p, neighbors, ctx, dt, &self.params, self.law.as_ref(), s);
         let mut stats = ErosionStats::default();
         for b in 0..p.len() {
             let spent = s.spent[b];
@@ -74,5 +76,10 @@ impl ErosionModel for ShearThreshold {
             }
         }
         stats
+    }
+
+    fn set_law(&mut self, law: Arc<dyn ErosionLaw>) -> bool {
+        self.law = law;
+        true
     }
 }

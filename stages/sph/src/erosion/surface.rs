@@ -72,8 +72,9 @@ pub(crate) struct LoadSetup {
 /// - [`StressSource::Velocity`]: the wall shear stress of the near-wall flow: with ū the
 ///   kernel-weighted mean velocity of the fluid neighbours relative to the wall, ū_t its part
 ///   along the surface and d̄ their mean distance from it along n (at least half a spacing),
-///   τ = μ|ū_t|/d̄ + ρ0·C_f·|ū_t|² (a laminar plus a turbulent, quadratic friction law). Zero
-///   in still water, whatever the pressure.
+///   τ = max(μ|ū_t|/d̄, ρ0·C_f·|ū_t|²): the laminar law (exact for a linear profile, as in
+///   Couette flow) until the near-wall Reynolds number ρ0 ū d̄/μ passes 1/C_f, then the
+///   turbulent, quadratic friction law. Zero in still water, whatever the pressure.
 /// - [`StressSource::Traction`]: the part of the traction the solver accumulated that lies
 ///   along the surface, per particle area spacing². It also sees the pressure drag on faces
 ///   that meet the flow, and the buoyancy of wall particles (≈ ρ0·g·spacing/2 on vertical
@@ -135,7 +136,9 @@ pub(crate) fn load_on(p: &Particles, nbrs: &[u32], b: usize, s: &LoadSetup) -> O
         StressSource::Velocity => {
             let slip = tangential(mean_velocity / fluid_weight).length();
             let gap = (mean_offset.dot(normal) / fluid_weight).max(0.5 * s.spacing);
-            s.viscosity * slip / gap + s.turbulent * slip * slip
+            // The laminar law in a viscous sublayer, the quadratic one once the near-wall
+            // Reynolds number ρ ū d̄/μ passes 1/C_f: whichever stress is larger.
+            (s.viscosity * slip / gap).max(s.turbulent * slip * slip)
         }
         StressSource::Traction => tangential(p.traction[b]).length() / (s.spacing * s.spacing),
     };
@@ -212,8 +215,9 @@ mod tests {
         assert_eq!(still.shear, 0.0, "no flow, no shear, whatever the pressure");
         p.velocity[fluid] = Vec3A::new(3.0, -1.0, 4.0);
         let load = load_on(&p, &all, centre, &setup(0.25)).unwrap();
-        // One fluid neighbour 0.1 m above: slip 5 m/s over a gap of 0.1 m.
-        let want = 0.5 * 5.0 / 0.1 + 2.0 * 25.0;
+        // One fluid neighbour 0.1 m above: slip 5 m/s over a gap of 0.1 m; the laminar
+        // stress (25 Pa) is below the quadratic one (50 Pa).
+        let want = f32::max(0.5 * 5.0 / 0.1, 2.0 * 25.0);
         assert!(
             (load.shear - want).abs() < 1e-3 * want,
             "{} vs {want}",

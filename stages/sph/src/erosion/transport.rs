@@ -17,8 +17,10 @@ pub(crate) struct TransportSetup {
     pub down: Vec3A,
     /// Transport capacity K_c (s/m).
     pub capacity: f32,
-    /// Share of a fluid particle's excess sediment that settles out in this step.
-    pub settle_share: f32,
+    /// How far (m) suspended sediment sinks relative to the water in this step, w_s·dt.
+    pub settle_depth: f32,
+    /// Particle spacing (m): the descent assumed where no receiver lies below.
+    pub spacing: f32,
     /// Share of an eroded increment that goes into suspension.
     pub suspended_fraction: f32,
     /// Grains slower than this may deposit (m/s).
@@ -95,7 +97,7 @@ pub(crate) fn give_pass(
                         return;
                     }
                     let xi = p.position[i];
-                    let mut sum = 0.0f32;
+                    let (mut sum, mut descent) = (0.0f32, 0.0f32);
                     for &k in nbrs.of(i) {
                         let k = k as usize;
                         if k == i {
@@ -104,12 +106,22 @@ pub(crate) fn give_pass(
                         let d = p.position[k] - xi;
                         let r2 = d.length_squared();
                         if r2 > 0.0 && r2 < h2 {
-                            sum += share_weight(Phase::Fluid, p.phase[k], d, r2, h2, t.down);
+                            let w = share_weight(Phase::Fluid, p.phase[k], d, r2, h2, t.down);
+                            sum += w;
+                            descent += w * d.dot(t.down).max(0.0);
                         }
                     }
                     if sum > 0.0 {
+                        // Moving a share f of the mass down by the receivers' mean descent D
+                        // moves its centre down by f·D: f = w_s dt / D sinks it at w_s.
+                        let mean_descent = descent / sum;
+                        let depth = if mean_descent > 1e-3 * t.spacing {
+                            mean_descent
+                        } else {
+                            t.spacing
+                        };
                         *share = sum;
-                        *out = excess * t.settle_share;
+                        *out = excess * (t.settle_depth / depth).min(1.0);
                     }
                 }
                 Phase::Sediment => {

@@ -4,12 +4,14 @@
 //! time-step rule and blow-up guard. Two backends handed the same `SphSetup` cannot read a
 //! pipeline differently.
 
+mod grains;
 mod guard;
 mod kernels;
 mod lattice;
 mod time_step;
 mod walls;
 
+pub use grains::{GrainSettling, BED_FRICTION};
 pub use guard::BlowUpGuard;
 pub use kernels::{KernelSet, ResolvedKernel};
 pub use lattice::lattice_volume;
@@ -51,6 +53,8 @@ pub struct SphSetup {
     pub pressure_solver: Box<dyn PressureSolver>,
     /// The erosion model, if the pipeline has one.
     pub erosion: Option<Box<dyn ErosionModel>>,
+    /// How detached grains move through the water.
+    pub grains: GrainSettling,
     /// How the time step is chosen.
     pub time_step: TimeStepRule,
     /// When a run counts as blown up.
@@ -76,6 +80,7 @@ impl std::fmt::Debug for SphSetup {
                 "erosion",
                 &self.erosion.as_ref().map(|e| e.name().to_string()),
             )
+            .field("grains", &self.grains)
             .field("time_step", &self.time_step)
             .field("guard", &self.guard)
             .field("backend", &self.backend)
@@ -105,6 +110,7 @@ impl SphSetup {
         let integrator =
             registry.create::<IntegratorKind>(&sph.integrator.kind, &sph.integrator.params)?;
         let erosion = crate::erosion::create_model(registry, p)?;
+        let grains = GrainSettling::resolve(p)?;
         let search = SearchImpl::from_spec(&sph.neighbor_search, registry)?;
         let pressure_solver = registry
             .create::<PressureSolverKind>(&sph.pressure_solver.kind, &sph.pressure_solver.params)?;
@@ -124,6 +130,7 @@ impl SphSetup {
             integrator,
             pressure_solver,
             erosion,
+            grains,
             time_step,
             guard: BlowUpGuard {
                 max_speed: sph.max_speed,

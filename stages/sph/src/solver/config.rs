@@ -1,5 +1,6 @@
 //! The solver's numbers, resolved once from the pipeline at set-up.
 
+use crate::kernels::SphKernel;
 use crate::setup::{wall_viscosity, SphSetup};
 use glam::Vec3A;
 use spherode_core::pipeline::{BoundaryKind, PressureForm};
@@ -53,6 +54,8 @@ pub(crate) struct Config {
     /// Collect the fluid's force on static particles: only an erosion model reads it, and
     /// the serial pass over every particle touching a wall costs a tenth of a step.
     pub traction: bool,
+    /// How sediment grains move through the water.
+    pub grains: super::grains::GrainConfig,
 }
 
 impl Config {
@@ -97,6 +100,14 @@ impl Config {
             traction: setup.erosion.is_some(),
             floor_pressure: 0.5 * sph.rest_density * sph.gravity.length() * setup.spacing,
             up: (-Vec3A::from(sph.gravity)).normalize_or_zero(),
+            grains: super::grains::GrainConfig {
+                law: setup.grains,
+                fill_norm: {
+                    let w0: f32 = crate::with_kernel!(&setup.kernels.density.kernel, |k| k
+                        .w(0.0, 0.0));
+                    1.0 / (1.0 - w0 * setup.particle_volume).max(0.1)
+                },
+            },
         }
     }
 }

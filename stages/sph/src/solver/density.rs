@@ -41,6 +41,13 @@ pub(crate) fn density_pass<D: SphKernel>(
         .enumerate()
         .for_each(|(i, (rho, pr, ax))| {
             let ph = phase[i];
+            if ph == spherode_core::Phase::Sediment {
+                // Grains are outside the fluid's sums (see `grains`).
+                *rho = cfg.rho0;
+                *pr = 0.0;
+                *ax = Aux::default();
+                return;
+            }
             if !ph.is_dynamic() {
                 *rho = cfg.rho0;
                 // A floor's hydrostatic increment (see `forces::wall_accel`); zero for side
@@ -59,10 +66,10 @@ pub(crate) fn density_pass<D: SphKernel>(
                 let j = j as usize;
                 let r2 = (xi - pos[j]).length_squared();
                 let w = k.w(r2.sqrt(), r2);
-                if phase[j].is_dynamic() {
-                    fluid += w;
-                } else {
-                    wall += psi[j] * w;
+                match phase[j] {
+                    spherode_core::Phase::Fluid => fluid += w,
+                    spherode_core::Phase::Sediment => {}
+                    _ => wall += psi[j] * w,
                 }
             }
             let rest = cfg.rest_density(ph, mass[i]);

@@ -82,7 +82,11 @@ pub(crate) fn gradient_pass<K: SphKernel>(
             let xi = pos[i];
             for kk in start..end {
                 let j = nb.indices[kk] as usize;
-                let g = if j == i || !phase[i].is_dynamic() {
+                // Grains are outside the fluid's sums (see `grains`): no gradient to or from them.
+                let g = if j == i
+                    || phase[i] != spherode_core::Phase::Fluid
+                    || phase[j] == spherode_core::Phase::Sediment
+                {
                     Vec3A::ZERO
                 } else {
                     let d = xi - pos[j];

@@ -5,6 +5,7 @@ use super::boundary::clamp;
 use super::config::Config;
 use super::density::{density_pass, psi_pass, Aux};
 use super::forces::{forces_pass, traction_pass};
+use super::grains::grain_pass;
 use crate::kernels::KernelImpl;
 use crate::neighbors::{SearchImpl, SortedGrid};
 use crate::with_kernel;
@@ -30,6 +31,8 @@ pub(crate) struct Engine {
     /// erosion step reuses their buffers instead of allocating.
     pub psi_grid: SortedGrid,
     pub psi_nbrs: Neighborhoods,
+    /// The step being taken (s): the grains' drag is integrated exactly over it.
+    pub step_dt: f32,
 }
 
 fn ms(t: Instant) -> f64 {
@@ -95,6 +98,17 @@ impl Engine {
                     traction_pass(k, kv, nb, p, cfg, touches);
                 }
             }),
+        }
+        if self.step_dt > 0.0 && p.phase.contains(&Phase::Sediment) {
+            let dt = self.step_dt;
+            with_kernel!(&self.density_k, |k| grain_pass(
+                k,
+                nb,
+                p,
+                cfg,
+                &cfg.grains,
+                dt
+            ));
         }
         self.times.forces += ms(t);
     }

@@ -77,7 +77,8 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
         .enumerate()
         .for_each(|(i, (acc, nrm, touch))| {
             let ph = phase[i];
-            if !ph.is_dynamic() {
+            if ph != Phase::Fluid {
+                // Static particles do not move; grains get theirs from `grains::grain_pass`.
                 *acc = Vec3A::ZERO;
                 *touch = false;
                 return;
@@ -100,6 +101,9 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                 let j = j as usize;
                 let d = xi - pos[j];
                 let r = d.length();
+                if phase[j] == Phase::Sediment {
+                    continue;
+                }
                 if !phase[j].is_dynamic() {
                     wall = true;
                     let wall_j = phase[j] == Phase::Boundary;
@@ -208,7 +212,7 @@ pub(crate) fn xsph_pass<D: SphKernel>(
         .enumerate()
         .for_each(|(i, o)| {
             *o = Vec3A::ZERO;
-            if !phase[i].is_dynamic() {
+            if phase[i] != Phase::Fluid {
                 return;
             }
             let (xi, vi, ri) = (pos[i], vel[i], rho[i]);

@@ -12,6 +12,7 @@ mod density;
 mod dfsph;
 mod engine;
 mod forces;
+mod grains;
 mod settle;
 mod timestep;
 
@@ -84,6 +85,7 @@ impl CpuSolver {
             times: Default::default(),
             psi_grid: Default::default(),
             psi_nbrs: Default::default(),
+            step_dt: 0.0,
         };
         CpuSolver {
             engine,
@@ -301,6 +303,7 @@ impl Solver for CpuSolver {
             }
             self.primed = true;
         }
+        self.engine.step_dt = dt;
         self.xsph_drift(world, dt);
         if world.step.checked_rem(self.reorder_every as u64) == Some(0) {
             self.reorder(world);

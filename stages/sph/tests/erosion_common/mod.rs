@@ -197,8 +197,18 @@ pub fn channel(kind: &str, params: &str, speed: f32, water_height: f32) -> spher
             kind: kind.into(),
             params: ron::from_str(params).unwrap(),
         },
+        law: None,
     });
     p
+}
+
+/// Makes the bed of `p` a cohesive material with τc = `critical_stress` (Pa) eroding at
+/// E = k (τ − τc) (k in kg/(m²·s·Pa)), so Partheniades' M = k τc.
+pub fn material(p: &mut spherode_core::Pipeline, critical_stress: f32, k: f32) {
+    let m = &mut p.scene.solids[0].material;
+    m.cohesive = true;
+    m.critical_stress = critical_stress;
+    m.erosion_rate = k * critical_stress;
 }
 
 /// The bed of [`channel`]: two layers of solid on the floor lattice, along the whole tank.
