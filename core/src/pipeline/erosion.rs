@@ -65,10 +65,9 @@ impl<'de> Deserialize<'de> for Material {
         let spec = match ron::Value::deserialize(d)? {
             ron::Value::String(name) => MaterialSpec::Preset(name),
             ron::Value::Unit => MaterialSpec::Fields(MaterialFields::default()),
-            v @ ron::Value::Map(_) => MaterialSpec::Fields(
-                v.into_rust::<MaterialFields>()
-                    .map_err(|e| D::Error::custom(format!("{MATERIAL_EXPECTED}: {e}")))?,
-            ),
+            ron::Value::Map(map) => {
+                MaterialSpec::Fields(MaterialFields::from_map(&map).map_err(D::Error::custom)?)
+            }
             _ => return Err(D::Error::custom(MATERIAL_EXPECTED)),
         };
         spec.resolve().map_err(D::Error::custom)

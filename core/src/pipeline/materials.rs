@@ -9,7 +9,6 @@
 //! (1996) report for natural beds (τc 0.1–2 Pa, M 1e-5–5e-4 kg/(m²·s)).
 
 use super::erosion::Material;
-use serde::Deserialize;
 
 /// The demo's solid: not a natural material but a light (1600 kg/m³), very soft cohesive
 /// solid of 2 mm grains that a 0.3 m dam-break wave visibly wears within a second
@@ -107,8 +106,7 @@ pub enum MaterialSpec {
 }
 
 /// The keys of a material struct, each optional over its preset.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Default)]
 pub struct MaterialFields {
     /// The preset the other keys override (`soft_demo` when left out).
     pub preset: Option<String>,
@@ -124,6 +122,55 @@ pub struct MaterialFields {
     pub cohesive: Option<bool>,
     /// See [`Material::erodible_fraction`].
     pub erodible_fraction: Option<f32>,
+}
+
+/// The keys a material struct takes.
+pub const MATERIAL_KEYS: &str =
+    "preset, density, grain_diameter, critical_stress, erosion_rate, cohesive, erodible_fraction";
+
+impl MaterialFields {
+    /// Reads the keys of a RON struct, each a plain value (`critical_stress: 0.3`, not
+    /// `Some(0.3)`); unknown keys are refused with the list of known ones.
+    pub fn from_map(map: &ron::Map) -> Result<MaterialFields, String> {
+        let mut f = MaterialFields::default();
+        for (k, v) in map.iter() {
+            let ron::Value::String(key) = k else {
+                return Err(format!("material keys are names, got {k:?}"));
+            };
+            let number = || -> Result<f32, String> {
+                v.clone()
+                    .into_rust::<f32>()
+                    .map_err(|e| format!("material.{key}: {e}"))
+            };
+            match key.as_str() {
+                "preset" => {
+                    f.preset = Some(
+                        v.clone()
+                            .into_rust::<String>()
+                            .map_err(|e| format!("material.preset: {e}"))?,
+                    )
+                }
+                "density" => f.density = Some(number()?),
+                "grain_diameter" => f.grain_diameter = Some(number()?),
+                "critical_stress" => f.critical_stress = Some(number()?),
+                "erosion_rate" => f.erosion_rate = Some(number()?),
+                "erodible_fraction" => f.erodible_fraction = Some(number()?),
+                "cohesive" => {
+                    f.cohesive = Some(
+                        v.clone()
+                            .into_rust::<bool>()
+                            .map_err(|e| format!("material.cohesive: {e}"))?,
+                    )
+                }
+                other => {
+                    return Err(format!(
+                        "unknown material key `{other}`; a material takes {MATERIAL_KEYS}"
+                    ))
+                }
+            }
+        }
+        Ok(f)
+    }
 }
 
 impl MaterialSpec {
@@ -160,7 +207,9 @@ impl Material {
         ];
         for (key, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("material.{key} must be finite and positive, got {v}"));
+                return Err(format!(
+                    "material.{key} must be finite and positive, got {v}"
+                ));
             }
         }
         for (key, v) in [
@@ -199,7 +248,10 @@ mod tests {
 
     #[test]
     fn a_name_a_struct_and_overrides_resolve() {
-        assert_eq!(parse("\"fine_sand\"").unwrap(), preset("fine_sand").unwrap());
+        assert_eq!(
+            parse("\"fine_sand\"").unwrap(),
+            preset("fine_sand").unwrap()
+        );
         let m = parse("(preset: \"silt\", critical_stress: 0.3)").unwrap();
         assert_eq!(m.critical_stress, 0.3);
         assert_eq!(m.grain_diameter, 30.0e-6);

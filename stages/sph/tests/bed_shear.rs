@@ -95,7 +95,13 @@ fn bed_shear_in_couette_flow_is_mu_u_over_h() {
         let w = couette(lid);
         let nb = neighbors(&w.particles);
         let mut tau = vec![0.0; w.particles.len()];
-        shear_field(&w.particles, &nb, &ctx(), &StressParams::default(), &mut tau);
+        shear_field(
+            &w.particles,
+            &nb,
+            &ctx(),
+            &StressParams::default(),
+            &mut tau,
+        );
         let want = MU * lid / H;
         let centre = central(&w.particles);
         let mean = centre.iter().map(|&b| tau[b]).sum::<f32>() / centre.len() as f32;
@@ -103,7 +109,10 @@ fn bed_shear_in_couette_flow_is_mu_u_over_h() {
             .iter()
             .map(|&b| (tau[b] / want - 1.0).abs())
             .fold(0.0f32, f32::max);
-        eprintln!("U = {lid} m/s: τ = {mean:.4} Pa (μU/H = {want:.4} Pa), worst {:.2} %", worst * 100.0);
+        eprintln!(
+            "U = {lid} m/s: τ = {mean:.4} Pa (μU/H = {want:.4} Pa), worst {:.2} %",
+            worst * 100.0
+        );
         assert!(worst < 0.1, "U = {lid}: τ off μU/H by {worst}");
         // Interior particles see no fluid: no stress.
         assert!((0..w.particles.len())
@@ -142,8 +151,10 @@ fn the_bed_erodes_at_the_rate_of_its_law_below_near_and_above_critical() {
     })
     .unwrap();
     let sand = MeyerPeterMueller::new(MeyerPeterMuellerParams::default()).unwrap();
-    let laws: [(&str, Arc<dyn ErosionLaw>); 2] =
-        [("partheniades", Arc::new(clay)), ("meyer_peter_mueller", Arc::new(sand))];
+    let laws: [(&str, Arc<dyn ErosionLaw>); 2] = [
+        ("partheniades", Arc::new(clay)),
+        ("meyer_peter_mueller", Arc::new(sand)),
+    ];
     for (name, law) in laws {
         let tau_c = law.critical_stress();
         for ratio in [0.5, 1.5, 4.0] {
@@ -152,7 +163,10 @@ fn the_bed_erodes_at_the_rate_of_its_law_below_near_and_above_critical() {
             let got = measured_rate(law.clone(), lid);
             let mut want = [0.0];
             law.rates(&[ratio * tau_c], &mut want);
-            eprintln!("{name}: τ/τc = {ratio}: E = {got:.3e} kg/(m²·s), law {:.3e}", want[0]);
+            eprintln!(
+                "{name}: τ/τc = {ratio}: E = {got:.3e} kg/(m²·s), law {:.3e}",
+                want[0]
+            );
             if ratio < 1.0 {
                 assert_eq!(got, 0.0, "{name}: a bed below τc eroded");
             } else {

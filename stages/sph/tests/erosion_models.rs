@@ -4,8 +4,8 @@
 mod erosion_common;
 
 use erosion_common::*;
-use spherode_core::{ErosionModel, Neighborhoods, Phase, Vec3A};
 use spherode_core::ErosionLaw;
+use spherode_core::{ErosionModel, Neighborhoods, Phase, Vec3A};
 use spherode_sph::erosion::laws::{Partheniades, PartheniadesParams};
 use spherode_sph::erosion::{
     SedimentTransport, SedimentTransportParams, ShearThreshold, ShearThresholdParams, StressSource,

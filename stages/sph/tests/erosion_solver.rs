@@ -42,18 +42,8 @@ fn faster_inflow_erodes_more_and_a_stronger_bed_less() {
     let (fast, w) = eroded_by("shear_threshold", soft, 1.5, 0.1);
     assert!(slow > 0.0 && fast > 1.5 * slow, "slow {slow}, fast {fast}");
     let _ = w;
-    let (tough, _) = eroded_by(
-        "shear_threshold",
-        (20.0, 10.0),
-        1.5,
-        0.1,
-    );
-    let (stiff, _) = eroded_by(
-        "shear_threshold",
-        (5.0, 2.5),
-        1.5,
-        0.1,
-    );
+    let (tough, _) = eroded_by("shear_threshold", (20.0, 10.0), 1.5, 0.1);
+    let (stiff, _) = eroded_by("shear_threshold", (5.0, 2.5), 1.5, 0.1);
     assert!(
         tough < fast && stiff < fast,
         "fast {fast}, tough {tough}, stiff {stiff}"
@@ -117,6 +107,7 @@ fn psi_is_rederived_with_the_density_kernel_after_erosion_changes() {
     p.sph.kernels.density = kernel.into();
     let (mut w, mut solver) = solver_for(&p);
     advance(&mut w, &mut solver, 0.1);
+    solver.settle_walls(&mut w);
     assert!(w.particles.count(Phase::Sediment) > 0, "nothing detached");
     let q = &w.particles;
     assert!((0..q.len())
@@ -141,6 +132,7 @@ fn psi_is_rederived_with_the_density_kernel_after_erosion_changes() {
     }
     let solids0 = w.particles.count(Phase::Solid);
     advance(&mut w, &mut solver, 0.2);
+    solver.settle_walls(&mut w);
     let settled = w.particles.count(Phase::Solid) - solids0;
     assert!(settled > 0, "no grain deposited");
     let e = psi_error(&w, kernel);

@@ -114,7 +114,12 @@ fn make_grains(w: &mut World, ids: &[u32], rho_s: f32) -> Vec<u32> {
         .collect();
     let mut grains = Vec::new();
     for x in at {
-        p.push(x, spherode_core::Vec3A::ZERO, rho_s * S * S * S, Phase::Sediment);
+        p.push(
+            x,
+            spherode_core::Vec3A::ZERO,
+            rho_s * S * S * S,
+            Phase::Sediment,
+        );
         grains.push(p.id[p.len() - 1]);
     }
     grains
@@ -161,7 +166,10 @@ fn grain_speed(d: f32, rho_s: f32, span: f64) -> (f32, f32) {
         sum += slip(&w, &ids) as f64;
         n += 1;
     }
-    ((sum / n as f64) as f32, GrainSettling::resolve(&p).unwrap().settling_speed)
+    (
+        (sum / n as f64) as f32,
+        GrainSettling::resolve(&p).unwrap().settling_speed,
+    )
 }
 
 #[test]
@@ -262,7 +270,10 @@ fn a_suspended_cloud_settles_at_the_ferguson_church_speed() {
         let drift = y1 as f64 - y0 as f64 - carried_by_water;
         let speed = (-drift / (w.time - t0)) as f32;
         eprintln!("d = {d} m: the cloud sinks at {speed:.4} m/s, Ferguson–Church {w_s:.4} m/s");
-        assert!(carried > 0.5 * (load * ids.len() as f32) as f64, "the cloud reached the bed");
+        assert!(
+            carried > 0.5 * (load * ids.len() as f32) as f64,
+            "the cloud reached the bed"
+        );
         assert!(
             (speed / w_s - 1.0).abs() < 0.1,
             "d = {d}: {speed} m/s against {w_s} m/s"
@@ -270,4 +281,3 @@ fn a_suspended_cloud_settles_at_the_ferguson_church_speed() {
         assert!(((w.particles.total_mass() - m0) / m0).abs() < 1e-6);
     }
 }
-

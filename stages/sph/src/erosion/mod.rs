@@ -177,10 +177,18 @@ mod tests {
         let law = laws::create_law(&registry(), &p, &sand).unwrap();
         assert_eq!(law.name(), "meyer_peter_mueller");
         // τc of 0.2 mm sand in water (ν = μ/ρ0 = 1e-6).
-        assert!((law.critical_stress() - 0.154).abs() < 0.01, "{}", law.critical_stress());
+        assert!(
+            (law.critical_stress() - 0.154).abs() < 0.01,
+            "{}",
+            law.critical_stress()
+        );
         let clay = materials::preset("soft_clay").unwrap();
-        let law = laws::create_law(&registry(), &pipeline("shear_threshold", "()", &[clay]), &clay)
-            .unwrap();
+        let law = laws::create_law(
+            &registry(),
+            &pipeline("shear_threshold", "()", &[clay]),
+            &clay,
+        )
+        .unwrap();
         assert_eq!((law.name(), law.critical_stress()), ("partheniades", 0.5));
         let model = create_model(&registry(), &p).unwrap().unwrap();
         assert_eq!(model.name(), "sediment_transport");

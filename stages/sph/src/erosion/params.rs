@@ -48,7 +48,11 @@ impl Default for StressParams {
 impl StressParams {
     /// Refuses values that make no physical sense, naming the key.
     pub fn validate(&self) -> Result<()> {
-        non_negative("shear_threshold", "friction_coefficient", self.friction_coefficient)
+        non_negative(
+            "shear_threshold",
+            "friction_coefficient",
+            self.friction_coefficient,
+        )
     }
 }
 

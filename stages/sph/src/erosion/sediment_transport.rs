@@ -22,8 +22,7 @@ use super::scratch::Scratch;
 use super::transport::{gather_pass, give_pass, TransportSetup};
 use glam::Vec3A;
 use spherode_core::{
-    ErosionContext, ErosionLaw, ErosionModel, ErosionStats, Neighborhoods, Particles, Phase,
-    World,
+    ErosionContext, ErosionLaw, ErosionModel, ErosionStats, Neighborhoods, Particles, Phase, World,
 };
 use std::sync::{Arc, Mutex};
 
@@ -46,7 +45,10 @@ impl SedimentTransport {
     }
 
     /// A model with these (validated) parameters that erodes by `law`.
-    pub fn with_law(params: SedimentTransportParams, law: Arc<dyn ErosionLaw>) -> spherode_core::Result<Self> {
+    pub fn with_law(
+        params: SedimentTransportParams,
+        law: Arc<dyn ErosionLaw>,
+    ) -> spherode_core::Result<Self> {
         let mut model = Self::new(params)?;
         model.law = law;
         Ok(model)

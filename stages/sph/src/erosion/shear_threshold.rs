@@ -7,9 +7,7 @@
 use super::erode::{detach, erosion_pass, spends_all};
 use super::params::ShearThresholdParams;
 use super::scratch::Scratch;
-use spherode_core::{
-    ErosionContext, ErosionLaw, ErosionModel, ErosionStats, Neighborhoods, World,
-};
+use spherode_core::{ErosionContext, ErosionLaw, ErosionModel, ErosionStats, Neighborhoods, World};
 use std::sync::{Arc, Mutex};
 
 /// The `shear_threshold` model.
@@ -31,7 +29,10 @@ impl ShearThreshold {
     }
 
     /// A model with these (validated) parameters that erodes by `law`.
-    pub fn with_law(params: ShearThresholdParams, law: Arc<dyn ErosionLaw>) -> spherode_core::Result<Self> {
+    pub fn with_law(
+        params: ShearThresholdParams,
+        law: Arc<dyn ErosionLaw>,
+    ) -> spherode_core::Result<Self> {
         let mut model = Self::new(params)?;
         model.law = law;
         Ok(model)

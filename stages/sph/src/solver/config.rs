@@ -103,8 +103,8 @@ impl Config {
             grains: super::grains::GrainConfig {
                 law: setup.grains,
                 fill_norm: {
-                    let w0: f32 = crate::with_kernel!(&setup.kernels.density.kernel, |k| k
-                        .w(0.0, 0.0));
+                    let w0: f32 =
+                        crate::with_kernel!(&setup.kernels.density.kernel, |k| k.w(0.0, 0.0));
                     1.0 / (1.0 - w0 * setup.particle_volume).max(0.1)
                 },
             },

@@ -33,6 +33,8 @@ pub(crate) struct Engine {
     pub psi_nbrs: Neighborhoods,
     /// The step being taken (s): the grains' drag is integrated exactly over it.
     pub step_dt: f32,
+    /// ψ relaxing toward a changed wall's weights.
+    pub walls: super::wall_relax::WallRelax,
 }
 
 fn ms(t: Instant) -> f64 {
@@ -142,6 +144,19 @@ impl Engine {
             &mut self.psi_grid,
             &mut self.psi_nbrs,
         );
+    }
+}
+
+impl Engine {
+    /// Computes the ψ the walls as they are now should have and starts relaxing toward it
+    /// (see [`super::wall_relax`]); the ψ in `p` are left as they were.
+    pub fn retarget_psi(&mut self, p: &mut Particles) {
+        let mut target = std::mem::take(&mut self.walls.target);
+        target.clone_from(&p.psi);
+        self.compute_psi(p);
+        std::mem::swap(&mut p.psi, &mut target);
+        self.walls.active = target != p.psi;
+        self.walls.target = target;
     }
 }
 

@@ -67,7 +67,8 @@ pub(crate) fn grain_pass<D: SphKernel>(
             // terminal speed is w_s for any dt and however short τp is.
             let mut v = if immersion > 1e-3 {
                 let water = flow / fill;
-                let terminal = water + g * ((1.0 - immersion * law.buoyancy) * law.relaxation_time / immersion);
+                let terminal = water
+                    + g * ((1.0 - immersion * law.buoyancy) * law.relaxation_time / immersion);
                 let keep = if law.relaxation_time > 0.0 {
                     (-immersion * dt / law.relaxation_time).exp()
                 } else {

@@ -15,6 +15,7 @@ mod forces;
 mod grains;
 mod settle;
 mod timestep;
+mod wall_relax;
 
 pub(crate) use engine::compute_psi;
 
@@ -36,6 +37,8 @@ pub struct CpuSolver {
     integrator: Box<dyn Integrator>,
     erosion: Option<Box<dyn ErosionModel>>,
     erosion_ctx: ErosionContext,
+    /// The phases before the last erosion update, to find deposited grains.
+    phases_before: Vec<Phase>,
     time_step: TimeStepRule,
     guard: BlowUpGuard,
     reorder_every: u32,
@@ -86,12 +89,14 @@ impl CpuSolver {
             psi_grid: Default::default(),
             psi_nbrs: Default::default(),
             step_dt: 0.0,
+            walls: Default::default(),
         };
         CpuSolver {
             engine,
             integrator: setup.integrator,
             erosion: setup.erosion,
             erosion_ctx,
+            phases_before: Vec::new(),
             time_step: setup.time_step,
             guard: setup.guard,
             reorder_every,
@@ -132,6 +137,12 @@ impl CpuSolver {
         &self.time_step
     }
 
+    /// Brings every wall weight ψ that erosion changed to its new value at once (a run
+    /// relaxes them over `PSI_RELAX_TIME`, 10 ms); for tools and tests that inspect a world.
+    pub fn settle_walls(&mut self, world: &mut World) {
+        self.engine.walls.finish(&mut world.particles);
+    }
+
     /// Computes densities, pressures and forces for `world` as it is, without stepping
     /// (what the first step does for a fresh world); useful to inspect a state.
     pub fn evaluate(&mut self, world: &mut World) {
@@ -149,8 +160,10 @@ impl CpuSolver {
             self.engine.compute_psi(&mut world.particles);
             self.engine.evaluate(&mut world.particles);
         } else {
-            // A checkpointed world carries its forces; only the lists are rebuilt.
+            // A checkpointed world carries its forces; only the lists are rebuilt, and the
+            // walls' targets (a function of the static particles, which do not move).
             self.engine.rebuild_lists(&world.particles);
+            self.engine.retarget_psi(&mut world.particles);
         }
         self.primed = true;
         Ok(())
@@ -169,6 +182,7 @@ impl CpuSolver {
         if let Some(hint) = self.engine.search.reorder_hint() {
             if hint.len() == p.len() {
                 p.permute(hint, &mut self.permute);
+                self.engine.walls.permute(hint);
             }
         }
         self.engine.times.neighbors += t.elapsed().as_secs_f64() * 1e3;
@@ -300,6 +314,7 @@ impl Solver for CpuSolver {
                 self.engine.evaluate(&mut world.particles);
             } else {
                 self.engine.rebuild_lists(&world.particles);
+                self.engine.retarget_psi(&mut world.particles);
             }
             self.primed = true;
         }
@@ -332,16 +347,23 @@ impl Solver for CpuSolver {
 
         if let Some(model) = &self.erosion {
             let t = Instant::now();
+            self.phases_before.clone_from(&world.particles.phase);
             let e = model.update(world, &self.engine.nbrs, &self.erosion_ctx, dt);
             stats.eroded_mass = e.eroded_mass;
             stats.deposited_mass = e.deposited_mass;
             if e.detached + e.settled > 0 {
                 // ψ of the changed particles' static neighbours is stale, and a deposited
-                // grain carries the model's poly6 ψ: re-derive all with the density kernel.
-                self.engine.compute_psi(&mut world.particles);
+                // grain carries the model's poly6 ψ: re-derive all with the density kernel,
+                // and let the walls relax to them (a deposited grain from nothing).
+                wall_relax::zero_deposited(&mut world.particles, &self.phases_before);
+                self.engine.retarget_psi(&mut world.particles);
                 self.dfsph_state.fresh = false;
             }
             self.engine.times.erosion += t.elapsed().as_secs_f64() * 1e3;
+        }
+        if self.engine.walls.active {
+            self.engine.walls.relax(&mut world.particles, dt);
+            self.dfsph_state.fresh = false;
         }
         let (v_max, a_max) = timestep::extremes(&world.particles);
         // An implicit solver's accelerations hold no stiffness limit: its step is CFL on v.

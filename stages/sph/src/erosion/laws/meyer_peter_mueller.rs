@@ -5,8 +5,8 @@
 //! a grain travels per hop (Einstein 1950; ℓ ≈ 100 d), so that in equilibrium (as much
 //! settles as is picked up over ℓ) the bed carries q.
 
-use super::settling::soulsby_whitehouse_critical_shields;
 use super::positive;
+use super::settling::soulsby_whitehouse_critical_shields;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use spherode_core::Result;
@@ -83,7 +83,11 @@ impl MeyerPeterMueller {
         ] {
             positive(n, key, v)?;
         }
-        positive(n, "grain_density − fluid_density", q.grain_density - q.fluid_density)?;
+        positive(
+            n,
+            "grain_density − fluid_density",
+            q.grain_density - q.fluid_density,
+        )?;
         let theta_c = match q.critical_shields {
             Some(t) => {
                 positive(n, "critical_shields", t)?;
@@ -101,8 +105,8 @@ impl MeyerPeterMueller {
         let s1 = q.grain_density as f64 / q.fluid_density as f64 - 1.0;
         let stress_scale = (q.grain_density - q.fluid_density) * q.gravity * q.grain_diameter;
         let flux_scale = (s1 * q.gravity as f64 * d * d * d).sqrt();
-        let rate_scale = q.grain_density as f64 * flux_scale * q.coefficient as f64
-            / (q.step_length as f64 * d);
+        let rate_scale =
+            q.grain_density as f64 * flux_scale * q.coefficient as f64 / (q.step_length as f64 * d);
         Ok(MeyerPeterMueller {
             params,
             theta_c,
@@ -169,7 +173,11 @@ mod tests {
     fn the_flux_is_meyer_peter_muellers() {
         let law = fine_sand();
         // τc = θc (ρs − ρ) g d = 0.0477 · 1650 · 9.81 · 2e-4 = 0.154 Pa.
-        assert!((law.critical_stress() - 0.154).abs() < 0.002, "{}", law.critical_stress());
+        assert!(
+            (law.critical_stress() - 0.154).abs() < 0.002,
+            "{}",
+            law.critical_stress()
+        );
         assert_eq!(law.rate(0.15), 0.0);
         // At θ = θc + 0.1: q = 8 · 0.1^1.5 · √(1.65 · 9.81 · 8e-12) = 2.88e-6 m²/s.
         let tau = (law.critical_shields() + 0.1) * 1650.0 * 9.81 * 0.2e-3;

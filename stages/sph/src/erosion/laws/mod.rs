@@ -47,7 +47,11 @@ pub fn register_builtin(reg: &mut Registry) {
 
 /// The law `p` names (or its material's own), with the material's and the fluid's numbers
 /// filled into the params it leaves out.
-pub fn create_law(reg: &Registry, p: &Pipeline, material: &Material) -> Result<Box<dyn ErosionLaw>> {
+pub fn create_law(
+    reg: &Registry,
+    p: &Pipeline,
+    material: &Material,
+) -> Result<Box<dyn ErosionLaw>> {
     let spec = match p.erosion.as_ref().and_then(|e| e.law.clone()) {
         Some(spec) => spec,
         None => StageSpec::named(if material.cohesive {
@@ -79,7 +83,10 @@ pub fn create_law(reg: &Registry, p: &Pipeline, material: &Material) -> Result<B
 }
 
 /// `params` with each of `fill` added where absent.
-pub(crate) fn with_defaults(params: &ron::Value, fill: &[(&str, ron::Value)]) -> Result<ron::Value> {
+pub(crate) fn with_defaults(
+    params: &ron::Value,
+    fill: &[(&str, ron::Value)],
+) -> Result<ron::Value> {
     let mut map = match params {
         ron::Value::Unit => ron::Map::new(),
         ron::Value::Map(map) => map.clone(),

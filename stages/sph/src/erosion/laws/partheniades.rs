@@ -92,7 +92,10 @@ mod tests {
         let mut e = [1.0; 5];
         law.rates(&shear, &mut e);
         assert_eq!(&e[..3], &[0.0, 0.0, 0.0]);
-        assert!((e[3] - 5e-5).abs() < 1e-9 && (e[4] - 15e-5).abs() < 1e-9, "{e:?}");
+        assert!(
+            (e[3] - 5e-5).abs() < 1e-9 && (e[4] - 15e-5).abs() < 1e-9,
+            "{e:?}"
+        );
         assert!(Partheniades::new(PartheniadesParams {
             critical_stress: 0.0,
             erosion_rate: 1.0
