@@ -5,6 +5,7 @@ use super::boundary::clamp;
 use super::config::Config;
 use super::density::{density_pass, psi_pass, Aux};
 use super::forces::{forces_pass, traction_pass};
+use super::grains::grain_pass;
 use crate::kernels::KernelImpl;
 use crate::neighbors::{SearchImpl, SortedGrid};
 use crate::with_kernel;
@@ -30,6 +31,10 @@ pub(crate) struct Engine {
     /// erosion step reuses their buffers instead of allocating.
     pub psi_grid: SortedGrid,
     pub psi_nbrs: Neighborhoods,
+    /// The step being taken (s): the grains' drag is integrated exactly over it.
+    pub step_dt: f32,
+    /// ψ relaxing toward a changed wall's weights.
+    pub walls: super::wall_relax::WallRelax,
 }
 
 fn ms(t: Instant) -> f64 {
@@ -96,6 +101,17 @@ impl Engine {
                 }
             }),
         }
+        if self.step_dt > 0.0 && p.phase.contains(&Phase::Sediment) {
+            let dt = self.step_dt;
+            with_kernel!(&self.density_k, |k| grain_pass(
+                k,
+                nb,
+                p,
+                cfg,
+                &cfg.grains,
+                dt
+            ));
+        }
         self.times.forces += ms(t);
     }
 
@@ -128,6 +144,19 @@ impl Engine {
             &mut self.psi_grid,
             &mut self.psi_nbrs,
         );
+    }
+}
+
+impl Engine {
+    /// Computes the ψ the walls as they are now should have and starts relaxing toward it
+    /// (see [`super::wall_relax`]); the ψ in `p` are left as they were.
+    pub fn retarget_psi(&mut self, p: &mut Particles) {
+        let mut target = std::mem::take(&mut self.walls.target);
+        target.clone_from(&p.psi);
+        self.compute_psi(p);
+        std::mem::swap(&mut p.psi, &mut target);
+        self.walls.active = target != p.psi;
+        self.walls.target = target;
     }
 }
 
