@@ -92,16 +92,6 @@ fn cloud_ids(w: &World, lo: f32, hi: f32) -> Vec<u32> {
         .collect()
 }
 
-/// Mean height of the particles with these ids.
-fn mean_height(w: &World, ids: &[u32]) -> f32 {
-    let p = &w.particles;
-    let ys: Vec<f32> = (0..p.len())
-        .filter(|&i| ids.contains(&p.id[i]))
-        .map(|i| p.position[i].y)
-        .collect();
-    ys.iter().sum::<f32>() / ys.len() as f32
-}
-
 /// Adds a grain of the material's density beside each water particle `ids` (half a spacing
 /// off its lattice site), returning the grains' ids. Grains are outside the water's sums, so
 /// adding them leaves the water at rest (turning water particles into grains would leave

@@ -14,6 +14,7 @@ use crate::with_kernel;
 use glam::Vec3A;
 use rayon::prelude::*;
 use spherode_core::plugin_host::{PressureArrays, PressureSolveStats};
+use spherode_core::Phase;
 use spherode_core::{Particles, Result};
 use std::time::Instant;
 
@@ -34,7 +35,7 @@ pub(crate) struct PluginPressureScratch {
 fn pressure_traction(e: &Engine, p: &mut Particles, grads: &[Vec3A]) {
     let nb = &e.nbrs;
     for i in 0..p.len() {
-        if !p.phase[i].is_dynamic() || p.pressure[i] == 0.0 {
+        if p.phase[i] != Phase::Fluid || p.pressure[i] == 0.0 {
             continue;
         }
         let c = p.mass[i] * p.pressure[i] / (p.density[i] * p.density[i]);
@@ -115,7 +116,8 @@ pub(crate) fn evaluate(
         .with_min_len(1024)
         .enumerate()
         .for_each(|(i, (a, pi))| {
-            if phase[i].is_dynamic() {
+            // Sediment grains are outside the fluid's pressure (see `grains`).
+            if phase[i] == Phase::Fluid {
                 *a += ap[i];
                 *pi = pr[i];
             }
