@@ -74,6 +74,8 @@ pub struct LiveApp<'r> {
     keys_applied: usize,
     /// Frames presented.
     pub(super) frames: u64,
+    /// Frames that showed a new state of at least one variant.
+    fresh: u64,
     started: Option<Instant>,
     last_frame: Option<Instant>,
     fps: f64,
@@ -113,7 +115,10 @@ impl<'r> LiveApp<'r> {
         let bounds = first.scene.domain;
         let fov = first.render.as_ref().map_or(40.0, |r| r.fov);
         let first_view = layout::split(views.len(), opts.width.max(64), opts.height.max(64))[0];
-        let orbit = Orbit::fit_view(&bounds, fov, first_view.2, first_view.3);
+        let orbit = match first.render.as_ref().and_then(|r| r.camera) {
+            Some(c) => Orbit::looking(c.eye, c.target, c.fov),
+            None => Orbit::fit_view(&bounds, fov, first_view.2, first_view.3),
+        };
         LiveApp {
             reg,
             renderer_names: reg.names::<RendererKind>(),
@@ -129,6 +134,7 @@ impl<'r> LiveApp<'r> {
             opts,
             keys_applied: 0,
             frames: 0,
+            fresh: 0,
             started: None,
             last_frame: None,
             fps: 0.0,
@@ -418,11 +424,14 @@ impl<'r> LiveApp<'r> {
             return Ok(());
         }
         self.script_step()?;
+        let mut fresh = false;
         for v in &mut self.views {
             if let Some(s) = v.mailbox.take() {
                 v.snap = Some(s);
+                fresh = true;
             }
         }
+        self.fresh += u64::from(fresh);
         let Some((w, h)) = self.gfx.as_ref().map(Gfx::size) else {
             return Ok(());
         };
@@ -477,6 +486,8 @@ impl<'r> LiveApp<'r> {
             0.0
         };
         sidecar["fps"] = fps.into();
+        sidecar["new_states"] = self.fresh.into();
+        sidecar["new_states_per_second"] = (self.fresh as f64 / wall.max(1e-9)).into();
         if let Some(path) = &self.opts.screenshot {
             screenshot::save(path, image, &sidecar)?;
         }

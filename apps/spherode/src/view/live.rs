@@ -37,6 +37,8 @@ pub struct Options {
     /// Scripted lockstep: each frame waits for this many more steps of every variant, so
     /// the picture is the same on every machine; `None` lets the simulation run freely.
     pub steps_per_frame: Option<u64>,
+    /// Threads the simulations step with (default: all cores but one, at least one).
+    pub sim_threads: Option<usize>,
 }
 
 /// Runs the window over `variants` until it is closed (or the script ends).
@@ -58,13 +60,23 @@ pub fn show(variants: Vec<Variant>, reg: &Registry, opts: Options) -> anyhow::Re
         .collect();
     let clock = Clock::new(variants.len());
     let playing = opts.steps_per_frame.is_none();
+    // The simulations share a pool that leaves the window (and a software adapter) a core,
+    // so drawing keeps pace however heavy the steps are.
+    let threads = opts.sim_threads.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, |n| n.get().saturating_sub(1).max(1))
+    });
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .thread_name(|i| format!("spherode-sim-{i}"))
+        .build()?;
     std::thread::scope(|scope| {
         let mut senders = Vec::with_capacity(variants.len());
         for (i, v) in variants.iter().enumerate() {
             let (tx, rx) = mpsc::channel::<(u64, Command)>();
             senders.push(tx);
             let (mailbox, clock, pipeline) = (mailboxes[i].clone(), &clock, v.pipeline.clone());
-            scope.spawn(move || worker::run(i, pipeline, reg, rx, &mailbox, clock, playing));
+            let pool = &pool;
+            scope.spawn(move || worker::run(i, pipeline, reg, pool, rx, &mailbox, clock, playing));
         }
         let app = LiveApp::new(&variants, senders, mailboxes.clone(), reg, opts);
         let mut handler = Handler {

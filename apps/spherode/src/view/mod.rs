@@ -56,6 +56,10 @@ pub struct ViewArgs {
     /// the picture does not depend on the machine's speed.
     #[arg(long)]
     pub steps_per_frame: Option<u64>,
+    /// Threads the simulation steps with (default: every core but one, so the window keeps
+    /// one).
+    #[arg(long)]
+    pub sim_threads: Option<usize>,
     /// Window width (pixels).
     #[arg(long, default_value_t = 1280)]
     pub width: u32,
@@ -142,6 +146,7 @@ fn live(args: &ViewArgs, reg: &mut Registry) -> anyhow::Result<()> {
         screenshot: args.screenshot.clone(),
         keys,
         steps_per_frame: args.steps_per_frame,
+        sim_threads: args.sim_threads,
     };
     live::show(views, reg, opts)
 }

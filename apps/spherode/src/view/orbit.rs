@@ -31,13 +31,21 @@ impl Orbit {
     /// further than a wide one).
     pub fn fit_view(bounds: &Aabb, fov: f32, width: u32, height: u32) -> Orbit {
         let cam = Camera::fit(bounds, width.max(1), height.max(1), fov);
-        let d = cam.eye - cam.target;
+        Orbit::looking(cam.eye, cam.target, fov)
+    }
+
+    /// The orbit whose eye is at `eye` looking at `target` (a pipeline's fixed camera).
+    pub fn looking(eye: Vec3, target: Vec3, fov: f32) -> Orbit {
+        let d = eye - target;
         let distance = d.length().max(1e-3);
         Orbit {
-            target: cam.target,
+            target,
             distance,
             yaw: d.x.atan2(d.z),
-            pitch: (d.y / distance).asin(),
+            pitch: (d.y / distance)
+                .clamp(-1.0, 1.0)
+                .asin()
+                .clamp(-PITCH_LIMIT, PITCH_LIMIT),
             fov,
         }
     }

@@ -104,11 +104,14 @@ impl Clock {
     }
 }
 
-/// Runs variant `index` of `pipeline` until [`Command::Quit`] (or the window hangs up).
+/// Runs variant `index` of `pipeline` until [`Command::Quit`] (or the window hangs up); the
+/// solver's parallel work runs on `pool`, which every variant shares.
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     index: usize,
     pipeline: Pipeline,
     reg: &Registry,
+    pool: &rayon::ThreadPool,
     commands: Receiver<(u64, Command)>,
     mailbox: &Mailbox,
     clock: &Clock,
@@ -117,6 +120,7 @@ pub fn run(
     let mut w = Worker {
         index,
         reg,
+        pool,
         mailbox,
         clock,
         pipeline: pipeline.clone(),
@@ -181,6 +185,7 @@ pub fn run(
 struct Worker<'a> {
     index: usize,
     reg: &'a Registry,
+    pool: &'a rayon::ThreadPool,
     mailbox: &'a Mailbox,
     clock: &'a Clock,
     /// The pipeline of the current run (with every `:set` so far).
@@ -204,7 +209,11 @@ impl Worker<'_> {
     fn restart(&mut self, p: Pipeline) {
         self.sim = None;
         self.last = StepStats::default();
-        match Simulation::without_outputs(p.clone(), self.reg) {
+        let reg = self.reg;
+        match self
+            .pool
+            .install(|| Simulation::without_outputs(p.clone(), reg))
+        {
             Ok(sim) => {
                 self.sim = Some(sim);
                 self.pipeline = p;
@@ -232,7 +241,7 @@ impl Worker<'_> {
             self.state = RunState::Finished;
             return false;
         }
-        match sim.step() {
+        match self.pool.install(|| sim.step()) {
             Ok(stats) => {
                 self.since.0 += 1;
                 self.since.1.accumulate(&stats.times);
@@ -323,7 +332,12 @@ impl Worker<'_> {
                     .as_mut()
                     .ok_or_else(|| anyhow::anyhow!("no run to rebuild"))
                     .and_then(|sim| Ok(sim.checkpoint()?))
-                    .and_then(|c| Ok(Simulation::resume_without_outputs(p.clone(), self.reg, c)?));
+                    .and_then(|c| {
+                        let (reg, pool) = (self.reg, self.pool);
+                        let resumed =
+                            pool.install(|| Simulation::resume_without_outputs(p.clone(), reg, c));
+                        Ok(resumed?)
+                    });
                 match rebuilt {
                     Ok(sim) => {
                         let t = sim.world.time;
@@ -354,6 +368,10 @@ impl Worker<'_> {
     }
 
     fn publish(&mut self) {
+        // A device backend keeps particles on the device between frames (a no-op on the CPU).
+        if let Some(Err(e)) = self.sim.as_mut().map(Simulation::sync) {
+            self.fail(crate::exit::message(&anyhow::Error::from(e)));
+        }
         let (particles, spacing, mut figures) = match &self.sim {
             Some(sim) => {
                 let p = &sim.world.particles;
