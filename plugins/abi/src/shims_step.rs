@@ -313,3 +313,85 @@ pub const fn erosion_vtable<E: PluginErosion>() -> ErosionVTable {
         update: erosion_update::<E>,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ffi::CStr;
+
+    /// Moves every dynamic particle by its velocity, then asks for forces once.
+    struct Drift;
+
+    impl PluginIntegrator for Drift {
+        const NAME: &'static CStr = c"drift";
+        const SUMMARY: &'static CStr = c"test";
+        fn new(params: &str) -> Result<Self, String> {
+            if params == "panic" {
+                panic!("asked to")
+            }
+            Ok(Drift)
+        }
+        fn step(&mut self, step: &mut IntegratorStep<'_>) -> Result<(), String> {
+            let dt = step.dt();
+            let s = step.arrays();
+            for i in 0..s.phase.len() {
+                if crate::phase_is_dynamic(s.phase[i]) {
+                    s.position[i][0] += s.velocity[i][0] * dt;
+                }
+            }
+            step.evaluate_forces()?;
+            step.evaluate_forces()
+        }
+    }
+
+    unsafe extern "C" fn count(ctx: *mut c_void) -> i32 {
+        // SAFETY: the tests pass a `u32` counter.
+        unsafe { *ctx.cast::<u32>() += 1 };
+        STATUS_OK
+    }
+
+    #[test]
+    fn integrator_shim_moves_dynamic_particles_and_forwards_force_calls() {
+        let vt = integrator_vtable::<Drift>();
+        let mut err = [0 as c_char; 128];
+        let mut handle = std::ptr::null_mut();
+        // SAFETY: valid params string, error buffer and out pointer.
+        let s = unsafe { (vt.create)(c"()".as_ptr(), err.as_mut_ptr(), 128, &mut handle) };
+        assert_eq!(s, STATUS_OK);
+        let mut pos = [[0.0f32; 3]; 2];
+        let mut vel = [[1.0f32, 0.0, 0.0]; 2];
+        let acc = [[0.0f32; 3]; 2];
+        let phase = [crate::PHASE_FLUID, crate::PHASE_BOUNDARY];
+        let state = IntegratorStateC {
+            n: 2,
+            position: pos.as_mut_ptr(),
+            velocity: vel.as_mut_ptr(),
+            acceleration: acc.as_ptr(),
+            phase: phase.as_ptr(),
+            dt: 0.5,
+        };
+        let mut calls = 0u32;
+        // SAFETY: live handle; the state's arrays hold 2 elements; `count` takes the counter.
+        let s = unsafe {
+            (vt.step)(
+                handle,
+                &state,
+                count,
+                (&mut calls as *mut u32).cast(),
+                err.as_mut_ptr(),
+                128,
+            )
+        };
+        assert_eq!((s, calls), (STATUS_OK, 2));
+        assert_eq!((pos[0][0], pos[1][0]), (0.5, 0.0), "only the fluid moved");
+        // SAFETY: made by this vtable's create, destroyed once.
+        unsafe { (vt.destroy)(handle) };
+        // A panic in `new` comes back as a status with the message, not an unwind.
+        // SAFETY: as above.
+        let s = unsafe { (vt.create)(c"panic".as_ptr(), err.as_mut_ptr(), 128, &mut handle) };
+        assert_eq!(s, STATUS_PANIC);
+        // SAFETY: the shim wrote a NUL-terminated message.
+        let msg = unsafe { CStr::from_ptr(err.as_ptr()) }.to_str().unwrap();
+        assert_eq!(msg, "panicked: asked to");
+    }
+}
