@@ -89,6 +89,11 @@ pub struct Particles {
     /// particle from frame to frame (ParaView, Blender) key on it.
     #[serde(default)]
     pub id: Vec<u32>,
+    /// On solid particles, how deep below their solid's surface they were made (m): once
+    /// erosion exposes one, how deep the bed has worn there (renderers colour by it). 0 on
+    /// other phases, and on grains deposited back onto the bed (they are new surface).
+    #[serde(default)]
+    pub depth: Vec<f32>,
 }
 
 impl Serialize for Particles {
@@ -100,6 +105,9 @@ impl Serialize for Particles {
 impl<'de> Deserialize<'de> for Particles {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let mut p = Particles::deserialize(d)?;
+        if p.depth.is_empty() {
+            p.depth = vec![0.0; p.len()];
+        }
         if p.id.is_empty() {
             p.id = (0..p.len() as u32).collect();
         } else if p.id.len() != p.len() {
@@ -138,6 +146,7 @@ impl Particles {
         self.traction.push(Vec3A::ZERO);
         self.sediment.push(0.0);
         self.id.push(self.id.len() as u32);
+        self.depth.push(0.0);
     }
 
     /// Reorders every array so that new index `i` holds old particle `order[i]`; used to keep
@@ -154,6 +163,7 @@ impl Particles {
         permute_vec(&mut self.mass, order, &mut scratch.f);
         permute_vec(&mut self.psi, order, &mut scratch.f);
         permute_vec(&mut self.sediment, order, &mut scratch.f);
+        permute_vec(&mut self.depth, order, &mut scratch.f);
         permute_vec(&mut self.phase, order, &mut scratch.phase);
         permute_vec(&mut self.id, order, &mut scratch.id);
     }

@@ -207,6 +207,7 @@ fn check_state(c: &Checkpoint) -> std::result::Result<(), String> {
         ("traction", p.traction.len()),
         ("sediment", p.sediment.len()),
         ("id", p.id.len()),
+        ("depth", p.depth.len()),
     ];
     for (name, len) in lengths {
         if len != n {
@@ -266,6 +267,7 @@ fn check_state(c: &Checkpoint) -> std::result::Result<(), String> {
         ("mass", &p.mass),
         ("psi", &p.psi),
         ("sediment", &p.sediment),
+        ("depth", &p.depth),
     ];
     for (name, a) in scalars {
         if let Some(i) = a.iter().position(|v| !v.is_finite()) {

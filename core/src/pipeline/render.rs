@@ -93,6 +93,9 @@ crate::string_enum! {
         Pressure => "pressure",
         /// Density through a perceptual colormap.
         Density => "density",
+        /// Solids by how deep the bed has worn where they are exposed (their depth below
+        /// the solid's surface as sampled); other phases in their own colours.
+        ErodedDepth => "eroded_depth",
     }
 }
 

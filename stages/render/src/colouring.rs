@@ -64,9 +64,13 @@ pub fn splats_from_frame_facing(frame: &Frame, settings: &RenderSettings, eye: V
             ColorBy::Speed => Some(p.velocity[i].length()),
             ColorBy::Pressure => Some(p.pressure[i]),
             ColorBy::Density => Some(p.density[i]),
+            ColorBy::ErodedDepth => Some(p.depth.get(i).copied().unwrap_or(0.0)),
         }
     };
-    let colored = |i: usize| p.phase[i].is_dynamic();
+    let colored = |i: usize| match settings.color_by {
+        ColorBy::ErodedDepth => p.phase[i] == Phase::Solid,
+        _ => p.phase[i].is_dynamic(),
+    };
     let (lo, hi) = match settings.color_range {
         Some([a, b]) => (a, b),
         None => {
@@ -79,7 +83,7 @@ pub fn splats_from_frame_facing(frame: &Frame, settings: &RenderSettings, eye: V
                 lo = lo.min(v);
                 hi = hi.max(v);
             }
-            if settings.color_by == ColorBy::Speed {
+            if matches!(settings.color_by, ColorBy::Speed | ColorBy::ErodedDepth) {
                 lo = 0.0;
             }
             (lo, hi)
@@ -188,6 +192,30 @@ mod tests {
         assert_eq!(
             splats_from_frame(&frame(&p), &fixed).colors[1],
             viridis(0.5)
+        );
+    }
+
+    #[test]
+    fn eroded_depth_colours_solids_only_from_zero() {
+        let mut p = particles();
+        p.push(Vec3A::new(0.0, 2.0, 0.0), Vec3A::ZERO, 1.0, Phase::Solid);
+        p.depth[2] = 0.0;
+        p.depth[4] = 0.05;
+        let s = RenderSettings {
+            color_by: ColorBy::ErodedDepth,
+            ..Default::default()
+        };
+        let out = splats_from_frame_facing(&frame(&p), &s, Vec3::new(0.0, 0.0, 10.0));
+        assert_eq!(out.colors[0], s.colors.fluid, "fluid keeps its colour");
+        assert_eq!(
+            out.colors[2],
+            viridis(0.0),
+            "an unworn surface is the low end"
+        );
+        assert_eq!(
+            out.colors[3],
+            viridis(1.0),
+            "the deepest wear is the high end"
         );
     }
 }

@@ -15,6 +15,7 @@ pub mod kernels;
 pub mod neighbors;
 pub mod pressure;
 pub mod setup;
+pub mod solid_depth;
 mod solver;
 pub mod validation;
 mod world_build;

@@ -62,10 +62,12 @@ pub fn build_world(setup: &SphSetup, solids: &[PointCloud]) -> Result<World> {
     }
     for (cloud, spec) in solids.iter().zip(&p.scene.solids) {
         let m = spec.material.density * volume;
+        let depth = crate::solid_depth::depth_below_surface(&cloud.positions, s);
         for (i, &x) in cloud.positions.iter().enumerate() {
             particles.push(x.into(), Vec3A::ZERO, m, Phase::Solid);
             let last = particles.len() - 1;
             particles.sediment[last] = m * spec.material.erodible_fraction.clamp(0.0, 1.0);
+            particles.depth[last] = depth[i];
             if let Some(n) = cloud.normals.get(i) {
                 particles.normal[last] = (*n).into();
             }

@@ -177,4 +177,8 @@ fn settle(p: &mut Particles, i: usize, psi: f32) {
     p.traction[i] = Vec3A::ZERO;
     p.psi[i] = psi;
     p.sediment[i] = p.mass[i];
+    // New surface: nothing has worn away above a deposited grain.
+    if let Some(d) = p.depth.get_mut(i) {
+        *d = 0.0;
+    }
 }
