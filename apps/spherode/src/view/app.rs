@@ -61,8 +61,9 @@ pub struct LiveApp<'r> {
     views: Vec<View>,
     renderer_names: Vec<String>,
     renderers: HashMap<String, Box<dyn Renderer>>,
-    /// The camera all views share, and where it started.
+    /// The camera all views share.
     pub orbit: Orbit,
+    /// Where it started (Home goes back there).
     pub(super) home: Orbit,
     bounds: Aabb,
     playing: bool,
@@ -115,8 +116,16 @@ impl<'r> LiveApp<'r> {
         let bounds = first.scene.domain;
         let fov = first.render.as_ref().map_or(40.0, |r| r.fov);
         let first_view = layout::split(views.len(), opts.width.max(64), opts.height.max(64))[0];
-        let orbit = match first.render.as_ref().and_then(|r| r.camera) {
-            Some(c) => Orbit::looking(c.eye, c.target, c.fov),
+        let orbit = match first.render.as_ref().and_then(|r| r.camera.map(|c| (c, r))) {
+            Some((c, r)) => {
+                // A view narrower than the pipeline's frames stands back until it shows as
+                // much across.
+                let mut o = Orbit::looking(c.eye, c.target, c.fov);
+                let framed = r.width.max(1) as f32 / r.height.max(1) as f32;
+                let here = first_view.2 as f32 / first_view.3.max(1) as f32;
+                o.distance *= (framed / here).max(1.0);
+                o
+            }
             None => Orbit::fit_view(&bounds, fov, first_view.2, first_view.3),
         };
         LiveApp {
