@@ -4,17 +4,67 @@
 //! error, never a panic (a panic fails the property).
 //!
 //! `cargo test -p spherode-tests --test fuzz_readers` runs 64 cases per reader (seconds);
-//! `PROPTEST_CASES=100000 cargo test --release -p spherode-tests --test fuzz_readers` runs a
-//! long campaign (proptest keeps failing inputs in `proptest-regressions/`).
+//! `SPHERODE_FUZZ_SECONDS=60 cargo test -p spherode-tests --test fuzz_readers` keeps each
+//! reader going for a minute (what `.ci/run` does), and longer budgets run longer campaigns.
+//! Each test prints how many cases it ran; a failure panics with the shrunk input.
 
 use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
 
+/// Cases per batch (`PROPTEST_CASES`, 64 by default).
 fn cases() -> u32 {
     std::env::var("PROPTEST_CASES")
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(64)
+}
+
+/// How long each reader is fuzzed (`SPHERODE_FUZZ_SECONDS`); without it, one batch.
+fn budget() -> Option<Duration> {
+    std::env::var("SPHERODE_FUZZ_SECONDS")
+        .ok()
+        .and_then(|v| v.parse::<f64>().ok())
+        .filter(|s| s.is_finite() && *s > 0.0)
+        .map(Duration::from_secs_f64)
+}
+
+/// Runs `test` on inputs from `strategy` in batches of `batch` until the time budget is spent
+/// (one batch without one); a panicking case fails with proptest's shrunk input.
+fn fuzz<S: Strategy>(name: &str, batch: u32, strategy: S, test: impl Fn(S::Value)) {
+    let start = Instant::now();
+    let config = Config {
+        cases: batch,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    let mut total = 0u64;
+    for round in 0u64.. {
+        // A runner counts its cases: each batch gets a fresh one, seeded by its round (the
+        // same campaign every time, so a failure found once is found again).
+        let mut seed = [0u8; 32];
+        seed[..8].copy_from_slice(&round.to_le_bytes());
+        seed[8..16].copy_from_slice(&(name.len() as u64).to_le_bytes());
+        let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &seed);
+        let mut runner = TestRunner::new_with_rng(config.clone(), rng);
+        if let Err(e) = runner.run(&strategy, |v| {
+            test(v);
+            Ok(())
+        }) {
+            panic!("{name}: {e}");
+        }
+        total += batch as u64;
+        match budget() {
+            Some(b) if start.elapsed() < b => continue,
+            _ => break,
+        }
+    }
+    eprintln!(
+        "{name}: {total} cases in {:.1} s, none failed",
+        start.elapsed().as_secs_f64()
+    );
 }
 
 /// One edit to a byte string.
@@ -84,11 +134,9 @@ fn stl() -> Vec<u8> {
 
 const PLY_MESH: &str = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, ..ProptestConfig::default() })]
-
-    #[test]
-    fn mesh_readers_never_panic(which in 0usize..3, e in edits()) {
+#[test]
+fn mesh_readers_never_panic() {
+    fuzz("mesh readers", cases(), (0usize..3, edits()), |(which, e)| {
         let seed: Vec<u8> = match which {
             0 => OBJ.as_bytes().to_vec(),
             1 => stl(),
@@ -96,25 +144,30 @@ proptest! {
         };
         let name = ["m.obj", "m.stl", "m.ply"][which];
         let _ = spherode_sampling::parse_mesh(&mutate(&seed, &e), Path::new(name));
-    }
+    });
+}
 
-    #[test]
-    fn noise_is_no_mesh_and_no_panic(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {
+#[test]
+fn noise_is_no_mesh_and_no_panic() {
+    let noise = proptest::collection::vec(any::<u8>(), 0..512);
+    fuzz("noise as a mesh", cases(), noise, |bytes| {
         for name in ["n.obj", "n.stl", "n.ply", "n"] {
             let _ = spherode_sampling::parse_mesh(&bytes, Path::new(name));
         }
-    }
+    });
+}
 
-    #[test]
-    fn pipeline_reader_never_panics(e in edits()) {
-        let seed = std::fs::read(spherode_tests::root_file("pipelines/dam_break.ron")).unwrap();
+#[test]
+fn pipeline_reader_never_panics() {
+    let seed = std::fs::read(spherode_tests::root_file("pipelines/dam_break.ron")).unwrap();
+    fuzz("pipeline reader", cases(), edits(), |e| {
         let bytes = mutate(&seed, &e);
         if let Ok(text) = std::str::from_utf8(&bytes) {
             if let Ok(p) = spherode_core::pipeline::parse_pipeline(text, Path::new("fuzz.ron")) {
                 let _ = spherode_core::pipeline::validate_physics(&p);
             }
         }
-    }
+    });
 }
 
 /// A small binary particle snapshot and point cloud written by the exporters, as seeds.
@@ -156,12 +209,10 @@ fn snapshot_seeds() -> (Vec<u8>, Vec<u8>) {
     )
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, ..ProptestConfig::default() })]
-
-    #[test]
-    fn ply_readers_never_panic(which in 0usize..2, e in edits()) {
-        let (snapshot, cloud) = snapshot_seeds();
+#[test]
+fn ply_readers_never_panic() {
+    let (snapshot, cloud) = snapshot_seeds();
+    fuzz("PLY readers", cases(), (0usize..2, edits()), |(which, e)| {
         let path = scratch(&format!("fuzz_{which}.ply"));
         if which == 0 {
             std::fs::write(&path, mutate(&snapshot, &e)).unwrap();
@@ -170,7 +221,7 @@ proptest! {
             std::fs::write(&path, mutate(&cloud, &e)).unwrap();
             let _ = spherode_export::read_cloud_ply(&path);
         }
-    }
+    });
 }
 
 /// A checkpoint of a few steps of a small dam break, as the seed.
@@ -191,15 +242,14 @@ fn checkpoint_seed() -> Vec<u8> {
     std::fs::read(dir.join(spherode_run::checkpoint::FILE)).unwrap()
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: cases() / 4 + 1, failure_persistence: None, ..ProptestConfig::default() })]
-
-    #[test]
-    fn checkpoint_reader_never_panics(e in edits()) {
-        let seed = checkpoint_seed();
-        let dir = scratch("fuzz_checkpoint");
-        std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(dir.join(spherode_run::checkpoint::FILE), mutate(&seed, &e)).unwrap();
+#[test]
+fn checkpoint_reader_never_panics() {
+    static SEED: OnceLock<Vec<u8>> = OnceLock::new();
+    let seed = SEED.get_or_init(checkpoint_seed);
+    let dir = scratch("fuzz_checkpoint");
+    std::fs::create_dir_all(&dir).unwrap();
+    fuzz("checkpoint reader", cases() / 4 + 1, edits(), |e| {
+        std::fs::write(dir.join(spherode_run::checkpoint::FILE), mutate(seed, &e)).unwrap();
         let _ = spherode_run::checkpoint::load(&dir);
-    }
+    });
 }
