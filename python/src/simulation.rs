@@ -193,8 +193,10 @@ impl PySimulation {
 
     /// Every particle (walls included) as a dict of new numpy arrays: `position` and
     /// `velocity` (N, 3) float32, `density` and `pressure` (N,) float32, `mass` (N,) float32,
-    /// `phase` (N,) uint8 (0 fluid, 1 solid, 2 sediment, 3 boundary), `id` (N,) uint32.
-    /// Order follows the solver's spatial sort; `id` is stable across steps.
+    /// `phase` (N,) uint8 (0 fluid, 1 solid, 2 sediment, 3 boundary), `id` (N,) uint32,
+    /// `eroded_depth` (N,) float32 (a solid particle's depth below its solid's surface as
+    /// sampled: where it is exposed, how deep the bed has worn). Order follows the solver's
+    /// spatial sort; `id` is stable across steps.
     #[getter]
     fn particles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let mut sim = self.lock();
@@ -211,6 +213,12 @@ impl PySimulation {
         let phase: Vec<u8> = p.phase.iter().map(|&ph| ph as u8).collect();
         d.set_item("phase", phase.into_pyarray(py))?;
         d.set_item("id", p.id.clone().into_pyarray(py))?;
+        let depth = if p.depth.len() == p.len() {
+            p.depth.clone()
+        } else {
+            vec![0.0; p.len()]
+        };
+        d.set_item("eroded_depth", depth.into_pyarray(py))?;
         Ok(d)
     }
 

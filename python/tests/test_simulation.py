@@ -45,7 +45,7 @@ def test_particles_and_metrics(dam_break):
     assert p["position"].shape == (n, 3) and p["position"].dtype == np.float32
     assert p["velocity"].shape == (n, 3)
     for k, dt in [("density", np.float32), ("pressure", np.float32), ("phase", np.uint8),
-                  ("id", np.uint32)]:
+                  ("id", np.uint32), ("eroded_depth", np.float32)]:
         assert p[k].shape == (n,) and p[k].dtype == dt, k
     assert sorted(p["id"].tolist()) == list(range(n))
     m = sim.metrics

@@ -93,14 +93,26 @@ pub fn run(args: &RunArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()
         return Ok(());
     }
     let interrupted = Arc::new(AtomicBool::new(false));
+    let running = Arc::new(AtomicBool::new(false));
     {
-        let flag = interrupted.clone();
+        let (flag, running) = (interrupted.clone(), running.clone());
         // A second handler cannot be installed (compare installs one too); the first stays.
-        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+        // Before the first step there is nothing to checkpoint: set-up (sampling, building
+        // and settling the world) stops at once, leaving only complete files behind (every
+        // write is atomic).
+        let _ = ctrlc::set_handler(move || {
+            if running.load(Ordering::SeqCst) {
+                flag.store(true, Ordering::SeqCst);
+            } else {
+                eprintln!("interrupted during set-up; nothing was simulated");
+                std::process::exit(crate::exit::INTERRUPTED.into());
+            }
+        });
     }
 
     let setup = Instant::now();
     let mut sim = Simulation::new(pipeline, reg, &out, resume)?;
+    running.store(true, Ordering::SeqCst);
     if let Some(w) = &sim.renderer_warning {
         eprintln!("warning: {w}");
     }

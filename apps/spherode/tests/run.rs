@@ -164,6 +164,46 @@ fn ctrl_c_writes_a_checkpoint_and_exits_130() {
     assert!(!out.join("checkpoint.json.tmp").exists());
 }
 
+/// Ctrl-C while the world is being set up (here: settled for far longer than anyone waits)
+/// stops at once with 130 instead of being ignored until the first step.
+#[test]
+fn ctrl_c_during_set_up_exits_130_at_once() {
+    let d = dir("ctrlc_setup");
+    let pipeline = write_pipeline(&d);
+    let out = d.join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_spherode"))
+        .args([
+            "-q",
+            "run",
+            &pipeline,
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "scene.settle=1000",
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let pid = child.id().to_string();
+    let sent = std::time::Instant::now();
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{:?}", o.status);
+    assert!(
+        sent.elapsed() < std::time::Duration::from_secs(10),
+        "took {:?} to stop",
+        sent.elapsed()
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("interrupted during set-up"), "{err}");
+    assert!(!out.join("metrics.csv").exists());
+}
+
 #[test]
 fn blow_up_stops_with_step_and_particle() {
     let d = dir("blowup");

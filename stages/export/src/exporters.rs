@@ -114,7 +114,7 @@ impl Exporter for VtkExporter {
 pub fn register_builtin(reg: &mut Registry) {
     reg.builtin::<ExporterKind>(
         "ply",
-        "particle snapshots as PLY (x y z vx vy vz density pressure phase id) in particles/",
+        "particle snapshots as PLY (x y z vx vy vz density pressure eroded_depth phase id) in particles/",
         |params| {
             let params = parse_params::<SnapshotParams>("exporter", "ply", params)?;
             Ok(Box::new(PlyExporter { params }))

@@ -1,6 +1,8 @@
-//! Particle snapshots as PLY: `x y z vx vy vz density pressure` floats, `phase` uchar and
-//! `id` uint, one file per output frame, readable by ParaView, Blender and Python alike. The
-//! id stays with a particle while the solver reorders them, so frames can be matched up.
+//! Particle snapshots as PLY: `x y z vx vy vz density pressure eroded_depth` floats, `phase`
+//! uchar and `id` uint, one file per output frame, readable by ParaView, Blender and Python
+//! alike. The id stays with a particle while the solver reorders them, so frames can be
+//! matched up; `eroded_depth` is a solid particle's depth below its solid's surface as sampled
+//! (where erosion has exposed it, how deep the bed has worn), and may be absent in older files.
 
 use crate::ply_common::{has_property, header, read_ply, write_ply};
 use glam::Vec3A;
@@ -10,12 +12,25 @@ use std::path::Path;
 
 #[derive(Debug, Clone, Copy, Default)]
 struct ParticleRecord {
-    f: [f32; 8],
+    f: [f32; 9],
     phase: u8,
     id: u32,
 }
 
-const FLOATS: [&str; 8] = ["x", "y", "z", "vx", "vy", "vz", "density", "pressure"];
+const FLOATS: [&str; 9] = [
+    "x",
+    "y",
+    "z",
+    "vx",
+    "vy",
+    "vz",
+    "density",
+    "pressure",
+    "eroded_depth",
+];
+
+/// The floats a file must have (`eroded_depth` came later).
+const REQUIRED: usize = 8;
 
 impl PropertyAccess for ParticleRecord {
     fn new() -> Self {
@@ -86,6 +101,7 @@ pub fn write_particles_ply(
                 v.z,
                 particles.density[i],
                 particles.pressure[i],
+                particles.depth.get(i).copied().unwrap_or(0.0),
             ],
             phase: particles.phase[i].code(),
             id: particles.id[i],
@@ -99,7 +115,7 @@ pub fn write_particles_ply(
 /// the file.
 pub fn read_particles_ply(path: &Path) -> Result<Particles> {
     let (h, items) = read_ply::<ParticleRecord>(path, "vertex")?;
-    for name in FLOATS.iter().chain(&["phase"]) {
+    for name in FLOATS[..REQUIRED].iter().chain(&["phase"]) {
         if !has_property(&h, "vertex", name) {
             return Err(Error::parse(
                 Location::file(path),
@@ -116,11 +132,12 @@ pub fn read_particles_ply(path: &Path) -> Result<Particles> {
                 format!("particle {i} has unknown phase code {}", r.phase),
             )
         })?;
-        let [x, y, z, vx, vy, vz, density, pressure] = r.f;
+        let [x, y, z, vx, vy, vz, density, pressure, depth] = r.f;
         out.push(Vec3A::new(x, y, z), Vec3A::new(vx, vy, vz), 0.0, phase);
         let last = out.len() - 1;
         out.density[last] = density;
         out.pressure[last] = pressure;
+        out.depth[last] = depth;
         if has_id {
             out.id[last] = r.id;
         }

@@ -99,6 +99,14 @@ pub fn write_particles_vtp(
             components: 1,
             data: keep.iter().map(|&i| particles.pressure[i]).collect(),
         },
+        Array::F32 {
+            name: "eroded_depth",
+            components: 1,
+            data: keep
+                .iter()
+                .map(|&i| particles.depth.get(i).copied().unwrap_or(0.0))
+                .collect(),
+        },
         Array::U8 {
             name: "phase",
             data: keep.iter().map(|&i| particles.phase[i].code()).collect(),
@@ -258,12 +266,18 @@ pub fn read_particles_vtp(path: &Path) -> Result<Particles> {
         true => array("id")?,
         false => (0..n).map(|i| i as f64).collect(),
     };
+    // Likewise frames from before the eroded depth: zero.
+    let depth = match xml.contains("Name=\"eroded_depth\"") {
+        true => array("eroded_depth")?,
+        false => vec![0.0; n],
+    };
     let lengths = [
         pos.len(),
         vel.len(),
         3 * p.len(),
         3 * phase.len(),
         3 * id.len(),
+        3 * depth.len(),
     ];
     if lengths.iter().any(|&l| l != 3 * n) {
         return Err(bad("arrays differ in length".into()));
@@ -277,6 +291,7 @@ pub fn read_particles_vtp(path: &Path) -> Result<Particles> {
         out.density[i] = rho[i] as f32;
         out.pressure[i] = p[i] as f32;
         out.id[i] = id[i] as u32;
+        out.depth[i] = depth[i] as f32;
     }
     Ok(out)
 }

@@ -96,6 +96,9 @@ fn particles() -> Particles {
         );
         p.density[i] = 1000.0 + f;
         p.pressure[i] = -5.0 * f;
+        if phases[i % 4] == Phase::Solid {
+            p.depth[i] = 0.001 * f;
+        }
     }
     // As the solver does along its spatial sort: ids no longer equal indices.
     let order: Vec<u32> = (0..40).map(|i| (i * 7) % 40).collect();
@@ -111,6 +114,7 @@ fn without_walls(p: &Particles) -> Particles {
         out.density[k] = p.density[i];
         out.pressure[k] = p.pressure[i];
         out.id[k] = p.id[i];
+        out.depth[k] = p.depth[i];
     }
     out
 }
