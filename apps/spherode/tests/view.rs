@@ -321,3 +321,38 @@ fn a_solver_setting_applies_live_and_a_scene_setting_restarts_the_run() {
     assert_eq!(steps(&s), Some(15));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn scripting_flags_and_too_many_variants_are_refused_before_a_window_opens() {
+    let dir = fresh_dir("view", "refusals");
+    let pipeline = root().join("pipelines/bench_32k.ron");
+    let run = |extra: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_spherode"))
+            .arg("view")
+            .arg(&pipeline)
+            .args(extra)
+            .current_dir(&dir)
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .expect("spherode runs");
+        common::refused(&out)
+    };
+    assert!(run(&["--keys", "r"]).contains("give --frames N too"));
+    assert!(run(&["--steps-per-frame", "2"]).contains("give --frames N too"));
+    assert!(run(&["--frames", "2", "--keys", "zz"]).contains("unknown key 'zz'"));
+    let five = run(&["--vary", "sph.viscosity=1,2,3,4,5"]);
+    assert!(
+        five.contains("5 variants; a window shows at most 4"),
+        "{five}"
+    );
+    // A run folder or a cloud is played as it is: no scripting.
+    let out = Command::new(env!("CARGO_BIN_EXE_spherode"))
+        .arg("view")
+        .arg(&dir)
+        .args(["--frames", "2"])
+        .output()
+        .expect("spherode runs");
+    assert!(common::refused(&out).contains("need a pipeline (.ron)"));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -40,7 +40,8 @@ pub struct ViewArgs {
     /// Variants side by side (as `compare` takes it; up to four views in all).
     #[arg(long = "vary", value_name = "KEY=V1,V2,...")]
     pub vary: Vec<String>,
-    /// Scripted mode: draw this many frames, save `--screenshot`, exit.
+    /// Scripted mode: draw this many frames (the simulation advancing), save `--screenshot`
+    /// and its sidecar, print one line, exit (0, or 1 when a variant blew up).
     #[arg(long)]
     pub frames: Option<u64>,
     /// Where the scripted mode saves its last frame (PNG, with a JSON sidecar of the
@@ -52,8 +53,8 @@ pub struct ViewArgs {
     /// `:set KEY=VALUE` lines, comma-separated (`--keys "r,c"`, `--keys "-,-,:set sph.viscosity=0.02"`).
     #[arg(long, default_value = "", allow_hyphen_values = true)]
     pub keys: String,
-    /// Scripted lockstep: every frame waits for this many more steps of every variant, so
-    /// the picture does not depend on the machine's speed.
+    /// Scripted lockstep: every frame waits for this many more steps of the first variant
+    /// (the others step to its time), so the picture does not depend on the machine's speed.
     #[arg(long)]
     pub steps_per_frame: Option<u64>,
     /// Threads the simulation steps with (default: every core but one, so the window keeps
@@ -115,6 +116,9 @@ fn live(args: &ViewArgs, reg: &mut Registry) -> anyhow::Result<()> {
     let keys = keys::parse_script(&args.keys)?;
     if !keys.is_empty() && args.frames.is_none() {
         anyhow::bail!("--keys scripts a run: give --frames N too");
+    }
+    if args.steps_per_frame.is_some() && args.frames.is_none() {
+        anyhow::bail!("--steps-per-frame paces the scripted mode: give --frames N too");
     }
     if args.frames == Some(0) {
         anyhow::bail!("--frames must be at least 1");
