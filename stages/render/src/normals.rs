@@ -19,13 +19,20 @@ pub(crate) struct Grid<'a> {
     order: Vec<u32>,
 }
 
+/// Shells of cells searched before falling back to a scan of every point (a shell of radius
+/// r has (2r + 1)³ − (2r − 1)³ cells).
+const MAX_RING: i32 = 8;
+
 impl<'a> Grid<'a> {
     /// A grid whose cells hold a few points each, assuming the points sample a surface.
     pub(crate) fn new(points: &'a [Vec3]) -> Self {
         let b = spherode_core::Aabb::from_points(points.iter());
         let s = b.size();
         let area = (s.x * s.y + s.y * s.z + s.z * s.x).max(1e-12);
-        let spacing = (area / points.len().max(1) as f32).sqrt();
+        let n = points.len().max(1) as f32;
+        // A surface's spacing, or a curve's when the points lie (nearly) on a line, whose
+        // bounding box has no area to speak of.
+        let spacing = (area / n).sqrt().max(s.max_element() / n);
         let cell = (2.0 * spacing).max(s.max_element() * 1e-4).max(1e-6);
         let key = |p: Vec3| ((p - b.min) / cell).floor().as_ivec3();
         let mut keyed: Vec<(IVec3, u32)> = points
@@ -57,7 +64,22 @@ impl<'a> Grid<'a> {
         let p = self.points[i];
         let c = ((p - self.origin) / self.cell).floor().as_ivec3();
         let k = k.min(self.points.len());
-        for ring in 0i32..64 {
+        for ring in 0i32.. {
+            if ring > MAX_RING {
+                // Far sparser here than the grid assumed: look at every point instead of
+                // ever larger shells of empty cells.
+                out.clear();
+                for (j, q) in self.points.iter().enumerate() {
+                    let d = (*q - p).length_squared();
+                    let j = j as u32;
+                    if out.len() < k || d < out[k - 1].0 {
+                        let at = out.partition_point(|&(od, oj)| (od, oj) < (d, j));
+                        out.insert(at, (d, j));
+                        out.truncate(k);
+                    }
+                }
+                return;
+            }
             for dz in -ring..=ring {
                 for dy in -ring..=ring {
                     for dx in -ring..=ring {
@@ -177,6 +199,19 @@ mod tests {
         for (p, nrm) in pts.iter().zip(&normals) {
             assert!(nrm.dot(p.normalize()) > 0.99, "{p} {nrm}");
         }
+    }
+
+    /// 200 points on a line used to take 40 s (shell after shell of empty cells): the grid
+    /// now sizes its cells by the line's spacing, so each point's neighbours lie a cell or two
+    /// away.
+    #[test]
+    fn collinear_points_get_normals_across_the_line() {
+        let pts: Vec<Vec3> = (0..200).map(|i| Vec3::new(i as f32 * 0.01, 0.0, 0.0)).collect();
+        let grid = Grid::new(&pts);
+        assert!(grid.cell >= 0.01, "cell {} for a spacing of 0.01", grid.cell);
+        let n = estimate_normals(&pts, 8);
+        assert_eq!(n.len(), 200);
+        assert!(n.iter().all(|v| v.is_finite() && v.x.abs() < 1e-3), "normals across the line");
     }
 
     #[test]
