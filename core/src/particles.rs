@@ -196,6 +196,23 @@ impl Particles {
             .sum()
     }
 
+    /// How deep the bed has worn at solid particle `i` (m), for colouring and export: its
+    /// depth below the solid's surface as sampled plus the share of its own cell worn away
+    /// (1 − erodible mass left / mass, times `spacing`) once it has started to wear, and 0
+    /// while its erodible mass is whole (untouched surface, and interior particles that show
+    /// between the surface's splats). A material with `erodible_fraction` < 1 starts below
+    /// whole, so every particle of it counts as worn. 0 for other phases.
+    pub fn eroded_depth(&self, i: usize, spacing: f32) -> f32 {
+        if self.phase[i] != Phase::Solid || !(self.mass[i] > 0.0) {
+            return 0.0;
+        }
+        let left = self.sediment[i] / self.mass[i];
+        if left >= 1.0 {
+            return 0.0;
+        }
+        self.depth.get(i).copied().unwrap_or(0.0) + (1.0 - left.max(0.0)) * spacing
+    }
+
     /// Largest speed among moving particles (m/s).
     pub fn max_speed(&self) -> f32 {
         (0..self.len())

@@ -64,7 +64,7 @@ pub fn splats_from_frame_facing(frame: &Frame, settings: &RenderSettings, eye: V
             ColorBy::Speed => Some(p.velocity[i].length()),
             ColorBy::Pressure => Some(p.pressure[i]),
             ColorBy::Density => Some(p.density[i]),
-            ColorBy::ErodedDepth => Some(p.depth.get(i).copied().unwrap_or(0.0)),
+            ColorBy::ErodedDepth => Some(p.eroded_depth(i, frame.spacing)),
         }
     };
     let colored = |i: usize| match settings.color_by {
@@ -199,8 +199,14 @@ mod tests {
     fn eroded_depth_colours_solids_only_from_zero() {
         let mut p = particles();
         p.push(Vec3A::new(0.0, 2.0, 0.0), Vec3A::ZERO, 1.0, Phase::Solid);
-        p.depth[2] = 0.0;
+        p.push(Vec3A::new(0.0, 3.0, 0.0), Vec3A::ZERO, 1.0, Phase::Solid);
+        // Particle 2: untouched surface; 4: exposed 0.05 m deep and worn through half its
+        // cell (0.1 m); 5: deep inside, whole (it only shows between splats).
+        p.sediment[2] = 1.0;
         p.depth[4] = 0.05;
+        p.sediment[4] = 0.5;
+        p.depth[5] = 0.2;
+        p.sediment[5] = 1.0;
         let s = RenderSettings {
             color_by: ColorBy::ErodedDepth,
             ..Default::default()
