@@ -125,6 +125,7 @@ pub fn run(
         clock,
         pipeline: pipeline.clone(),
         sim: None,
+        play: playing,
         state: if playing {
             RunState::Running
         } else {
@@ -191,6 +192,8 @@ struct Worker<'a> {
     /// The pipeline of the current run (with every `:set` so far).
     pipeline: Pipeline,
     sim: Option<Simulation>,
+    /// Whether the window wants free stepping (space), whatever the run's state now.
+    play: bool,
     state: RunState,
     notice: Option<String>,
     served: u64,
@@ -217,14 +220,21 @@ impl Worker<'_> {
             Ok(sim) => {
                 self.sim = Some(sim);
                 self.pipeline = p;
-                if matches!(self.state, RunState::Finished | RunState::Failed(_)) {
-                    self.state = RunState::Paused;
-                }
+                self.state = self.resumed();
             }
             Err(e) => self.fail(format!(
                 "building the run: {}",
                 crate::exit::message(&anyhow::Error::from(e))
             )),
+        }
+    }
+
+    /// The state a run that can step again takes: what the window last asked for.
+    fn resumed(&self) -> RunState {
+        if self.play {
+            RunState::Running
+        } else {
+            RunState::Paused
         }
     }
 
@@ -262,11 +272,13 @@ impl Worker<'_> {
     fn handle(&mut self, id: u64, cmd: Command) {
         match cmd {
             Command::Play => {
+                self.play = true;
                 if self.state == RunState::Paused {
                     self.state = RunState::Running;
                 }
             }
             Command::Pause => {
+                self.play = false;
                 if self.state == RunState::Running {
                     self.state = RunState::Paused;
                 }
@@ -286,12 +298,7 @@ impl Worker<'_> {
             }
             Command::Restart => {
                 let p = self.pipeline.clone();
-                let playing = self.state == RunState::Running;
-                self.state = RunState::Paused;
                 self.restart(p);
-                if playing && self.state == RunState::Paused {
-                    self.state = RunState::Running;
-                }
                 self.notice = Some("restarted".into());
             }
             Command::Set(sets) => self.set(&sets),
@@ -322,7 +329,7 @@ impl Worker<'_> {
                 }
                 self.pipeline = p;
                 if self.state == RunState::Finished {
-                    self.state = RunState::Paused;
+                    self.state = self.resumed();
                 }
                 self.notice = Some(format!("{what}: applied"));
             }
@@ -352,12 +359,7 @@ impl Worker<'_> {
                 }
             }
             Reach::Solver | Reach::World => {
-                let playing = self.state == RunState::Running;
-                self.state = RunState::Paused;
                 self.restart(p);
-                if playing && self.state == RunState::Paused {
-                    self.state = RunState::Running;
-                }
                 self.notice = Some(if reach == Reach::World {
                     format!("{what}: needs a new world, the run restarted")
                 } else {
