@@ -280,6 +280,8 @@ impl PySimulation {
 
     /// Continues the run saved in the folder `path` (by `checkpoint`, or by `spherode run`
     /// on Ctrl-C or `run.checkpoint_every`), with its `pipeline.ron` unless `pipeline` is given.
+    /// Either must be the pipeline the checkpoint was written with (its hash is recorded; only
+    /// `run.duration` and `run.max_steps` may differ): another raises `SpherodeError`.
     #[staticmethod]
     #[pyo3(signature = (path, pipeline=None))]
     fn resume(
@@ -297,6 +299,7 @@ impl PySimulation {
         };
         p.load_plugins()?;
         let c = checkpoint::load(&path).map_err(errors::run)?;
+        checkpoint::check_pipeline(&c, &p.inner, &path).map_err(errors::run)?;
         let inner: Pipeline = p.inner.clone();
         let sim = py
             .allow_threads(|| Simulation::resume_without_outputs(inner, &crate::registry(), c))

@@ -82,6 +82,10 @@ def test_checkpoint_resume_is_bit_exact(dam_break, tmp_path):
     assert a.time == b.time
     with pytest.raises(FileNotFoundError):
         spherode.Simulation.resume(tmp_path / "nowhere", dam_break)
+    # Another pipeline than the checkpoint's is refused; a longer duration is not.
+    with pytest.raises(spherode.SpherodeError, match="another pipeline"):
+        spherode.Simulation.resume(tmp_path / "ck", dam_break.with_set({"sph.viscosity": 0.5}))
+    spherode.Simulation.resume(tmp_path / "ck", dam_break.with_set({"run.duration": 9.0}))
 
 
 def test_blow_up_raises_blowup_with_step_time_particle(dam_break):
