@@ -117,7 +117,8 @@ pub struct Snapshot {
 /// The one-slot mailbox between a simulation thread and the window.
 pub struct Mailbox {
     slot: Mutex<Option<Arc<Snapshot>>>,
-    /// The id of the latest snapshot's `served`, kept after the slot is emptied.
+    /// The id of the latest snapshot's `served`, kept after the slot is emptied; `u64::MAX`
+    /// once the thread has ended (nothing more will come).
     served: Mutex<u64>,
     ready: Condvar,
     wake: Box<dyn Fn() + Send + Sync>,
@@ -142,6 +143,9 @@ impl Mailbox {
     /// Puts `snap` in the slot (replacing any the window has not taken) and wakes the window.
     pub fn deliver(&self, snap: Snapshot) {
         let served = snap.served;
+        if self.served.lock().is_ok_and(|s| *s == u64::MAX) {
+            return;
+        }
         if let Ok(mut s) = self.slot.lock() {
             *s = Some(Arc::new(snap));
         }
@@ -150,6 +154,14 @@ impl Mailbox {
         }
         self.ready.notify_all();
         (self.wake)();
+    }
+
+    /// Marks the thread as gone, so [`wait_served`](Self::wait_served) stops waiting.
+    pub fn close(&self) {
+        if let Ok(mut s) = self.served.lock() {
+            *s = u64::MAX;
+        }
+        self.ready.notify_all();
     }
 
     /// Takes the latest snapshot, if a new one arrived.

@@ -137,6 +137,11 @@ pub fn run(
         since: (0, spherode_core::PhaseTimes::default()),
         ms: PhaseMs::default(),
     };
+    let _farewell = Farewell {
+        index,
+        clock,
+        mailbox,
+    };
     w.restart(pipeline);
     w.publish();
     loop {
@@ -177,9 +182,24 @@ pub fn run(
             }
         }
     }
-    clock.set(index, f64::INFINITY);
-    if index == 0 {
-        clock.set_lead(0, w.time(), true);
+}
+
+/// Whatever ends a simulation thread (its loop, or a bug unwinding through it), nobody is
+/// left waiting for it: its clock entry stops holding others back, the followers stop
+/// waiting for a leader, and a scripted window stops waiting for its snapshots.
+struct Farewell<'a> {
+    index: usize,
+    clock: &'a Clock,
+    mailbox: &'a Mailbox,
+}
+
+impl Drop for Farewell<'_> {
+    fn drop(&mut self) {
+        self.clock.set(self.index, f64::INFINITY);
+        if self.index == 0 {
+            self.clock.set_lead(0, 0.0, true);
+        }
+        self.mailbox.close();
     }
 }
 
