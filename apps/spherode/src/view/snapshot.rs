@@ -181,3 +181,44 @@ impl Mailbox {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    fn snap(served: u64) -> Snapshot {
+        Snapshot {
+            particles: Arc::new(Particles::default()),
+            spacing: 0.1,
+            figures: Figures::default(),
+            state: RunState::Paused,
+            notice: None,
+            served,
+        }
+    }
+
+    #[test]
+    fn the_mailbox_keeps_the_latest_wakes_and_answers_waits() {
+        let wakes = Arc::new(AtomicUsize::new(0));
+        let w = wakes.clone();
+        let m = Mailbox::new(Box::new(move || {
+            w.fetch_add(1, Ordering::SeqCst);
+        }));
+        assert!(m.is_empty() && m.take().is_none());
+        m.deliver(snap(1));
+        m.deliver(snap(2));
+        assert_eq!(wakes.load(Ordering::SeqCst), 2);
+        assert_eq!(m.take().map(|s| s.served), Some(2), "the latest wins");
+        assert!(m.is_empty());
+        assert!(m.wait_served(2, Duration::from_millis(1)));
+        assert!(!m.wait_served(3, Duration::from_millis(5)), "times out");
+        m.close();
+        assert!(
+            m.wait_served(3, Duration::from_millis(1)),
+            "a closed box waits no more"
+        );
+        m.deliver(snap(4));
+        assert!(m.take().is_none(), "nothing arrives after close");
+    }
+}

@@ -423,3 +423,34 @@ impl Worker<'_> {
         });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_clock_holds_back_only_the_variant_ahead() {
+        let c = Clock::new(3);
+        assert!(!c.ahead(0, 5.0), "nobody is stepping freely");
+        c.set(0, 1.0);
+        c.set(1, 2.0);
+        assert!(c.ahead(1, 2.0));
+        assert!(!c.ahead(0, 1.0));
+        c.set(0, f64::INFINITY);
+        assert!(!c.ahead(1, 2.0), "a paused variant holds nobody back");
+    }
+
+    #[test]
+    fn followers_get_the_leaders_time_or_are_released() {
+        let c = Clock::new(2);
+        c.set_lead(3, 0.25, false);
+        assert_eq!(c.wait_lead(3), Some(0.25));
+        assert_eq!(
+            c.wait_lead(2),
+            Some(0.25),
+            "a later answer serves an earlier ask"
+        );
+        c.set_lead(0, 0.0, true);
+        assert_eq!(c.wait_lead(9), None, "a gone leader answers nothing");
+    }
+}
