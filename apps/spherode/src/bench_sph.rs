@@ -33,6 +33,9 @@ pub struct BenchSphArgs {
     /// Print one JSON object on stdout (settings and a row per run) instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Size limits, checked for every particle count before any runs.
+    #[command(flatten)]
+    pub limits: crate::limits::LimitArgs,
 }
 
 /// Runs the benchmark and prints one line per (particle count, neighbor search, pressure
@@ -55,6 +58,14 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
             "find ms", "cpu ms/step", "s/sim-s"
         )?;
     }
+    // Every particle count is checked before the first runs.
+    for &n in &args.particles {
+        let size = spherode_run::size::scene_estimate(&bench::scaled(&base, n))?;
+        let what = format!("--particles {n}");
+        args.limits
+            .limits()
+            .check(&size, &what, spherode_run::size::COUNT_HINT)?;
+    }
     let mut rows = Vec::new();
     for &n in &args.particles {
         let p0 = bench::scaled(&base, n);
@@ -63,6 +74,7 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
         if let Some(w) = size.warning(&what, spherode_run::size::COUNT_HINT) {
             eprintln!("warning: {w}");
         }
+
         for (search, solver) in args
             .neighbor_search
             .iter()

@@ -200,3 +200,69 @@ fn numbers_that_are_not_finite_or_absurd_are_refused_with_the_key() {
     }
     assert!(names(&d).is_empty());
 }
+
+/// `compare` checks every variant and `bench sph` every particle count before the first runs:
+/// a variant too fine is refused at once, naming it, and nothing is measured.
+#[test]
+fn compare_and_bench_refuse_a_variant_past_the_limits_up_front() {
+    let d = fresh_dir("limits", "compare");
+    let dam = pipeline("dam_break.ron");
+    let out = d.join("cmp");
+    let err = refused_small(
+        &d,
+        &[
+            "compare",
+            &dam,
+            "--vary",
+            "scene.spacing=0.02,0.00001",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(err.contains("0.00001") || err.contains("1e-5"), "{err}");
+    assert!(!out.exists(), "compare made its folder before refusing");
+    let err = refused_small(
+        &d,
+        &[
+            "bench",
+            "sph",
+            "--particles",
+            "1000,1000000",
+            "--max-particles",
+            "100000",
+        ],
+    );
+    assert!(err.contains("--particles 1000000"), "{err}");
+}
+
+/// 200 collinear points took 32 s to render at 96×64 (normal estimation searched shell after
+/// shell of empty cells); they render like any small cloud now.
+#[test]
+fn two_hundred_collinear_points_render() {
+    let d = fresh_dir("limits", "collinear");
+    let mut ply = String::from(
+        "ply\nformat ascii 1.0\nelement vertex 200\nproperty float x\nproperty float y\n\
+         property float z\nend_header\n",
+    );
+    for i in 0..200 {
+        ply.push_str(&format!("{} 0 0\n", i as f32 * 0.01));
+    }
+    std::fs::write(d.join("line.ply"), ply).unwrap();
+    let o = spherode_in(
+        &d,
+        &[
+            "render",
+            "line.ply",
+            "--renderer",
+            "cpu_splat",
+            "--width",
+            "96",
+            "--height",
+            "64",
+            "-o",
+            "line.png",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(d.join("line.png").exists());
+}

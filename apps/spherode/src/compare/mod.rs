@@ -49,6 +49,9 @@ pub struct CompareArgs {
     /// summary.csv) instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Size limits, checked for every variant before any runs.
+    #[command(flatten)]
+    pub limits: crate::limits::LimitArgs,
 }
 
 /// What a comparison measures, from the keys it varies.
@@ -129,6 +132,10 @@ pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Resul
                 args.pipeline.display()
             );
         }
+        // Every variant is checked before the first runs: a spacing that one variant sets
+        // is refused up front, not after the others have taken their minutes.
+        crate::limits::check_pipeline(&p, reg, &args.limits.limits())
+            .with_context(|| format!("variant {}", variants::label(combo)))?;
         pipelines.push(p);
     }
     let out = match &args.out {
