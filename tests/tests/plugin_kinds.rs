@@ -237,7 +237,7 @@ fn erosion_scene(
             mesh: {cube:?},
             scale: 0.04,
             translation: (0.13, 0.02, 0.025),
-            material: (critical_stress: 0.5, erodibility: 20.0, density: 1600.0, erodible_fraction: 0.5),
+            material: (density: 1600.0, erodible_fraction: 0.5),
         )],
     ),
     sph: (
@@ -246,7 +246,7 @@ fn erosion_scene(
         time_step: (adaptive: false, dt: 0.0002),
         {rest}
     ),
-    erosion: Some((model: (kind: "abrasion.wear", params: (suspend: true)))),
+    erosion: Some((model: (kind: "abrasion.wear", params: (abrasivity: 20.0, critical_stress: 0.5, suspend: true)))),
     run: (duration: 0.12, fps: 50.0),
     render: Some((renderer: (kind: "depthmap.depth"), width: 64, height: 48, video: false)),
     export: (ply: false, exporters: [(kind: "csv.particles")]),

@@ -9,11 +9,8 @@
 //! neighbours, s the spacing, k the abrasivity (kg/J). When a particle has spent all its
 //! erodible mass it detaches as sediment. With `suspend: true` the worn mass goes into the
 //! fastest fluid neighbour as suspended sediment instead (mass moves, the total stays).
-//! Every change goes through the host's checked change list; nothing deposits.
-//!
-//! The host fills `critical_stress` and `erodibility` from the scene's material; when no
-//! `abrasivity` is given, k = erodibility / (1 m/s), so at a flow speed of 1 m/s and no
-//! threshold the law wears as fast as the built-in `shear_threshold`.
+//! Every change goes through the host's checked change list; nothing deposits. The
+//! pipeline's erosion law (`erosion.law`) is not used: this model is its own law.
 
 use serde::Deserialize;
 use spherode_plugin_abi::{
@@ -26,12 +23,10 @@ use std::ffi::CStr;
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Params {
-    /// k (kg/J); `None`: erodibility / (1 m/s).
-    pub abrasivity: Option<f32>,
-    /// τ_c (Pa): below |T|/s² nothing wears (from the material).
+    /// k (kg/J): mass worn per joule of rubbing.
+    pub abrasivity: f32,
+    /// τ_c (Pa): below |T|/s² nothing wears.
     pub critical_stress: f32,
-    /// The material's erodibility (s/m), the default of `abrasivity`.
-    pub erodibility: f32,
     /// Put worn mass into the fastest fluid neighbour instead of only wearing.
     pub suspend: bool,
 }
@@ -39,9 +34,8 @@ pub struct Params {
 impl Default for Params {
     fn default() -> Self {
         Params {
-            abrasivity: None,
+            abrasivity: 1.0,
             critical_stress: 0.0,
-            erodibility: 0.1,
             suspend: false,
         }
     }
@@ -66,7 +60,7 @@ impl PluginErosion for Abrasion {
     fn new(params: &str) -> Result<Self, String> {
         let p: Params =
             ron::from_str(params).map_err(|e| format!("abrasion.wear: bad params: {e}"))?;
-        let k = p.abrasivity.unwrap_or(p.erodibility);
+        let k = p.abrasivity;
         if !(k.is_finite() && k >= 0.0) {
             return Err(format!("abrasion.wear: abrasivity must be ≥ 0, got {k}"));
         }
