@@ -94,6 +94,12 @@ pub struct Particles {
     /// other phases, and on grains deposited back onto the bed (they are new surface).
     #[serde(default)]
     pub depth: Vec<f32>,
+    /// While erosion has just changed the walls: the Akinci weight each particle's ψ is
+    /// relaxing toward (the solver eases ψ to it over 10 ms, so the water beside a changed
+    /// wall is not blasted away); empty when no relaxation is under way. Part of the state, so
+    /// a resumed run relaxes exactly as the uninterrupted one.
+    #[serde(default)]
+    pub psi_target: Vec<f32>,
 }
 
 impl Serialize for Particles {
@@ -147,6 +153,9 @@ impl Particles {
         self.sediment.push(0.0);
         self.id.push(self.id.len() as u32);
         self.depth.push(0.0);
+        if !self.psi_target.is_empty() {
+            self.psi_target.push(0.0);
+        }
     }
 
     /// Reorders every array so that new index `i` holds old particle `order[i]`; used to keep
@@ -164,6 +173,9 @@ impl Particles {
         permute_vec(&mut self.psi, order, &mut scratch.f);
         permute_vec(&mut self.sediment, order, &mut scratch.f);
         permute_vec(&mut self.depth, order, &mut scratch.f);
+        if !self.psi_target.is_empty() {
+            permute_vec(&mut self.psi_target, order, &mut scratch.f);
+        }
         permute_vec(&mut self.phase, order, &mut scratch.phase);
         permute_vec(&mut self.id, order, &mut scratch.id);
     }
@@ -203,7 +215,7 @@ impl Particles {
     /// between the surface's splats). A material with `erodible_fraction` < 1 starts below
     /// whole, so every particle of it counts as worn. 0 for other phases.
     pub fn eroded_depth(&self, i: usize, spacing: f32) -> f32 {
-        if self.phase[i] != Phase::Solid || !(self.mass[i] > 0.0) {
+        if self.phase[i] != Phase::Solid || self.mass[i].is_nan() || self.mass[i] <= 0.0 {
             return 0.0;
         }
         let left = self.sediment[i] / self.mass[i];

@@ -209,6 +209,12 @@ fn check_state(c: &Checkpoint) -> std::result::Result<(), String> {
         ("id", p.id.len()),
         ("depth", p.depth.len()),
     ];
+    if !(p.psi_target.is_empty() || p.psi_target.len() == n) {
+        return Err(format!(
+            "particles.psi_target has {} entries for {n} positions",
+            p.psi_target.len()
+        ));
+    }
     for (name, len) in lengths {
         if len != n {
             return Err(format!(
@@ -268,6 +274,7 @@ fn check_state(c: &Checkpoint) -> std::result::Result<(), String> {
         ("psi", &p.psi),
         ("sediment", &p.sediment),
         ("depth", &p.depth),
+        ("psi_target", &p.psi_target),
     ];
     for (name, a) in scalars {
         if let Some(i) = a.iter().position(|v| !v.is_finite()) {

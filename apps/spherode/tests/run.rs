@@ -171,7 +171,7 @@ fn ctrl_c_during_set_up_exits_130_at_once() {
     let d = dir("ctrlc_setup");
     let pipeline = write_pipeline(&d);
     let out = d.join("out");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_spherode"))
+    let child = Command::new(env!("CARGO_BIN_EXE_spherode"))
         .args([
             "-q",
             "run",

@@ -10,7 +10,7 @@ use std::collections::HashMap;
 /// air on one side lacks about half of them. Set-up only: a grid of cells of 1.5 s.
 pub fn depth_below_surface(points: &[Vec3], s: f32) -> Vec<f32> {
     let n = points.len();
-    if n == 0 || !(s > 0.0) {
+    if n == 0 || s.is_nan() || s <= 0.0 {
         return vec![0.0; n];
     }
     let r = 1.5 * s;

@@ -33,8 +33,6 @@ pub(crate) struct Engine {
     pub psi_nbrs: Neighborhoods,
     /// The step being taken (s): the grains' drag is integrated exactly over it.
     pub step_dt: f32,
-    /// ψ relaxing toward a changed wall's weights.
-    pub walls: super::wall_relax::WallRelax,
 }
 
 fn ms(t: Instant) -> f64 {
@@ -148,15 +146,16 @@ impl Engine {
 }
 
 impl Engine {
-    /// Computes the ψ the walls as they are now should have and starts relaxing toward it
-    /// (see [`super::wall_relax`]); the ψ in `p` are left as they were.
+    /// Computes the ψ the walls as they are now should have into `psi_target` and so starts
+    /// relaxing toward it (see [`super::wall_relax`]); the ψ in `p` are left as they were.
     pub fn retarget_psi(&mut self, p: &mut Particles) {
-        let mut target = std::mem::take(&mut self.walls.target);
+        let mut target = std::mem::take(&mut p.psi_target);
         target.clone_from(&p.psi);
         self.compute_psi(p);
         std::mem::swap(&mut p.psi, &mut target);
-        self.walls.active = target != p.psi;
-        self.walls.target = target;
+        if target != p.psi {
+            p.psi_target = target;
+        }
     }
 }
 

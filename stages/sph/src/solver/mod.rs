@@ -105,7 +105,6 @@ impl CpuSolver {
             psi_grid: Default::default(),
             psi_nbrs: Default::default(),
             step_dt: 0.0,
-            walls: Default::default(),
         };
         CpuSolver {
             engine,
@@ -159,7 +158,7 @@ impl CpuSolver {
     /// Brings every wall weight ψ that erosion changed to its new value at once (a run
     /// relaxes them over `PSI_RELAX_TIME`, 10 ms); for tools and tests that inspect a world.
     pub fn settle_walls(&mut self, world: &mut World) {
-        self.engine.walls.finish(&mut world.particles);
+        wall_relax::finish(&mut world.particles);
     }
 
     /// Computes densities, pressures and forces for `world` as it is, without stepping
@@ -179,10 +178,9 @@ impl CpuSolver {
             self.engine.compute_psi(&mut world.particles);
             self.engine.evaluate(&mut world.particles);
         } else {
-            // A checkpointed world carries its forces; only the lists are rebuilt, and the
-            // walls' targets (a function of the static particles, which do not move).
+            // A checkpointed world carries its forces (and any relaxing walls' targets);
+            // only the lists are rebuilt.
             self.engine.rebuild_lists(&world.particles);
-            self.engine.retarget_psi(&mut world.particles);
         }
         self.primed = true;
         Ok(())
@@ -201,7 +199,6 @@ impl CpuSolver {
         if let Some(hint) = self.engine.search.reorder_hint() {
             if hint.len() == p.len() {
                 p.permute(hint, &mut self.permute);
-                self.engine.walls.permute(hint);
             }
         }
         self.engine.times.neighbors += t.elapsed().as_secs_f64() * 1e3;
@@ -333,7 +330,6 @@ impl Solver for CpuSolver {
                 self.engine.evaluate(&mut world.particles);
             } else {
                 self.engine.rebuild_lists(&world.particles);
-                self.engine.retarget_psi(&mut world.particles);
             }
             self.primed = true;
         }
@@ -404,8 +400,8 @@ impl Solver for CpuSolver {
             }
             self.engine.times.erosion += t.elapsed().as_secs_f64() * 1e3;
         }
-        if self.engine.walls.active {
-            self.engine.walls.relax(&mut world.particles, dt);
+        if !world.particles.psi_target.is_empty() {
+            wall_relax::relax(&mut world.particles, dt);
             self.dfsph_state.fresh = false;
         }
         let (v_max, a_max) = timestep::extremes(&world.particles);

@@ -8,65 +8,45 @@
 //! 20–30 m/s off an eroding solid). So ψ relaxes to its new value over [`PSI_RELAX_TIME`]:
 //! the water has time to move aside, and the walls still end at Akinci's weights.
 //!
-//! The target is a function of the static particles alone, which do not move, so a resumed
-//! run recomputes it and continues exactly as an uninterrupted one.
+//! The target lives in `Particles::psi_target` (empty when nothing relaxes), so it is
+//! reordered with the particles and saved in checkpoints: a resumed run relaxes exactly as
+//! an uninterrupted one.
 
 use spherode_core::{Particles, Phase};
 
 /// Time constant (s) over which ψ reaches a changed wall's value (e-folding).
 pub const PSI_RELAX_TIME: f32 = 0.01;
 
-/// The ψ every static particle is relaxing toward, in particle order.
-#[derive(Debug, Default)]
-pub(crate) struct WallRelax {
-    /// Target ψ per particle.
-    pub target: Vec<f32>,
-    /// Whether some ψ still differs from its target.
-    pub active: bool,
-    /// Reused buffer for reordering the target with the particles.
-    scratch: Vec<f32>,
+/// Moves every ψ toward its target for a step of `dt`; ends the relaxation (empties the
+/// target) when all are within a millionth of their targets.
+pub(crate) fn relax(p: &mut Particles, dt: f32) {
+    if p.psi_target.len() != p.len() {
+        p.psi_target.clear();
+        return;
+    }
+    let keep = (-dt / PSI_RELAX_TIME).exp();
+    let mut left = false;
+    for (psi, &t) in p.psi.iter_mut().zip(&p.psi_target) {
+        let d = *psi - t;
+        if d.abs() <= (1e-6 * t.abs()).max(1e-12) {
+            *psi = t;
+        } else {
+            *psi = t + d * keep;
+            left = true;
+        }
+    }
+    if !left {
+        p.psi_target.clear();
+    }
 }
 
-impl WallRelax {
-    /// Moves every ψ toward its target for a step of `dt`; ends the relaxation when all are
-    /// within a millionth of their targets.
-    pub fn relax(&mut self, p: &mut Particles, dt: f32) {
-        if !self.active || self.target.len() != p.len() {
-            self.active = false;
-            return;
-        }
-        let keep = (-dt / PSI_RELAX_TIME).exp();
-        let mut left = false;
-        for (psi, &t) in p.psi.iter_mut().zip(&self.target) {
-            let d = *psi - t;
-            if d.abs() <= (1e-6 * t.abs()).max(1e-12) {
-                *psi = t;
-            } else {
-                *psi = t + d * keep;
-                left = true;
-            }
-        }
-        self.active = left;
+/// Sets every ψ to its target at once.
+pub(crate) fn finish(p: &mut Particles) {
+    if p.psi_target.len() == p.len() {
+        let target = std::mem::take(&mut p.psi_target);
+        p.psi.copy_from_slice(&target);
     }
-
-    /// Sets every ψ to its target at once.
-    pub fn finish(&mut self, p: &mut Particles) {
-        if self.active && self.target.len() == p.len() {
-            p.psi.copy_from_slice(&self.target);
-        }
-        self.active = false;
-    }
-
-    /// Reorders the target as the particles were (`order[i]` = old index of new particle i).
-    pub fn permute(&mut self, order: &[u32]) {
-        if !self.active || order.len() != self.target.len() {
-            return;
-        }
-        self.scratch.clear();
-        self.scratch
-            .extend(order.iter().map(|&o| self.target[o as usize]));
-        std::mem::swap(&mut self.target, &mut self.scratch);
-    }
+    p.psi_target.clear();
 }
 
 /// Zeroes the ψ of grains that `before` (the phases before an erosion update) had as
