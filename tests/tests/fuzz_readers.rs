@@ -136,15 +136,20 @@ const PLY_MESH: &str = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float 
 
 #[test]
 fn mesh_readers_never_panic() {
-    fuzz("mesh readers", cases(), (0usize..3, edits()), |(which, e)| {
-        let seed: Vec<u8> = match which {
-            0 => OBJ.as_bytes().to_vec(),
-            1 => stl(),
-            _ => PLY_MESH.as_bytes().to_vec(),
-        };
-        let name = ["m.obj", "m.stl", "m.ply"][which];
-        let _ = spherode_sampling::parse_mesh(&mutate(&seed, &e), Path::new(name));
-    });
+    fuzz(
+        "mesh readers",
+        cases(),
+        (0usize..3, edits()),
+        |(which, e)| {
+            let seed: Vec<u8> = match which {
+                0 => OBJ.as_bytes().to_vec(),
+                1 => stl(),
+                _ => PLY_MESH.as_bytes().to_vec(),
+            };
+            let name = ["m.obj", "m.stl", "m.ply"][which];
+            let _ = spherode_sampling::parse_mesh(&mutate(&seed, &e), Path::new(name));
+        },
+    );
 }
 
 #[test]
@@ -212,16 +217,21 @@ fn snapshot_seeds() -> (Vec<u8>, Vec<u8>) {
 #[test]
 fn ply_readers_never_panic() {
     let (snapshot, cloud) = snapshot_seeds();
-    fuzz("PLY readers", cases(), (0usize..2, edits()), |(which, e)| {
-        let path = scratch(&format!("fuzz_{which}.ply"));
-        if which == 0 {
-            std::fs::write(&path, mutate(&snapshot, &e)).unwrap();
-            let _ = spherode_export::read_particles_ply(&path);
-        } else {
-            std::fs::write(&path, mutate(&cloud, &e)).unwrap();
-            let _ = spherode_export::read_cloud_ply(&path);
-        }
-    });
+    fuzz(
+        "PLY readers",
+        cases(),
+        (0usize..2, edits()),
+        |(which, e)| {
+            let path = scratch(&format!("fuzz_{which}.ply"));
+            if which == 0 {
+                std::fs::write(&path, mutate(&snapshot, &e)).unwrap();
+                let _ = spherode_export::read_particles_ply(&path);
+            } else {
+                std::fs::write(&path, mutate(&cloud, &e)).unwrap();
+                let _ = spherode_export::read_cloud_ply(&path);
+            }
+        },
+    );
 }
 
 /// A checkpoint of a few steps of a small dam break, as the seed.

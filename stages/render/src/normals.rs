@@ -206,12 +206,21 @@ mod tests {
     /// away.
     #[test]
     fn collinear_points_get_normals_across_the_line() {
-        let pts: Vec<Vec3> = (0..200).map(|i| Vec3::new(i as f32 * 0.01, 0.0, 0.0)).collect();
+        let pts: Vec<Vec3> = (0..200)
+            .map(|i| Vec3::new(i as f32 * 0.01, 0.0, 0.0))
+            .collect();
         let grid = Grid::new(&pts);
-        assert!(grid.cell >= 0.01, "cell {} for a spacing of 0.01", grid.cell);
+        assert!(
+            grid.cell >= 0.01,
+            "cell {} for a spacing of 0.01",
+            grid.cell
+        );
         let n = estimate_normals(&pts, 8);
         assert_eq!(n.len(), 200);
-        assert!(n.iter().all(|v| v.is_finite() && v.x.abs() < 1e-3), "normals across the line");
+        assert!(
+            n.iter().all(|v| v.is_finite() && v.x.abs() < 1e-3),
+            "normals across the line"
+        );
     }
 
     #[test]
