@@ -3,6 +3,7 @@
 //! kind, and a test of its table — so writing a plugin starts from something that loads.
 
 mod templates;
+mod templates_sim;
 
 use crate::out::outln;
 use anyhow::{bail, Context};
@@ -21,7 +22,8 @@ pub enum PluginCommand {
 pub struct NewArgs {
     /// The plugin's name: letters, digits and `_`; it prefixes its stage names.
     pub name: String,
-    /// The stage kind to start with: integrator, eos, exporter, renderer or kernel.
+    /// The stage kind to start with: integrator, eos, pressure_solver, erosion, kernel,
+    /// exporter or renderer.
     #[arg(long)]
     pub kind: String,
     /// Folder to create the crate in (it gets a subfolder NAME); default the current one.

@@ -1,10 +1,19 @@
 //! The files `spherode plugin new` writes: one small, working stage per kind, each with a
 //! test of its table, so the crate builds, tests and loads before its author changes a line.
 
+use super::templates_sim::{EROSION, KERNEL, PRESSURE};
 use std::path::Path;
 
 /// The kinds there is a template for.
-pub const KINDS: [&str; 4] = ["integrator", "eos", "exporter", "renderer"];
+pub const KINDS: [&str; 7] = [
+    "integrator",
+    "eos",
+    "pressure_solver",
+    "erosion",
+    "kernel",
+    "exporter",
+    "renderer",
+];
 
 /// `Cargo.toml` of plugin `name` depending on the ABI crate at `abi`. The empty
 /// `[workspace]` makes the crate its own workspace, so it builds the same inside another
@@ -36,6 +45,9 @@ pub fn lib_rs(kind: &str, name: &str) -> Option<String> {
     let body = match kind {
         "integrator" => INTEGRATOR,
         "eos" => EOS,
+        "pressure_solver" => PRESSURE,
+        "erosion" => EROSION,
+        "kernel" => KERNEL,
         "exporter" => EXPORTER,
         "renderer" => RENDERER,
         _ => return None,
