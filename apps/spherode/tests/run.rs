@@ -127,23 +127,29 @@ fn resume_equals_an_uninterrupted_run() {
     assert!(a == b, "resumed run differs from the uninterrupted one");
 }
 
+/// `spherode -q run PIPELINE --out OUT --set SET` in the background, stderr captured.
+fn spawn_run(pipeline: &str, out: &Path, set: &str) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_spherode"))
+        .args([
+            "-q",
+            "run",
+            pipeline,
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            set,
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
 #[test]
 fn ctrl_c_writes_a_checkpoint_and_exits_130() {
     let d = dir("ctrlc");
     let pipeline = write_pipeline(&d);
     let out = d.join("out");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_spherode"))
-        .args([
-            "-q",
-            "run",
-            &pipeline,
-            "--out",
-            out.to_str().unwrap(),
-            "--set",
-            "run.duration=100",
-        ])
-        .spawn()
-        .unwrap();
+    let mut child = spawn_run(&pipeline, &out, "run.duration=100");
     // Wait until the run is under way (its first frame exists), then interrupt it.
     for _ in 0..600 {
         if out.join("metrics.csv").exists() {
@@ -171,19 +177,7 @@ fn ctrl_c_during_set_up_exits_130_at_once() {
     let d = dir("ctrlc_setup");
     let pipeline = write_pipeline(&d);
     let out = d.join("out");
-    let child = Command::new(env!("CARGO_BIN_EXE_spherode"))
-        .args([
-            "-q",
-            "run",
-            &pipeline,
-            "--out",
-            out.to_str().unwrap(),
-            "--set",
-            "scene.settle=1000",
-        ])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_run(&pipeline, &out, "scene.settle=1000");
     std::thread::sleep(std::time::Duration::from_millis(1500));
     let pid = child.id().to_string();
     let sent = std::time::Instant::now();

@@ -7,7 +7,6 @@
 
 use super::positive;
 use super::settling::soulsby_whitehouse_critical_shields;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use spherode_core::Result;
 
@@ -153,10 +152,7 @@ impl spherode_core::ErosionLaw for MeyerPeterMueller {
     }
 
     fn rates(&self, shear: &[f32], rate: &mut [f32]) {
-        rate.par_iter_mut()
-            .zip(shear.par_iter())
-            .with_min_len(1024)
-            .for_each(|(e, &tau)| *e = self.rate(tau));
+        super::fill_rates(shear, rate, |tau| self.rate(tau));
     }
 }
 

@@ -105,6 +105,16 @@ pub(crate) fn with_defaults(
     Ok(ron::Value::Map(map))
 }
 
+/// Fills `rate` with `law(τ)` for every `shear` τ, on rayon: the batched loop every law's
+/// `rates` is.
+pub(crate) fn fill_rates(shear: &[f32], rate: &mut [f32], law: impl Fn(f32) -> f32 + Sync) {
+    use rayon::prelude::*;
+    rate.par_iter_mut()
+        .zip(shear.par_iter())
+        .with_min_len(1024)
+        .for_each(|(e, &tau)| *e = law(tau));
+}
+
 /// Refuses a number that is not finite and positive, naming the law and key.
 pub(crate) fn positive(law: &str, key: &str, v: f32) -> Result<()> {
     if v.is_finite() && v > 0.0 {

@@ -1,7 +1,6 @@
 //! `partheniades`: the cohesive-bed law E = M (τ/τc − 1) for τ > τc (Partheniades 1965).
 
 use super::positive;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use spherode_core::{ErosionLaw, Error, Result};
 
@@ -70,10 +69,7 @@ impl ErosionLaw for Partheniades {
     }
 
     fn rates(&self, shear: &[f32], rate: &mut [f32]) {
-        rate.par_iter_mut()
-            .zip(shear.par_iter())
-            .with_min_len(1024)
-            .for_each(|(e, &tau)| *e = self.rate(tau));
+        super::fill_rates(shear, rate, |tau| self.rate(tau));
     }
 }
 
