@@ -356,3 +356,47 @@ fn scripting_flags_and_too_many_variants_are_refused_before_a_window_opens() {
     assert!(common::refused(&out).contains("need a pipeline (.ron)"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--video OUT.gif` records every scripted frame: an animated GIF of that many frames whose
+/// last frame is the screenshot, and no folder of frames left behind.
+#[test]
+fn the_scripted_mode_records_a_video_of_its_frames() {
+    let Some(x) = window_env("video") else {
+        return;
+    };
+    let dir = fresh_dir("view", "video");
+    let gif = dir.join("run.gif");
+    let (out, img, _) = view(
+        &x,
+        &dir,
+        "last.png",
+        &["--frames", "4", "--video", gif.to_str().unwrap()],
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("run.gif (4 frames, animated GIF"),
+        "{stdout}"
+    );
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options
+        .read_info(std::fs::File::open(&gif).expect("the video"))
+        .expect("a GIF");
+    assert_eq!(
+        (decoder.width() as u32, decoder.height() as u32),
+        (img.width, img.height)
+    );
+    let mut frames = 0;
+    while decoder.read_next_frame().expect("a frame").is_some() {
+        frames += 1;
+    }
+    assert_eq!(frames, 4, "frames in the GIF");
+    let left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".frames-"))
+        .collect();
+    assert!(left.is_empty(), "frames left behind: {left:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}

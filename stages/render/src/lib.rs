@@ -31,4 +31,4 @@ pub use output::{read_png, write_png};
 pub use register::{register_builtin, renderer_with_fallback, FALLBACK_RENDERER};
 pub use shading::{encode_pixel, linear_to_srgb, shade, srgb_to_linear, ViewLights};
 pub use validate::check_inputs;
-pub use video::encode_video;
+pub use video::{encode_video, encode_video_to};

@@ -10,6 +10,14 @@ use std::process::{Command, Stdio};
 /// through ffmpeg (H.264, yuv420p, so every player opens it), or into `out_dir/out.gif` when
 /// ffmpeg is not installed or fails. Returns one line saying what it did.
 pub fn encode_video(frames_dir: &Path, fps: f64, out_dir: &Path) -> Result<String> {
+    std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
+    encode_video_to(frames_dir, fps, &out_dir.join("out.mp4"))
+}
+
+/// Assembles `frames_dir/frame_NNNNN.png` at `fps` into `target`: an animated GIF when it
+/// ends in `.gif`, else through ffmpeg, falling back to a GIF beside it (`target` with
+/// `.gif`) when ffmpeg is not installed or fails. Returns one line saying what it did.
+pub fn encode_video_to(frames_dir: &Path, fps: f64, target: &Path) -> Result<String> {
     if !(fps.is_finite() && fps > 0.0) {
         return Err(Error::Input(format!(
             "video frame rate {fps} must be positive"
@@ -22,13 +30,17 @@ pub fn encode_video(frames_dir: &Path, fps: f64, out_dir: &Path) -> Result<Strin
             frames_dir.display()
         )));
     }
-    std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
-    let why_gif = if ffmpeg_available() {
-        match run_ffmpeg(frames_dir, fps, out_dir) {
-            Ok(path) => {
+    let wants_gif = target
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gif"));
+    let why_gif = if wants_gif {
+        "asked for".to_string()
+    } else if ffmpeg_available() {
+        match run_ffmpeg(frames_dir, fps, target) {
+            Ok(()) => {
                 return Ok(format!(
                     "video: {} ({} frames, ffmpeg)",
-                    path.display(),
+                    target.display(),
                     frames.len()
                 ))
             }
@@ -37,7 +49,8 @@ pub fn encode_video(frames_dir: &Path, fps: f64, out_dir: &Path) -> Result<Strin
     } else {
         "ffmpeg not installed".to_string()
     };
-    let path = write_gif(&frames, fps, out_dir)?;
+    let path = target.with_extension("gif");
+    write_gif(&frames, fps, &path)?;
     Ok(format!(
         "video: {} ({} frames, animated GIF; {why_gif})",
         path.display(),
@@ -67,8 +80,7 @@ fn ffmpeg_available() -> bool {
         .is_ok_and(|s| s.success())
 }
 
-fn run_ffmpeg(frames_dir: &Path, fps: f64, out_dir: &Path) -> std::result::Result<PathBuf, String> {
-    let out = out_dir.join("out.mp4");
+fn run_ffmpeg(frames_dir: &Path, fps: f64, out: &Path) -> std::result::Result<(), String> {
     let status = Command::new("ffmpeg")
         .args(["-y", "-loglevel", "error", "-framerate", &format!("{fps}")])
         .arg("-i")
@@ -81,21 +93,20 @@ fn run_ffmpeg(frames_dir: &Path, fps: f64, out_dir: &Path) -> std::result::Resul
             "-pix_fmt",
             "yuv420p",
         ])
-        .arg(&out)
+        .arg(out)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .output()
         .map_err(|e| e.to_string())?;
     if status.status.success() {
-        Ok(out)
+        Ok(())
     } else {
         let err = String::from_utf8_lossy(&status.stderr);
         Err(err.lines().next().unwrap_or("unknown error").to_string())
     }
 }
 
-fn write_gif(frames: &[PathBuf], fps: f64, out_dir: &Path) -> Result<PathBuf> {
-    let path = out_dir.join("out.gif");
+fn write_gif(frames: &[PathBuf], fps: f64, path: &Path) -> Result<()> {
     let first = read_png(&frames[0])?;
     let (w, h) = (first.width, first.height);
     if w > u16::MAX as u32 || h > u16::MAX as u32 {
@@ -106,7 +117,7 @@ fn write_gif(frames: &[PathBuf], fps: f64, out_dir: &Path) -> Result<PathBuf> {
     }
     // GIF delays are in hundredths of a second.
     let delay = (100.0 / fps).round().clamp(1.0, u16::MAX as f64) as u16;
-    write_atomic(&path, |out| {
+    write_atomic(path, |out| {
         let mut enc =
             gif::Encoder::new(out, w as u16, h as u16, &[]).map_err(std::io::Error::other)?;
         enc.set_repeat(gif::Repeat::Infinite)
@@ -131,7 +142,7 @@ fn write_gif(frames: &[PathBuf], fps: f64, out_dir: &Path) -> Result<PathBuf> {
         }
         Ok(())
     })?;
-    Ok(path)
+    Ok(())
 }
 
 #[cfg(test)]

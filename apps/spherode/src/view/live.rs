@@ -32,6 +32,8 @@ pub struct Options {
     pub frames: Option<u64>,
     /// Where the scripted screenshot goes (and `s` saves to, when given).
     pub screenshot: Option<PathBuf>,
+    /// Scripted: where the video of every frame goes.
+    pub video: Option<PathBuf>,
     /// Key presses applied one per frame (scripted mode).
     pub keys: Vec<Action>,
     /// Scripted lockstep: each frame waits for this many more steps of every variant, so

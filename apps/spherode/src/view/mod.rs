@@ -13,6 +13,7 @@ mod live;
 mod orbit;
 mod overlay;
 mod reach;
+mod recording;
 mod screenshot;
 mod snapshot;
 mod source;
@@ -48,6 +49,11 @@ pub struct ViewArgs {
     /// figures); also where `s` saves.
     #[arg(long)]
     pub screenshot: Option<PathBuf>,
+    /// Scripted mode: also record every frame into a video at 30 frames/s: OUT.gif is an
+    /// animated GIF, any other name goes through ffmpeg (an animated GIF beside it, with
+    /// `.gif`, where ffmpeg is not installed).
+    #[arg(long, value_name = "OUT")]
+    pub video: Option<PathBuf>,
     /// Keys pressed in scripted mode, one per frame from the first (those left at the last
     /// frame are pressed before it): `space . r c b s home backspace esc`, `-` for none, and
     /// `:set KEY=VALUE` lines, comma-separated (`--keys "r,c"`, `--keys "-,-,:set sph.viscosity=0.02"`).
@@ -117,6 +123,9 @@ fn live(args: &ViewArgs, reg: &mut Registry) -> anyhow::Result<()> {
     if !keys.is_empty() && args.frames.is_none() {
         anyhow::bail!("--keys scripts a run: give --frames N too");
     }
+    if args.video.is_some() && args.frames.is_none() {
+        anyhow::bail!("--video records the scripted mode: give --frames N too");
+    }
     if args.steps_per_frame.is_some() && args.frames.is_none() {
         anyhow::bail!("--steps-per-frame paces the scripted mode: give --frames N too");
     }
@@ -148,6 +157,7 @@ fn live(args: &ViewArgs, reg: &mut Registry) -> anyhow::Result<()> {
         height: args.height,
         frames: args.frames,
         screenshot: args.screenshot.clone(),
+        video: args.video.clone(),
         keys,
         steps_per_frame: args.steps_per_frame,
         sim_threads: args.sim_threads,

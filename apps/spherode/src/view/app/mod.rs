@@ -82,6 +82,8 @@ pub struct LiveApp<'r> {
     pub(super) gfx: Option<Gfx>,
     error: Option<anyhow::Error>,
     done: bool,
+    /// Scripted `--video`: the frames so far (started at the first frame).
+    recording: Option<crate::view::recording::Recording>,
 }
 
 impl<'r> LiveApp<'r> {
@@ -149,6 +151,7 @@ impl<'r> LiveApp<'r> {
             gfx: None,
             error: None,
             done: false,
+            recording: None,
         }
     }
 
@@ -206,6 +209,14 @@ impl<'r> LiveApp<'r> {
         };
         let started = *self.started.get_or_insert_with(Instant::now);
         let (image, sidecar) = self.compose(w, h)?;
+        if let (Some(target), true) = (&self.opts.video, self.scripted()) {
+            let rec = match self.recording.take() {
+                Some(r) => r,
+                None => crate::view::recording::Recording::new(target)?,
+            };
+            let rec = self.recording.insert(rec);
+            rec.add(&image)?;
+        }
         let presented = match &mut self.gfx {
             Some(g) => g.present(&image)?,
             None => false,

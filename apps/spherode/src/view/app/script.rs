@@ -65,6 +65,9 @@ impl LiveApp<'_> {
         if let Some(path) = &self.opts.screenshot {
             screenshot::save(path, image, &sidecar)?;
         }
+        if let Some(rec) = self.recording.take() {
+            crate::out::outln!("{}", rec.finish()?)?;
+        }
         let times: Vec<String> = self
             .views
             .iter()
