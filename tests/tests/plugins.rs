@@ -6,8 +6,6 @@ use spherode_core::plugin_host::{load_plugin, load_plugins};
 use spherode_core::registry::{KernelKind, NeighborSearchKind, SamplerKind};
 use spherode_core::{Error, Mesh, Neighborhoods, NormalSource, Origin, Registry, SampleRequest};
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::sync::OnceLock;
 
 /// The plugin crates these tests load.
 const CRATES: [&str; 6] = [
@@ -19,55 +17,10 @@ const CRATES: [&str; 6] = [
     "spherode-testplugin-no-entry",
 ];
 
-/// The profile folder the test binary lives in (`<target>/<profile>/deps/<binary>`), where
-/// cargo also puts the cdylibs of the same build settings.
-fn profile_dir() -> PathBuf {
-    let exe = std::env::current_exe().expect("test binary path");
-    exe.parent()
-        .and_then(Path::parent)
-        .expect("<target>/<profile>/deps/<binary>")
-        .to_path_buf()
-}
-
-/// Builds the plugin crates once (per test binary) with the same target dir and profile as
-/// this test, and returns the profile folder holding the libraries.
-fn built() -> &'static Path {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let dir = profile_dir();
-        let target = dir.parent().expect("target dir");
-        let profile = dir.file_name().unwrap().to_str().unwrap().to_string();
-        let cargo = option_env!("CARGO").unwrap_or("cargo");
-        let mut cmd = Command::new(cargo);
-        cmd.current_dir(spherode_tests::workspace_root())
-            .arg("build")
-            .arg("--target-dir")
-            .arg(target);
-        match profile.as_str() {
-            "debug" => {}
-            "release" => {
-                cmd.arg("--release");
-            }
-            other => {
-                cmd.args(["--profile", other]);
-            }
-        }
-        for c in CRATES {
-            cmd.args(["-p", c]);
-        }
-        let out = cmd.output().expect("run cargo build for the plugin crates");
-        assert!(
-            out.status.success(),
-            "building the plugins failed:\n{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        dir
-    })
-}
-
-/// The library file of crate `stem` (underscored), e.g. `spherode_plugin_wendland`.
+/// The library file of crate `stem` (underscored), e.g. `spherode_plugin_wendland`; every
+/// crate of [`CRATES`] is built in one cargo call the first time.
 fn lib(stem: &str) -> PathBuf {
-    built().join(format!(
+    spherode_tests::plugin_libs::build(&CRATES).join(format!(
         "{}{stem}{}",
         std::env::consts::DLL_PREFIX,
         std::env::consts::DLL_SUFFIX

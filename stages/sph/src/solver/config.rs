@@ -4,7 +4,7 @@ use crate::kernels::SphKernel;
 use crate::setup::{wall_viscosity, SphSetup};
 use glam::Vec3A;
 use spherode_core::pipeline::{BoundaryKind, PressureForm};
-use spherode_core::{Aabb, Phase};
+use spherode_core::Aabb;
 
 /// Everything the per-particle loops read, by value (cheap to copy into closures).
 #[derive(Debug, Clone, Copy)]
@@ -15,9 +15,6 @@ pub(crate) struct Config {
     pub radius: f32,
     /// Fluid rest density ρ0.
     pub rho0: f32,
-    /// Particle volume 1/Σ W on the rest lattice (m³): a particle's rest density is its
-    /// mass over this.
-    pub volume: f32,
     /// Dynamic viscosity μ.
     pub mu: f32,
     /// Wall friction viscosity: friction × the effective viscosity μ + ρ0 α ℓ c / 10.
@@ -59,19 +56,6 @@ pub(crate) struct Config {
 }
 
 impl Config {
-    /// The rest density of a particle: ρ0 for fluid, its own mass over the particle volume
-    /// for sediment (a grain is heavier than the water it displaces).
-    #[inline(always)]
-    pub fn rest_density(&self, phase: Phase, mass: f32) -> f32 {
-        if phase == Phase::Fluid {
-            self.rho0
-        } else {
-            mass / self.volume
-        }
-    }
-}
-
-impl Config {
     /// The numbers of `setup`, as the per-particle loops read them.
     pub fn from_setup(setup: &SphSetup) -> Config {
         let p = &setup.pipeline;
@@ -82,7 +66,6 @@ impl Config {
             h: setup.h,
             radius: setup.radius(),
             rho0: sph.rest_density,
-            volume: setup.particle_volume,
             mu: sph.viscosity,
             wall_mu: wall_viscosity(p, setup.h, c),
             alpha: sph.artificial_viscosity,

@@ -1,12 +1,9 @@
 //! Density by summation (Müller eq. 3) with Akinci et al. 2012 boundary contributions, and
 //! pressure from the equation of state.
 //!
-//! ρ_i = m_i Σ_j W_ij + (ρ0_i/ρ0) Σ_b ψ_b W_ib over dynamic neighbors j and static
-//! neighbors b. For one fluid (all m_j = m_i) the first sum is exactly Σ_j m_j W_ij; writing
-//! it with m_i (a number density times the particle's own mass) keeps a heavy sediment grain
-//! from raising the density its fluid neighbors see (Solenthaler & Pajarola 2008), and its
-//! pressure is that of fluid at the same compression, so pressure is continuous across the
-//! interface.
+//! ρ_i = m_i Σ_j W_ij + Σ_b ψ_b W_ib over fluid neighbors j and static neighbors b (for one
+//! fluid, all m_j = m_i, the first sum is exactly Σ_j m_j W_ij). Sediment grains are outside
+//! these sums (see `grains`): they get ρ0 and no pressure.
 
 use super::config::Config;
 use crate::kernels::SphKernel;
@@ -72,11 +69,8 @@ pub(crate) fn density_pass<D: SphKernel>(
                     _ => wall += psi[j] * w,
                 }
             }
-            let rest = cfg.rest_density(ph, mass[i]);
-            *rho = mass[i] * fluid + rest / cfg.rho0 * wall;
-            // The EOS sees the fluid density at the same compression, so pressure is continuous
-            // across a fluid–sediment interface (one stiffness for all phases).
-            *pr = eos.pressure(*rho * (cfg.rho0 / rest), cfg.rho0);
+            *rho = mass[i] * fluid + wall;
+            *pr = eos.pressure(*rho, cfg.rho0);
             let vol = mass[i] / *rho;
             *ax = Aux {
                 vol,

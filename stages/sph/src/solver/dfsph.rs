@@ -47,12 +47,6 @@ pub(crate) struct DfsphState {
 /// Fraction of last step's stiffness each solve starts from.
 const WARM: f32 = 0.5;
 
-/// Rest density of particle `i` of `p` (ρ0 for fluid, the grain's own for sediment).
-#[inline(always)]
-fn rest(cfg: &Config, p: &Particles, i: usize) -> f32 {
-    cfg.rest_density(p.phase[i], p.mass[i])
-}
-
 /// A pointer the gradient pass writes through from many threads, each into its own
 /// particle's range of the lists.
 struct Shared(*mut Vec3A);
@@ -91,7 +85,7 @@ pub(crate) fn gradient_pass<K: SphKernel>(
                 } else {
                     let d = xi - pos[j];
                     let vol = if phase[j].is_dynamic() {
-                        p.mass[j] / rest(cfg, p, j)
+                        p.mass[j] / cfg.rho0
                     } else {
                         psi[j] / cfg.rho0
                     };
@@ -266,12 +260,10 @@ pub(crate) fn solve(
                 }
                 let e = match which {
                     // ρ̃ after the step: now plus dt times the rate; only compression counts.
-                    Solve::Density => {
-                        (dens[i] / cfg.rest_density(phase[i], p.mass[i]) + dt * r - 1.0).max(0.0)
-                    }
+                    Solve::Density => (dens[i] / cfg.rho0 + dt * r - 1.0).max(0.0),
                     // Only compressing motion counts, and only where the fluid is dense.
                     Solve::Divergence => {
-                        let dense = dens[i] >= 0.999 * cfg.rest_density(phase[i], p.mass[i]);
+                        let dense = dens[i] >= 0.999 * cfg.rho0;
                         if dense {
                             r.max(0.0)
                         } else {

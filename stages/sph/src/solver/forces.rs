@@ -1,9 +1,9 @@
-//! Accelerations of dynamic particles: pressure (Müller eq. 10 or the momentum-conserving
-//! form, written for particles of different masses after Solenthaler & Pajarola 2008 so a
-//! heavy sediment grain feels buoyancy −V∇p and sinks), viscosity (eq. 14), Monaghan artificial viscosity, colour-field surface tension
+//! Accelerations of fluid particles: pressure (Müller eq. 10 or the momentum-conserving
+//! form), viscosity (eq. 14), Monaghan artificial viscosity, colour-field surface tension
 //! (eqs. 15–19, whose gradient is also the surface normal renderers use), boundary pressure
 //! and friction (Akinci et al. 2012), gravity. And the equal-and-opposite force on static
-//! particles (`traction`), which erosion wears solids with.
+//! particles (`traction`), which erosion wears solids with. Sediment grains move by
+//! `grains` instead.
 
 use super::config::Config;
 use super::density::Aux;
@@ -13,8 +13,8 @@ use rayon::prelude::*;
 use spherode_core::pipeline::PressureForm;
 use spherode_core::{Neighborhoods, Particles, Phase};
 
-/// Acceleration of dynamic particle i from static particle b at offset `d` = x_i − x_b:
-/// −(ρ0_i/ρ0) ψ_b ((p_i + P_b)/ρ_i²) ∇W_ib, Akinci et al. 2012's boundary pressure (the
+/// Acceleration of fluid particle i from static particle b at offset `d` = x_i − x_b:
+/// −ψ_b ((p_i + P_b)/ρ_i²) ∇W_ib, Akinci et al. 2012's boundary pressure (the
 /// gradient of the wall's share of the density, so the scheme conserves energy; ψ_b is
 /// calibrated, [`crate::setup::WallModel`], so a flat wall pushes as the fluid it replaces),
 /// plus wall friction in the form of eq. 14 with the wall's volume ψ_b/ρ0 and zero wall
@@ -36,11 +36,9 @@ pub(crate) fn wall_accel<P: SphKernel, V: SphKernel>(
     lift_b: f32,
     p_i: f32,
     rho_i: f32,
-    rest_i: f32,
     v_i: Vec3A,
 ) -> Vec3A {
-    let pressure =
-        kp.grad(d, r) * (-(rest_i / cfg.rho0) * psi_b * (p_i + lift_b) / (rho_i * rho_i));
+    let pressure = kp.grad(d, r) * (-psi_b * (p_i + lift_b) / (rho_i * rho_i));
     // Friction acts through the wall's own Akinci volume: the calibrated weight is a
     // pressure correction, not more wall.
     let volume_b = if wall { psi_b / cfg.wall_weight } else { psi_b };
@@ -84,10 +82,9 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                 return;
             }
             let (xi, vi, ri, pi) = (pos[i], vel[i], rho[i], pres[i]);
-            let rest_i = cfg.rest_density(ph, mass[i]);
             let mi = mass[i];
-            // (m_i/ρ_i)² p_i: Solenthaler & Pajarola's multiphase form of the momentum
-            // pressure force, identical to m_j(p_i/ρ_i² + p_j/ρ_j²) for equal masses.
+            // (m_i/ρ_i)² p_i: the momentum pressure force m_j(p_i/ρ_i² + p_j/ρ_j²) written
+            // with volumes, so the pair loop reads one precomputed number per neighbour.
             let vi2p = aux[i].vol2p;
             let inv_mi = 1.0 / mi;
             let mut a_p = Vec3A::ZERO;
@@ -107,9 +104,7 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                 if !phase[j].is_dynamic() {
                     wall = true;
                     let wall_j = phase[j] == Phase::Boundary;
-                    a_w += wall_accel(
-                        kp, kv, cfg, d, r, psi[j], wall_j, pres[j], pi, ri, rest_i, vi,
-                    );
+                    a_w += wall_accel(kp, kv, cfg, d, r, psi[j], wall_j, pres[j], pi, ri, vi);
                     continue;
                 }
                 let (mj, aj) = (mass[j], aux[j]);
@@ -167,7 +162,6 @@ pub(crate) fn traction_pass<P: SphKernel, V: SphKernel>(
             p.pressure[i],
             p.mass[i],
         );
-        let rest_i = cfg.rest_density(p.phase[i], mi);
         for &b in nb.of(i) {
             let b = b as usize;
             if p.phase[b].is_dynamic() {
@@ -185,7 +179,6 @@ pub(crate) fn traction_pass<P: SphKernel, V: SphKernel>(
                 p.pressure[b],
                 pi,
                 ri,
-                rest_i,
                 vi,
             );
             p.traction[b] -= a * mi;

@@ -67,14 +67,9 @@ pub(crate) fn evaluate(
     let t = Instant::now();
     let n = p.len();
     let cfg = &e.cfg;
+    // Every particle in the fluid's sums rests at ρ0 (grains are outside them).
     s.rest.clear();
-    s.rest.extend((0..n).map(|i| {
-        if p.phase[i].is_dynamic() {
-            cfg.rest_density(p.phase[i], p.mass[i])
-        } else {
-            cfg.rho0
-        }
-    }));
+    s.rest.resize(n, cfg.rho0);
     // V_j ∇W_ij (V_j = m_j/ρ0_j, or ψ_j/ρ0 for static j) times ρ0_j: m_j ∇W_ij, ψ_j ∇W_ij.
     with_kernel!(&e.density_k, |k| gradient_pass(
         k,

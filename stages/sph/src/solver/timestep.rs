@@ -32,7 +32,7 @@ pub(crate) fn density_error(p: &Particles, cfg: &Config, buf: &mut Vec<(f64, u32
             let mut k = 0u32;
             for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                 if p.phase[i] == Phase::Fluid {
-                    let rest = cfg.rest_density(p.phase[i], p.mass[i]);
+                    let rest = cfg.rho0;
                     s += ((p.density[i] - rest).abs() / rest) as f64;
                     k += 1;
                 }
