@@ -248,6 +248,13 @@ impl Simulation {
         Ok(self.solver.sync(&mut self.world)?)
     }
 
+    /// The solver's handle on particles it keeps on a device (see
+    /// [`Solver::device_particles`](spherode_core::Solver::device_particles)); `None` on the
+    /// CPU, where [`world`](Self::world) is always current.
+    pub fn device_particles(&self) -> Option<std::sync::Arc<dyn std::any::Any + Send + Sync>> {
+        self.solver.device_particles()
+    }
+
     /// The metrics of the current state (after a [`sync`](Self::sync)), by the same formulas
     /// as the rows of `metrics.csv`, numbered as the next frame and without timing.
     pub fn measure(&self) -> Row {

@@ -63,24 +63,21 @@ fn run(solver: &mut dyn Solver, world: &mut World, steps: usize) -> Summary {
     summarize(world)
 }
 
-#[test]
-fn wgpu_and_cpu_agree_on_a_dam_break() {
-    let pipeline: Pipeline = parse_pipeline(SCENE, Path::new("gpu_vs_cpu.ron")).unwrap();
+/// Runs `pipeline` on both backends from the same world and holds them to the same dam
+/// break: close early on, looser once the free surface turns chaotic.
+fn backends_agree(test: &str, pipeline: &Pipeline) {
     let reg = registry();
-    let setup = SphSetup::resolve(&pipeline, &reg).unwrap();
+    let setup = SphSetup::resolve(pipeline, &reg).unwrap();
     let start = build_world(&setup, &[]).unwrap();
     let adapter = spherode_gpu::context().err().map(|e| e.to_string());
-    if !spherode_tests::gpu_available_or_skip(
-        "wgpu_and_cpu_agree_on_a_dam_break",
-        adapter.as_deref(),
-    ) {
+    if !spherode_tests::gpu_available_or_skip(test, adapter.as_deref()) {
         return;
     }
     let mut gpu_world = start.clone();
     let mut gpu = WgpuSolver::new(setup, &gpu_world).expect("wgpu solver");
-    eprintln!("wgpu solver on {}", gpu.adapter());
+    eprintln!("{test}: wgpu solver on {}", gpu.adapter());
     let mut cpu_world = start.clone();
-    let mut cpu = CpuSolver::from_pipeline(&pipeline, &reg).unwrap();
+    let mut cpu = CpuSolver::from_pipeline(pipeline, &reg).unwrap();
     let a = 0.08;
     // Early on the flow is smooth and the two must agree closely; later the free surface is
     // chaotic (tiny differences in summation order grow), so the check loosens.
@@ -89,26 +86,103 @@ fn wgpu_and_cpu_agree_on_a_dam_break() {
         let g = run(&mut gpu, &mut gpu_world, steps);
         assert!((gpu_world.time - cpu_world.time).abs() < 1e-9);
         eprintln!(
-            "t = {:.3} s: front cpu {:.4} gpu {:.4}; com cpu {:?} gpu {:?}; density cpu {:.2} gpu {:.2}",
+            "{test}: t = {:.3} s: front cpu {:.4} gpu {:.4}; com cpu {:?} gpu {:?}; density cpu {:.2} gpu {:.2}",
             cpu_world.time, c.front, g.front, c.com, g.com, c.mean_density, g.mean_density
         );
         assert!(
             (c.front - g.front).abs() < front_tol * c.front,
-            "fronts differ: {} vs {}",
+            "{test}: fronts differ: {} vs {}",
             c.front,
             g.front
         );
         assert!(
             (c.com - g.com).length() < com_tol * a,
-            "centres of mass differ: {:?} vs {:?}",
+            "{test}: centres of mass differ: {:?} vs {:?}",
             c.com,
             g.com
         );
-        assert!((c.mean_density - g.mean_density).abs() < rho_tol * 1000.0);
+        assert!(
+            (c.mean_density - g.mean_density).abs() < rho_tol * 1000.0,
+            "{test}: mean densities differ: {} vs {}",
+            c.mean_density,
+            g.mean_density
+        );
     }
     // By 0.1 s the column has collapsed well past its width in both.
     let c = summarize(&cpu_world);
-    assert!(c.front > 1.5 * a, "front {}", c.front);
+    assert!(c.front > 1.5 * a, "{test}: front {}", c.front);
+}
+
+#[test]
+fn wgpu_and_cpu_agree_on_a_dam_break() {
+    let pipeline: Pipeline = parse_pipeline(SCENE, Path::new("gpu_vs_cpu.ron")).unwrap();
+    backends_agree("dam break", &pipeline);
+}
+
+/// What the shipped pipelines use beyond the core: artificial viscosity and XSPH with the
+/// leapfrog (`bench_32k`), velocity Verlet, and the clamp walls; each must move the water as
+/// the CPU does.
+#[test]
+fn wgpu_and_cpu_agree_with_artificial_viscosity_xsph_every_integrator_and_clamp_walls() {
+    let base: Pipeline = parse_pipeline(SCENE, Path::new("gpu_vs_cpu.ron")).unwrap();
+    let mut leapfrog = base.clone();
+    leapfrog.sph.integrator = spherode_core::pipeline::StageSpec::named("leapfrog");
+    leapfrog.sph.artificial_viscosity = 0.05;
+    leapfrog.sph.xsph = 0.5;
+    backends_agree("leapfrog + AV + XSPH", &leapfrog);
+    let mut verlet = base.clone();
+    verlet.sph.integrator = spherode_core::pipeline::StageSpec::named("velocity_verlet");
+    verlet.sph.boundary.kind = spherode_core::pipeline::BoundaryKind::Clamp;
+    backends_agree("velocity Verlet + clamp walls", &verlet);
+}
+
+/// The CPU's clamp-box test (`stages/sph/tests/integrator_walls.rs`) on the GPU: water held
+/// by clamp walls alone, settled first, under each integrator: no scheme pumps energy at the
+/// walls (every one stays below 0.5 m/s and within 1.5× the leapfrog's speed over 0.5 s).
+#[test]
+fn a_clamp_box_stays_at_rest_on_the_gpu_under_every_integrator() {
+    let adapter = spherode_gpu::context().err().map(|e| e.to_string());
+    if !spherode_tests::gpu_available_or_skip("clamp box", adapter.as_deref()) {
+        return;
+    }
+    let reg = registry();
+    let mut speeds = Vec::new();
+    for integrator in ["symplectic_euler", "leapfrog", "velocity_verlet"] {
+        let mut p = Pipeline::default();
+        p.scene.spacing = 0.01;
+        p.scene.domain =
+            spherode_core::Aabb::new(glam::Vec3::ZERO, glam::Vec3::new(0.05, 0.12, 0.04));
+        p.scene.fluid = vec![spherode_core::pipeline::FluidBlock {
+            min: glam::Vec3::ZERO,
+            max: glam::Vec3::new(0.05, 0.1, 0.04),
+            ..Default::default()
+        }];
+        p.sph.boundary.kind = spherode_core::pipeline::BoundaryKind::Clamp;
+        p.scene.settle = 0.3;
+        p.sph.integrator = spherode_core::pipeline::StageSpec::named(integrator);
+        let setup = SphSetup::resolve(&p, &reg).unwrap();
+        let mut world = build_world(&setup, &[]).unwrap();
+        spherode_sph::settle(&p, &reg, &mut world).unwrap();
+        world.time = 0.0;
+        let mut gpu = WgpuSolver::new(setup, &world).expect("wgpu solver");
+        let mut vmax = 0.0f32;
+        while world.time < 0.5 {
+            for _ in 0..50 {
+                gpu.step(&mut world).expect("step");
+            }
+            gpu.sync(&mut world).expect("sync");
+            vmax = vmax.max(world.particles.max_speed());
+        }
+        eprintln!("clamp box on the GPU, {integrator}: max speed {vmax:.4} m/s");
+        speeds.push((integrator, vmax));
+    }
+    let leapfrog = speeds[1].1;
+    for (integrator, vmax) in speeds {
+        assert!(
+            vmax < 0.5 && vmax < 1.5 * leapfrog,
+            "{integrator}: {vmax} m/s"
+        );
+    }
 }
 
 #[test]

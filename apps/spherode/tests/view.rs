@@ -400,3 +400,42 @@ fn the_scripted_mode_records_a_video_of_its_frames() {
     assert!(left.is_empty(), "frames left behind: {left:?}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_wgpu_run_is_drawn_from_the_solvers_own_buffers() {
+    let Some(x) = window_env("wgpu view") else {
+        return;
+    };
+    let dir = fresh_dir("view", "wgpu");
+    let gpu = [
+        "--set",
+        "sph.backend=wgpu",
+        "--set",
+        "sph.artificial_viscosity=0",
+        "--set",
+        "sph.integrator.kind=symplectic_euler",
+        "--frames",
+        "4",
+    ];
+    let (_, img, side) = view(&x, &dir, "gpu.png", &gpu);
+    let v = &side["views"][0];
+    assert_eq!(v["renderer"].as_str(), Some("splat"), "{side}");
+    assert_eq!(v["on_device"].as_bool(), Some(true), "{side}");
+    assert_eq!(v["figures"]["steps"].as_u64(), Some(20), "{side}");
+    let scene = scene_pixels(&img, rect(&side, 0));
+    let blue = fluid_blue(&scene);
+    assert!(blue > 0.03, "only {blue:.4} of the scene is fluid-blue");
+    // A renderer that draws on the host reads the particles back and shows the same fluid.
+    let mut host = gpu.to_vec();
+    host.extend(["--keys", "r"]);
+    let (_, cpu, side) = view(&x, &dir, "cpu.png", &host);
+    let v = &side["views"][0];
+    assert_eq!(v["renderer"].as_str(), Some("cpu_splat"), "{side}");
+    assert_eq!(v["on_device"].as_bool(), Some(false), "{side}");
+    let blue = fluid_blue(&scene_pixels(&cpu, rect(&side, 0)));
+    assert!(
+        blue > 0.03,
+        "read back: only {blue:.4} of the scene is fluid-blue"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -50,4 +50,10 @@ pub trait Renderer: Send {
         camera: &Camera,
         lighting: &Lighting,
     ) -> Result<Image>;
+    /// The renderer as `Any`, for a caller that can do more with a type it knows than
+    /// [`render`](Self::render) offers (the live viewer draws a wgpu solver's own buffers
+    /// through spherode-render's GPU renderers); `None` for renderers that only `render`.
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        None
+    }
 }

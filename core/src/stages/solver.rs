@@ -71,4 +71,11 @@ pub trait Solver: Send {
     fn sync(&mut self, _world: &mut World) -> Result<()> {
         Ok(())
     }
+    /// Where the backend keeps the particles on a device, a handle on them that a renderer
+    /// on the same device can draw from without copying them to the host (the live viewer
+    /// does). Its type is the backend crate's (`spherode_gpu::sph::DeviceParticles` for
+    /// `wgpu`), found by downcasting; `None` for a backend that works on `world` itself.
+    fn device_particles(&self) -> Option<std::sync::Arc<dyn std::any::Any + Send + Sync>> {
+        None
+    }
 }

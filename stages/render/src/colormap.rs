@@ -19,6 +19,19 @@ const VIRIDIS: [[u8; 3]; 11] = [
     [0xfd, 0xe7, 0x25],
 ];
 
+/// The stops as sRGB in 0..1 (w unused), for shaders that interpolate them as
+/// [`viridis`] does.
+pub(crate) fn viridis_stops() -> [[f32; 4]; 11] {
+    VIRIDIS.map(|c| {
+        [
+            c[0] as f32 / 255.0,
+            c[1] as f32 / 255.0,
+            c[2] as f32 / 255.0,
+            0.0,
+        ]
+    })
+}
+
 /// Viridis at `t` in 0..1 (clamped; NaN maps to 0) as a linear RGB colour.
 pub fn viridis(t: f32) -> [f32; 3] {
     let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };

@@ -25,7 +25,7 @@ pub use cloud::{mean_spacing, splats_from_cloud};
 pub use colormap::viridis;
 pub use colouring::{splats_from_frame, splats_from_frame_facing, SURFACE_THRESHOLD};
 pub use cpu_splat::CpuSplat;
-pub use gpu::{GpuParams, GpuSplatRenderer, GpuStyle};
+pub use gpu::{DeviceLook, GpuParams, GpuSplatRenderer, GpuStyle};
 pub use normals::estimate_normals;
 pub use output::{read_png, write_png};
 pub use register::{register_builtin, renderer_with_fallback, FALLBACK_RENDERER};

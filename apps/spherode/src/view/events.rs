@@ -4,6 +4,7 @@
 use super::app::{LiveApp, Wake};
 use super::keys;
 use super::surface::Gfx;
+use std::time::Instant;
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalPosition;
 use winit::event::{ElementState, KeyEvent, MouseButton, MouseScrollDelta, WindowEvent};
@@ -21,14 +22,14 @@ pub struct Mouse {
 }
 
 /// The app with its mouse state, as winit drives it.
-pub struct Handler<'r> {
+pub struct Handler {
     /// The viewer.
-    pub app: LiveApp<'r>,
+    pub app: LiveApp,
     /// The mouse.
     pub mouse: Mouse,
 }
 
-impl Handler<'_> {
+impl Handler {
     fn request_redraw(&self) {
         if let Some(g) = &self.app.gfx {
             g.window.request_redraw();
@@ -67,14 +68,16 @@ impl Handler<'_> {
     }
 }
 
-impl ApplicationHandler<Wake> for Handler<'_> {
+impl ApplicationHandler<Wake> for Handler {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.app.gfx.is_none() {
             let (w, h) = self.app.window_size();
             match Gfx::open(event_loop, "spherode view (live)", w, h) {
                 Ok(g) => {
-                    g.window.request_redraw();
-                    self.app.gfx = Some(g);
+                    if let Err(e) = self.app.attach(g) {
+                        self.app.fail(e);
+                        event_loop.exit();
+                    }
                 }
                 Err(e) => {
                     self.app.fail(e);
@@ -84,13 +87,35 @@ impl ApplicationHandler<Wake> for Handler<'_> {
         }
     }
 
-    fn user_event(&mut self, _event_loop: &ActiveEventLoop, _event: Wake) {
-        if !self.app.scripted() {
-            self.request_redraw();
+    fn user_event(&mut self, event_loop: &ActiveEventLoop, _event: Wake) {
+        let started = Instant::now();
+        // A new snapshot or a finished frame: present what is ready, ask for what is next.
+        if let Err(e) = self.app.pump() {
+            self.app.fail(e);
         }
+        if self.app.done() {
+            event_loop.exit();
+        }
+        self.app.note_busy(started.elapsed().as_secs_f64() * 1e3);
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let started = Instant::now();
+        self.window_event_timed(event_loop, event);
+        self.app.note_busy(started.elapsed().as_secs_f64() * 1e3);
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if self.app.done() {
+            event_loop.exit();
+        } else {
+            event_loop.set_control_flow(ControlFlow::Wait);
+        }
+    }
+}
+
+impl Handler {
+    fn window_event_timed(&mut self, event_loop: &ActiveEventLoop, event: WindowEvent) {
         let mut redraw = true;
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
@@ -158,14 +183,6 @@ impl ApplicationHandler<Wake> for Handler<'_> {
             event_loop.exit();
         } else if redraw && !self.app.scripted() {
             self.request_redraw();
-        }
-    }
-
-    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
-        if self.app.done() {
-            event_loop.exit();
-        } else {
-            event_loop.set_control_flow(ControlFlow::Wait);
         }
     }
 }

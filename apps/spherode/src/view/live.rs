@@ -1,4 +1,5 @@
-//! The live viewer's frame: one simulation thread per variant, the window on this thread.
+//! The live viewer's frame: one simulation thread per variant, a painter thread that draws
+//! the frames, the window (input and presenting) on this thread.
 //!
 //! The threads live in a [`std::thread::scope`], so they borrow the registry and end (after
 //! [`Command::Quit`]) before this returns, whatever ended the event loop.
@@ -6,6 +7,7 @@
 use super::app::{LiveApp, Wake};
 use super::events::{Handler, Mouse};
 use super::keys::Action;
+use super::painter::Painter;
 use super::snapshot::Mailbox;
 use super::worker::{self, Clock, Command};
 use spherode_core::{Pipeline, Registry};
@@ -80,7 +82,17 @@ pub fn show(variants: Vec<Variant>, reg: &Registry, opts: Options) -> anyhow::Re
             let pool = &pool;
             scope.spawn(move || worker::run(i, pipeline, reg, pool, rx, &mailbox, clock, playing));
         }
-        let app = LiveApp::new(&variants, senders, mailboxes.clone(), reg, opts);
+        let wake = proxy.clone();
+        let painter = Painter::spawn(
+            scope,
+            reg,
+            Box::new(move || {
+                if let Ok(p) = wake.lock() {
+                    let _ = p.send_event(Wake);
+                }
+            }),
+        );
+        let app = LiveApp::new(&variants, senders, mailboxes.clone(), reg, painter, opts);
         let mut handler = Handler {
             app,
             mouse: Mouse::default(),

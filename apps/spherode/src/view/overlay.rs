@@ -18,6 +18,8 @@ pub struct Look<'a> {
     pub colouring: &'a str,
     /// Whether walls are drawn.
     pub walls: bool,
+    /// Drawn from the solver's own buffers on the device (no particle copied to the host).
+    pub on_device: bool,
     /// Replaces "paused" in the state line when the window paces the steps (lockstep).
     pub pace: Option<String>,
 }
@@ -95,8 +97,13 @@ pub fn view_panel(rect: Rect, label: Option<&str>, snap: Option<&Snapshot>, look
     }
     lines.push((
         format!(
-            "renderer {}   colour by {}   walls {}",
+            "renderer {}{}   colour by {}   walls {}",
             look.renderer,
+            if look.on_device {
+                " (on the device)"
+            } else {
+                ""
+            },
             look.colouring,
             if look.walls { "shown" } else { "hidden" }
         ),
@@ -110,8 +117,14 @@ pub fn view_panel(rect: Rect, label: Option<&str>, snap: Option<&Snapshot>, look
     }
 }
 
-/// The panel along the window's bottom.
-pub fn footer_panel(window: Rect, fps: f64, typing: Option<&str>, notice: Option<&str>) -> Panel {
+/// The footer: frames per second and what the last one took to paint, the keys, the command
+/// line being typed and the last notice.
+pub fn footer_panel(
+    window: Rect,
+    (fps, paint_ms): (f64, f64),
+    typing: Option<&str>,
+    notice: Option<&str>,
+) -> Panel {
     let mut lines: Vec<Line> = Vec::new();
     if let Some(n) = notice {
         lines.push((clip(n), NOTICE));
@@ -120,7 +133,7 @@ pub fn footer_panel(window: Rect, fps: f64, typing: Option<&str>, notice: Option
         Some(t) => lines.push((format!(":{t}_"), LABEL)),
         None => lines.push((
             format!(
-                "{fps:.1} fps   space pause  . step  r renderer  c colour  b walls  s screenshot  \
+                "{fps:.1} fps ({paint_ms:.0} ms a frame)   space pause  . step  r renderer  c colour  b walls  s screenshot  \
                  Backspace restart  : command  Esc quit   drag orbit, right-drag pan, wheel zoom"
             ),
             WHITE,

@@ -21,6 +21,8 @@ pub struct ViewRecord<'a> {
     pub colouring: &'a str,
     /// Whether walls were drawn.
     pub walls: bool,
+    /// Whether the view was drawn from the solver's own buffers on the device.
+    pub on_device: bool,
     /// The run's state (`running`, `paused`, `finished`, or `failed` with its message).
     pub state: Option<&'a super::snapshot::RunState>,
     /// The last notice (a restart, a rebuilt solver).
@@ -43,6 +45,7 @@ impl<'a> ViewRecord<'a> {
             renderer: look.renderer,
             colouring: look.colouring,
             walls: look.walls,
+            on_device: look.on_device,
             state: snap.map(|s| &s.state),
             notice: snap.and_then(|s| s.notice.as_deref()),
             figures: snap.map(|s| &s.figures),

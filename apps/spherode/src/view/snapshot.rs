@@ -97,10 +97,15 @@ impl Figures {
 }
 
 /// One published state of a variant.
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct Snapshot {
-    /// The particles as of [`Figures::steps`] (empty while the first world is built).
+    /// The particles as of [`Figures::steps`] (empty while the first world is built). With
+    /// [`device`](Self::device) set, the world as uploaded (phases and normals hold; the
+    /// moving state is on the device).
     pub particles: Arc<Particles>,
+    /// The solver's handle on the particles it keeps on a device
+    /// (`spherode_gpu::sph::DeviceParticles`): the painter draws from it there.
+    pub device: Option<Arc<dyn std::any::Any + Send + Sync>>,
     /// The particle spacing (splat size).
     pub spacing: f32,
     /// The figures.
@@ -190,6 +195,7 @@ mod tests {
     fn snap(served: u64) -> Snapshot {
         Snapshot {
             particles: Arc::new(Particles::default()),
+            device: None,
             spacing: 0.1,
             figures: Figures::default(),
             state: RunState::Paused,

@@ -1,5 +1,7 @@
 //! The window and its wgpu surface, shared by both viewers: the renderers draw into CPU
-//! images, and each frame is copied into the surface texture and presented.
+//! images, and each frame is copied into the surface texture and presented. The live viewer
+//! hands the [`Presenter`] to its painter thread, so presenting (which can wait for the
+//! device while a wgpu simulation has it busy) never holds up the window thread.
 
 use anyhow::Context;
 use spherode_core::Image;
@@ -11,6 +13,12 @@ use winit::window::Window;
 pub struct Gfx {
     /// The window (shared with the surface, which borrows it for its lifetime).
     pub window: Arc<Window>,
+    /// The surface, until the live viewer hands it to its painter.
+    presenter: Option<Presenter>,
+}
+
+/// A window's surface and how it is configured: what presents frames.
+pub struct Presenter {
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     bgra: bool,
@@ -77,18 +85,49 @@ impl Gfx {
         );
         Ok(Gfx {
             window,
-            surface,
-            config,
-            bgra,
+            presenter: Some(Presenter {
+                surface,
+                config,
+                bgra,
+            }),
         })
     }
 
-    /// The surface's size in pixels, which every frame must match.
+    /// The window's size in pixels, which the next frame should have.
+    pub fn size(&self) -> (u32, u32) {
+        let s = self.window.inner_size();
+        (s.width.max(1), s.height.max(1))
+    }
+
+    /// Follows the window to a new size (while this side still presents).
+    pub fn resize(&mut self, width: u32, height: u32) {
+        if let Some(p) = &mut self.presenter {
+            p.resize(width, height);
+        }
+    }
+
+    /// Copies `image` into the surface and presents it (see [`Presenter::present`]); false
+    /// once the surface has been handed away.
+    pub fn present(&mut self, image: &Image) -> anyhow::Result<bool> {
+        match &mut self.presenter {
+            Some(p) => p.present(image),
+            None => Ok(false),
+        }
+    }
+
+    /// Hands the surface over to whoever presents from now on (the live viewer's painter).
+    pub fn take_presenter(&mut self) -> Option<Presenter> {
+        self.presenter.take()
+    }
+}
+
+impl Presenter {
+    /// The surface's size in pixels, which a frame must match.
     pub fn size(&self) -> (u32, u32) {
         (self.config.width, self.config.height)
     }
 
-    /// Follows the window to a new size.
+    /// Reconfigures the surface at a new size.
     pub fn resize(&mut self, width: u32, height: u32) {
         self.config.width = width.max(1);
         self.config.height = height.max(1);

@@ -125,6 +125,7 @@ pub fn run(
         clock,
         pipeline: pipeline.clone(),
         sim: None,
+        template: None,
         play: playing,
         state: if playing {
             RunState::Running
@@ -212,6 +213,9 @@ struct Worker<'a> {
     /// The pipeline of the current run (with every `:set` so far).
     pipeline: Pipeline,
     sim: Option<Simulation>,
+    /// For a solver that keeps its particles on a device: the world as it was uploaded
+    /// (phases, normals), shared by every snapshot of this run, so publishing copies nothing.
+    template: Option<Arc<Particles>>,
     /// Whether the window wants free stepping (space), whatever the run's state now.
     play: bool,
     state: RunState,
@@ -231,6 +235,7 @@ impl Worker<'_> {
     /// A fresh run of `p`; on failure the old run (if any) is dropped and the error shown.
     fn restart(&mut self, p: Pipeline) {
         self.sim = None;
+        self.template = None;
         self.last = StepStats::default();
         let reg = self.reg;
         match self
@@ -369,6 +374,7 @@ impl Worker<'_> {
                     Ok(sim) => {
                         let t = sim.world.time;
                         self.sim = Some(sim);
+                        self.template = None;
                         self.pipeline = p;
                         self.notice = Some(format!("{what}: solver rebuilt at t = {t:.4} s"));
                     }
@@ -390,9 +396,13 @@ impl Worker<'_> {
     }
 
     fn publish(&mut self) {
-        // A device backend keeps particles on the device between frames (a no-op on the CPU).
-        if let Some(Err(e)) = self.sim.as_mut().map(Simulation::sync) {
-            self.fail(crate::exit::message(&anyhow::Error::from(e)));
+        // A solver on a device lends its buffers, and the painter draws from them there;
+        // any other state is copied (a device without a handle is synced first).
+        let device = self.sim.as_ref().and_then(Simulation::device_particles);
+        if device.is_none() {
+            if let Some(Err(e)) = self.sim.as_mut().map(Simulation::sync) {
+                self.fail(crate::exit::message(&anyhow::Error::from(e)));
+            }
         }
         let (particles, spacing, mut figures) = match &self.sim {
             Some(sim) => {
@@ -400,7 +410,14 @@ impl Worker<'_> {
                 let mut f = Figures::count(p, &self.last);
                 f.time = sim.world.time;
                 f.steps = sim.world.step;
-                (Arc::new(p.clone()), sim.pipeline.scene.spacing, f)
+                let particles = match &device {
+                    Some(_) => self
+                        .template
+                        .get_or_insert_with(|| Arc::new(p.clone()))
+                        .clone(),
+                    None => Arc::new(p.clone()),
+                };
+                (particles, sim.pipeline.scene.spacing, f)
             }
             None => (
                 Arc::new(Particles::default()),
@@ -415,6 +432,7 @@ impl Worker<'_> {
         figures.ms = self.ms;
         self.mailbox.deliver(Snapshot {
             particles,
+            device,
             spacing,
             figures,
             state: self.state.clone(),

@@ -12,10 +12,16 @@ pub struct Buffers {
     pub vel: wgpu::Buffer,
     /// Phase code per particle.
     pub phase: wgpu::Buffer,
+    /// xyz normal (static: for renderers drawing from these buffers).
+    pub normal: wgpu::Buffer,
     /// Density and pressure.
     pub rho_p: wgpu::Buffer,
     /// xyz acceleration.
     pub acc: wgpu::Buffer,
+    /// Velocity Verlet: the start-of-step accelerations (a stub of 16 bytes otherwise).
+    pub acc0: wgpu::Buffer,
+    /// XSPH: each fluid particle's position correction per second (a stub otherwise).
+    pub shift: wgpu::Buffer,
     /// Particles per cell.
     pub cell_count: wgpu::Buffer,
     /// First sorted slot of each cell.
@@ -38,11 +44,14 @@ const STORAGE: wgpu::BufferUsages = wgpu::BufferUsages::STORAGE
 
 impl Buffers {
     /// Uploads the world; static particles carry their Akinci mass ψ = ρ0·V_b in `pos.w`.
+    /// `verlet` and `xsph` say whether the start-of-step accelerations and the XSPH
+    /// corrections need room for every particle.
     pub fn upload(
         ctx: &GpuContext,
         world: &World,
         cells: usize,
         eos_table: &[f32],
+        (verlet, xsph): (bool, bool),
     ) -> Result<Buffers> {
         let p = &world.particles;
         let n = p.len();
@@ -59,6 +68,7 @@ impl Buffers {
             .collect();
         let vel: Vec<[f32; 4]> = p.velocity.iter().map(|v| [v.x, v.y, v.z, 0.0]).collect();
         let phase: Vec<u32> = p.phase.iter().map(|ph| ph.code() as u32).collect();
+        let normal: Vec<[f32; 4]> = p.normal.iter().map(|v| [v.x, v.y, v.z, 0.0]).collect();
         let blocks = cells.div_ceil(256).max(1);
         checked(ctx, "SPH buffers", |d| {
             let init = |label: &str, bytes: &[u8]| {
@@ -80,8 +90,11 @@ impl Buffers {
                 pos: init("pos", bytemuck::cast_slice(&pos)),
                 vel: init("vel", bytemuck::cast_slice(&vel)),
                 phase: init("phase", bytemuck::cast_slice(&phase)),
+                normal: init("normal", bytemuck::cast_slice(&normal)),
                 rho_p: zeroed("rho_p", n * 8),
                 acc: zeroed("acc", n * 16),
+                acc0: zeroed("acc0", if verlet { n * 16 } else { 16 }),
+                shift: zeroed("xsph shift", if xsph { n * 16 } else { 16 }),
                 cell_count: zeroed("cell_count", cells * 4),
                 cell_start: zeroed("cell_start", cells * 4),
                 cell_of: zeroed("cell_of", n * 4),

@@ -10,15 +10,17 @@ mod buffers;
 mod params;
 mod passes;
 mod shader;
+mod shared;
 
 pub use backend::{register, WgpuBackend};
+pub use shared::DeviceParticles;
 
-use buffers::{download, Buffers};
+use buffers::Buffers;
 use params::Params;
-use passes::Passes;
+use passes::{Passes, Scheme};
 use shader::KernelSources;
-use spherode_core::pipeline::{BoundaryKind, PressureForm};
-use spherode_core::{Aabb, Error, PhaseTimes, Result, Solver, StepStats, Vec3, Vec3A, World};
+use spherode_core::pipeline::PressureForm;
+use spherode_core::{Aabb, Error, PhaseTimes, Result, Solver, StepStats, Vec3, World};
 use spherode_sph::setup::{BlowUpGuard, SphSetup, TimeStepRule};
 use std::time::Instant;
 
@@ -50,6 +52,7 @@ impl WgpuSolver {
         let ctx = crate::context()?;
         let p = &setup.pipeline;
         let sph = &p.sph;
+        let d = p.scene.domain;
         let h = setup.h;
         let rest = sph.rest_density;
         let (rho_lo, rho_hi) = (0.5 * rest, 2.0 * rest);
@@ -92,10 +95,28 @@ impl WgpuSolver {
             gravity: [sph.gravity.x, sph.gravity.y, sph.gravity.z, dt],
             fluid: [h, rest, sph.viscosity, sph.boundary.friction],
             eos: [rho_lo, rho_hi, EOS_TABLE_LEN as f32, 0.0],
+            extra: [
+                sph.artificial_viscosity,
+                setup.speed_of_sound,
+                sph.xsph,
+                0.0,
+            ],
+            domain_lo: [d.min.x, d.min.y, d.min.z, sph.boundary.restitution],
+            domain_hi: [
+                d.max.x,
+                d.max.y,
+                d.max.z,
+                f32::from(u8::from(sph.boundary.open_top)),
+            ],
         };
+        let scheme = Scheme::from_name(setup.integrator.name())
+            .expect("unsupported() refused other integrators");
         let kernels = KernelSources::new(&setup.kernels)?;
-        let buffers = Buffers::upload(ctx, world, cells, &table)?;
-        let passes = Passes::new(ctx, &kernels, &buffers, &params)?;
+        let needs = (scheme == Scheme::VelocityVerlet, sph.xsph > 0.0);
+        let buffers = Buffers::upload(ctx, world, cells, &table, needs)?;
+        let passes = Passes::new(ctx, &kernels, &buffers, &params, scheme)?;
+        // Every step ends with an evaluation; the first starts from one at the upload.
+        passes.prime(ctx, &buffers)?;
         Ok(WgpuSolver {
             ctx,
             buffers,
@@ -119,6 +140,20 @@ impl WgpuSolver {
     pub fn adapter(&self) -> String {
         self.ctx.describe()
     }
+
+    /// Handles on the particle buffers, for a renderer on the same device.
+    pub fn device_particles(&self) -> DeviceParticles {
+        let b = &self.buffers;
+        DeviceParticles {
+            pos: b.pos.clone(),
+            vel: b.vel.clone(),
+            phase: b.phase.clone(),
+            rho_p: b.rho_p.clone(),
+            normal: b.normal.clone(),
+            count: self.n as u32,
+            rest_density: self.rest_density,
+        }
+    }
 }
 
 /// The GPU loop covers the core of the method; settings it would ignore are refused, each
@@ -130,20 +165,13 @@ fn unsupported(setup: &SphSetup) -> Result<()> {
     if s.surface_tension.coefficient > 0.0 {
         missing.push("sph.surface_tension.coefficient (surface tension)");
     }
-    if s.xsph > 0.0 {
-        missing.push("sph.xsph (XSPH)");
-    }
-    if s.artificial_viscosity > 0.0 {
-        missing.push("sph.artificial_viscosity");
-    }
-    if s.boundary.kind == BoundaryKind::Clamp {
-        missing.push("sph.boundary.kind \"clamp\"");
-    }
     if p.erosion.is_some() {
         missing.push("erosion");
     }
-    if setup.integrator.name() != "symplectic_euler" {
-        missing.push("sph.integrator (the GPU integrates with \"symplectic_euler\" only)");
+    if Scheme::from_name(setup.integrator.name()).is_none() {
+        missing.push(
+            "sph.integrator (the GPU integrates with \"symplectic_euler\", \"leapfrog\" or \"velocity_verlet\")",
+        );
     }
     if setup.pressure_solver.name() != "wcsph" {
         missing.push("sph.pressure_solver (the GPU solves pressure with \"wcsph\" only)");
@@ -188,24 +216,13 @@ impl Solver for WgpuSolver {
         })
     }
 
+    fn device_particles(&self) -> Option<std::sync::Arc<dyn std::any::Any + Send + Sync>> {
+        Some(std::sync::Arc::new(WgpuSolver::device_particles(self)))
+    }
+
     fn sync(&mut self, world: &mut World) -> Result<()> {
-        let pos: Vec<[f32; 4]> =
-            bytemuck::pod_collect_to_vec(&download(self.ctx, &self.buffers.pos)?);
-        let vel: Vec<[f32; 4]> =
-            bytemuck::pod_collect_to_vec(&download(self.ctx, &self.buffers.vel)?);
-        let rho_p: Vec<[f32; 2]> =
-            bytemuck::pod_collect_to_vec(&download(self.ctx, &self.buffers.rho_p)?);
-        let p = &mut world.particles;
-        for i in 0..self.n {
-            p.position[i] = Vec3A::new(pos[i][0], pos[i][1], pos[i][2]);
-            p.velocity[i] = Vec3A::new(vel[i][0], vel[i][1], vel[i][2]);
-            if p.phase[i].is_dynamic() {
-                p.density[i] = rho_p[i][0];
-                p.pressure[i] = rho_p[i][1];
-            } else {
-                p.density[i] = self.rest_density;
-            }
-        }
+        WgpuSolver::device_particles(self).download_into(self.ctx, &mut world.particles)?;
+        let p = &world.particles;
         self.guard.check(p, world.step, world.time)?;
         // The time-step rule, fed the speed read back now; the next frame's steps use it.
         self.last_max_speed = p.max_speed();

@@ -14,6 +14,31 @@ struct Pass {
     workgroups: u32,
 }
 
+/// The integrators the GPU runs: the CPU's built-in schemes, each split around the one
+/// evaluation per step as on the CPU (the evaluation ends the step, so the next step starts
+/// from accelerations at its own positions).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// `symplectic_euler`: kick and drift, then evaluate.
+    SymplecticEuler,
+    /// `leapfrog`: half kick and drift, evaluate, half kick.
+    Leapfrog,
+    /// `velocity_verlet`: drift and predict, evaluate, correct.
+    VelocityVerlet,
+}
+
+impl Scheme {
+    /// The scheme `sph.integrator` names, if the GPU has it.
+    pub fn from_name(name: &str) -> Option<Scheme> {
+        match name {
+            "symplectic_euler" => Some(Scheme::SymplecticEuler),
+            "leapfrog" => Some(Scheme::Leapfrog),
+            "velocity_verlet" => Some(Scheme::VelocityVerlet),
+            _ => None,
+        }
+    }
+}
+
 /// All passes, ready to dispatch.
 pub struct Passes {
     count: Pass,
@@ -21,9 +46,14 @@ pub struct Passes {
     scan_sums: Pass,
     add_offsets: Pass,
     scatter: Pass,
+    clamp: Pass,
     density: Pass,
     forces: Pass,
-    integrate: Pass,
+    /// The integrator's part before the evaluation, and after it (none for Euler).
+    start: Pass,
+    end: Option<Pass>,
+    /// XSPH: the corrections, and the move by them.
+    xsph: Option<(Pass, Pass)>,
     params: wgpu::Buffer,
 }
 
@@ -34,12 +64,13 @@ impl Passes {
             .write_buffer(&self.params, 0, bytemuck::bytes_of(params));
     }
 
-    /// Compiles every pass and binds it to the buffers.
+    /// Compiles every pass the pipeline needs and binds it to the buffers.
     pub fn new(
         ctx: &GpuContext,
         k: &KernelSources,
         b: &Buffers,
         params: &Params,
+        scheme: Scheme,
     ) -> Result<Passes> {
         let n = params.counts[0];
         let cells = params.dims[3];
@@ -53,6 +84,55 @@ impl Passes {
         })?;
         let make = |name: &'static str, buffers: &[&wgpu::Buffer], workgroups: u32| {
             build(ctx, k, name, &uniform, buffers, workgroups)
+        };
+        let grid = [&b.cell_start, &b.cell_count, &b.sorted];
+        let (start, end) = match scheme {
+            Scheme::SymplecticEuler => (
+                make(
+                    "integrate",
+                    &[&b.pos, &b.vel, &b.phase, &b.acc],
+                    per(n, 256),
+                )?,
+                None,
+            ),
+            Scheme::Leapfrog => (
+                make(
+                    "leapfrog_start",
+                    &[&b.pos, &b.vel, &b.phase, &b.acc],
+                    per(n, 256),
+                )?,
+                Some(make(
+                    "leapfrog_end",
+                    &[&b.vel, &b.phase, &b.acc],
+                    per(n, 256),
+                )?),
+            ),
+            Scheme::VelocityVerlet => (
+                make(
+                    "verlet_start",
+                    &[&b.pos, &b.vel, &b.phase, &b.acc, &b.acc0],
+                    per(n, 256),
+                )?,
+                Some(make(
+                    "verlet_end",
+                    &[&b.vel, &b.phase, &b.acc, &b.acc0],
+                    per(n, 256),
+                )?),
+            ),
+        };
+        let xsph = if params.extra[2] > 0.0 {
+            Some((
+                make(
+                    "xsph",
+                    &[
+                        &b.pos, &b.vel, &b.phase, grid[0], grid[1], grid[2], &b.rho_p, &b.shift,
+                    ],
+                    per(n, 128),
+                )?,
+                make("xsph_apply", &[&b.pos, &b.shift], per(n, 256))?,
+            ))
+        } else {
+            None
         };
         Ok(Passes {
             count: make(
@@ -76,6 +156,7 @@ impl Passes {
                 &[&b.cell_of, &b.rank, &b.cell_start, &b.sorted],
                 per(n, 256),
             )?,
+            clamp: make("clamp", &[&b.pos, &b.vel, &b.phase], per(n, 256))?,
             density: make(
                 "density",
                 &[
@@ -103,33 +184,47 @@ impl Passes {
                 ],
                 per(n, 128),
             )?,
-            integrate: make(
-                "integrate",
-                &[&b.pos, &b.vel, &b.phase, &b.acc],
-                per(n, 256),
-            )?,
+            start,
+            end,
+            xsph,
             params: uniform,
         })
     }
 
-    /// One whole step in one command encoder and one submission: the cell grid (counting
-    /// sort of particle indices by cell), density and pressure, accelerations, integration.
-    /// The GPU never idles between phases; the caller waits once, at the step's end.
+    /// The evaluation that ends every step: the clamp walls, the cell grid (counting sort
+    /// of particle indices by cell), density and pressure, accelerations.
+    fn evaluation(&self) -> [&Pass; 8] {
+        [
+            &self.clamp,
+            &self.count,
+            &self.scan_blocks,
+            &self.scan_sums,
+            &self.add_offsets,
+            &self.scatter,
+            &self.density,
+            &self.forces,
+        ]
+    }
+
+    /// The first evaluation, at the uploaded positions, so the first step starts from its
+    /// accelerations as every later one does.
+    pub fn prime(&self, ctx: &GpuContext, b: &Buffers) -> Result<()> {
+        run(ctx, Some(&b.cell_count), &self.evaluation())
+    }
+
+    /// One whole step in one command encoder and one submission: the XSPH correction (with
+    /// the last evaluation's grid and densities), the integrator's first part, the
+    /// evaluation, the integrator's last part. The GPU never idles between phases; the
+    /// caller waits once, at the step's end.
     pub fn step(&self, ctx: &GpuContext, b: &Buffers) -> Result<()> {
-        run(
-            ctx,
-            Some(&b.cell_count),
-            &[
-                &self.count,
-                &self.scan_blocks,
-                &self.scan_sums,
-                &self.add_offsets,
-                &self.scatter,
-                &self.density,
-                &self.forces,
-                &self.integrate,
-            ],
-        )
+        let mut passes: Vec<&Pass> = Vec::with_capacity(13);
+        if let Some((shift, apply)) = &self.xsph {
+            passes.extend([shift, apply]);
+        }
+        passes.push(&self.start);
+        passes.extend(self.evaluation());
+        passes.extend(&self.end);
+        run(ctx, Some(&b.cell_count), &passes)
     }
 }
 
@@ -178,16 +273,18 @@ fn build(
     })
 }
 
-/// Encodes `passes` in order (after clearing `clear`) into one encoder, submits once, and
-/// waits for it (one wait per step, so steps cannot queue up without bound).
-fn run(ctx: &GpuContext, clear: Option<&wgpu::Buffer>, passes: &[&Pass]) -> Result<()> {
+/// Encodes `passes` in order into one encoder (clearing `cell_count` right before the grid's
+/// count pass, which accumulates into it; passes before it still read the last grid),
+/// submits once, and waits for it (one wait per step, so steps cannot queue up without
+/// bound).
+fn run(ctx: &GpuContext, cell_count: Option<&wgpu::Buffer>, passes: &[&Pass]) -> Result<()> {
     let label = passes.iter().map(|p| p.name).collect::<Vec<_>>().join("+");
     checked(ctx, &format!("SPH {label}"), |d| {
         let mut enc = d.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-        if let Some(buf) = clear {
-            enc.clear_buffer(buf, 0, None);
-        }
         for p in passes {
+            if let (Some(buf), "count") = (cell_count, p.name) {
+                enc.clear_buffer(buf, 0, None);
+            }
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some(p.name),
                 timestamp_writes: None,

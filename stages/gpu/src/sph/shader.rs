@@ -54,9 +54,16 @@ impl KernelSources {
             "density" => include_str!("shaders/density.wgsl"),
             "forces" => include_str!("shaders/forces.wgsl"),
             "integrate" => include_str!("shaders/integrate.wgsl"),
+            "leapfrog_start" => include_str!("shaders/leapfrog_start.wgsl"),
+            "leapfrog_end" => include_str!("shaders/leapfrog_end.wgsl"),
+            "verlet_start" => include_str!("shaders/verlet_start.wgsl"),
+            "verlet_end" => include_str!("shaders/verlet_end.wgsl"),
+            "clamp" => include_str!("shaders/clamp.wgsl"),
+            "xsph" => include_str!("shaders/xsph.wgsl"),
+            "xsph_apply" => include_str!("shaders/xsph_apply.wgsl"),
             other => panic!("no SPH pass called {other}"),
         };
-        let kernels = if matches!(pass, "density" | "forces") {
+        let kernels = if matches!(pass, "density" | "forces" | "xsph") {
             self.wgsl.as_str()
         } else {
             ""
@@ -103,6 +110,13 @@ mod tests {
                 "density",
                 "forces",
                 "integrate",
+                "leapfrog_start",
+                "leapfrog_end",
+                "verlet_start",
+                "verlet_end",
+                "clamp",
+                "xsph",
+                "xsph_apply",
             ] {
                 validate(&format!("{pass} with {kernel}"), &sources.pass_source(pass));
             }

@@ -1,10 +1,12 @@
 //! The wgpu renderer shared by the three GPU styles: targets, uploads in chunks, passes.
 
+use super::device::{storage_capacity, DeviceFill, DeviceLook, DevicePipelines};
 use super::globals::{pack, Globals, Instance, INSTANCE_BYTES};
 use super::pipelines::{Pipelines, ACCUM_FORMAT, COLOR_FORMAT, DEPTH_FORMAT};
 use crate::validate::check_inputs;
 use serde::Deserialize;
 use spherode_core::{Camera, Error, Image, Lighting, Renderer, Result, SplatCloud};
+use spherode_gpu::sph::DeviceParticles;
 use spherode_gpu::{checked, read_texture_rgba8, GpuContext};
 
 /// Which fragment program and passes a [`GpuSplatRenderer`] runs.
@@ -69,6 +71,8 @@ pub struct GpuSplatRenderer {
     targets: Option<Targets>,
     instances: Option<(wgpu::Buffer, u64)>,
     staging: Vec<Instance>,
+    /// The compute passes that fill instances from the solver's buffers (first use).
+    device: Option<DevicePipelines>,
 }
 
 impl std::fmt::Debug for GpuSplatRenderer {
@@ -125,6 +129,7 @@ impl GpuSplatRenderer {
             targets: None,
             instances: None,
             staging: Vec::new(),
+            device: None,
         })
     }
 
@@ -229,7 +234,9 @@ impl GpuSplatRenderer {
             d.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("splat instances"),
                 size: count * INSTANCE_BYTES,
-                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                usage: wgpu::BufferUsages::VERTEX
+                    | wgpu::BufferUsages::COPY_DST
+                    | wgpu::BufferUsages::STORAGE,
                 mapped_at_creation: false,
             })
         })?;
@@ -237,9 +244,17 @@ impl GpuSplatRenderer {
         Ok(())
     }
 
-    fn draw(&mut self, splats: &SplatCloud, camera: &Camera, lighting: &Lighting) -> Result<()> {
-        let n = splats.len();
-        let chunk = self.chunk_capacity().min(n as u64) as usize;
+    /// Draws `n` splats in chunks of `chunk`: `fill` writes each chunk's instances into the
+    /// instance buffer (from the host, or by a compute pass in the chunk's encoder) before
+    /// the passes that draw it.
+    fn draw(
+        &mut self,
+        n: usize,
+        chunk: usize,
+        camera: &Camera,
+        lighting: &Lighting,
+        fill: Fill,
+    ) -> Result<()> {
         self.ensure_targets(camera.width, camera.height)?;
         self.ensure_instances(chunk as u64)?;
         let globals = Globals::new(camera, lighting, self.params.depth_offset);
@@ -254,7 +269,7 @@ impl GpuSplatRenderer {
             a: 1.0,
         };
         let chunks: Vec<std::ops::Range<usize>> = (0..n)
-            .step_by(chunk)
+            .step_by(chunk.max(1))
             .map(|s| s..(s + chunk).min(n))
             .collect();
         let Self {
@@ -276,17 +291,22 @@ impl GpuSplatRenderer {
             globals: globals_group,
             instances: buffer,
         };
-        let mut upload = |r: &std::ops::Range<usize>| {
-            pack(splats, r.clone(), staging);
-            ctx.queue
-                .write_buffer(buffer, 0, bytemuck::cast_slice(staging));
-        };
+        let mut fill = fill;
+        let mut upload =
+            |r: &std::ops::Range<usize>, enc: &mut wgpu::CommandEncoder| match &mut fill {
+                Fill::Host(splats) => {
+                    pack(splats, r.clone(), staging);
+                    ctx.queue
+                        .write_buffer(buffer, 0, bytemuck::cast_slice(staging));
+                }
+                Fill::Device(d) => d.fill(ctx, r.clone(), enc),
+            };
         let new_encoder = || ctx.device.create_command_encoder(&Default::default());
         match style {
             GpuStyle::Splat | GpuStyle::SphereImpostor => {
                 for (k, r) in chunks.iter().enumerate() {
-                    upload(r);
                     let mut enc = new_encoder();
+                    upload(r, &mut enc);
                     let colors = [(&t.color_view, background)];
                     pass.run(
                         &mut enc,
@@ -303,14 +323,14 @@ impl GpuSplatRenderer {
                 let hq = pipelines.hq.as_ref().expect("hq pipelines exist");
                 let zero = wgpu::Color::TRANSPARENT;
                 let (acc_a, acc_b, group) = t.accum.as_ref().expect("hq targets exist");
-                // Pass 1 over every chunk, then pass 2 over every chunk (re-uploading when the
+                // Pass 1 over every chunk, then pass 2 over every chunk (re-filling when the
                 // cloud does not fit in one chunk), then the full-screen normalization.
                 for round in 0..2 {
                     for (k, r) in chunks.iter().enumerate() {
-                        if chunks.len() > 1 || round == 0 {
-                            upload(r);
-                        }
                         let mut enc = new_encoder();
+                        if chunks.len() > 1 || round == 0 {
+                            upload(r, &mut enc);
+                        }
                         let count = r.len() as u32;
                         if round == 0 {
                             pass.run(&mut enc, &pipelines.main, &[], k == 0, false, count);
@@ -349,6 +369,55 @@ impl GpuSplatRenderer {
         }
         Ok(())
     }
+
+    /// Renders the wgpu solver's particles from its own buffers (same device): no particle
+    /// is copied to the host, only the finished image. For looks [`DeviceLook::new`] accepts;
+    /// the image matches [`Renderer::render`] of the same particles except that fluid splats
+    /// all face the eye (the device keeps no colour-field normals).
+    pub fn render_device(
+        &mut self,
+        particles: &DeviceParticles,
+        look: &DeviceLook,
+        camera: &Camera,
+        lighting: &Lighting,
+    ) -> Result<Image> {
+        let name = self.style.name();
+        if camera.width == 0 || camera.height == 0 {
+            return Err(Error::Input(format!(
+                "{name}: image size must be at least 1x1"
+            )));
+        }
+        let ctx = self.ctx;
+        let n = particles.count as usize;
+        let chunk = self
+            .chunk_capacity()
+            .min(storage_capacity(ctx))
+            .min(n.max(1) as u64) as usize;
+        checked(ctx, name, |_| -> Result<()> {
+            if self.device.is_none() {
+                self.device = Some(DevicePipelines::new(ctx)?);
+            }
+            self.ensure_instances(chunk as u64)?;
+            let pipelines = self.device.take().expect("device pipelines exist");
+            let out = (|| {
+                let (buffer, _) = self.instances.as_ref().expect("instance buffer exists");
+                let fill = DeviceFill::new(ctx, &pipelines, particles, look, buffer)?;
+                self.draw(n, chunk, camera, lighting, Fill::Device(Box::new(fill)))
+            })();
+            self.device = Some(pipelines);
+            out
+        })??;
+        let t = self.targets.as_ref().expect("targets exist after drawing");
+        read_texture_rgba8(ctx, &t.color)
+    }
+}
+
+/// Where a chunk's instances come from.
+enum Fill<'a> {
+    /// Packed on the host from a splat cloud and uploaded.
+    Host(&'a SplatCloud),
+    /// Written on the device from the solver's particle buffers.
+    Device(Box<DeviceFill<'a>>),
 }
 
 /// What every instanced splat pass shares: the depth buffer, uniforms and instances.
@@ -420,6 +489,10 @@ impl Renderer for GpuSplatRenderer {
         self.style.name()
     }
 
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(self)
+    }
+
     fn render(
         &mut self,
         splats: &SplatCloud,
@@ -429,8 +502,12 @@ impl Renderer for GpuSplatRenderer {
         check_inputs(self.style.name(), splats, camera)?;
         let ctx = self.ctx;
         let name = self.style.name();
+        let n = splats.len();
+        let chunk = self.chunk_capacity().min(n as u64) as usize;
         // Validation and out-of-memory errors of every call below land in these scopes.
-        checked(ctx, name, |_| self.draw(splats, camera, lighting))??;
+        checked(ctx, name, |_| {
+            self.draw(n, chunk, camera, lighting, Fill::Host(splats))
+        })??;
         let t = self.targets.as_ref().expect("targets exist after drawing");
         read_texture_rgba8(ctx, &t.color)
     }

@@ -9,7 +9,7 @@ use crate::view::screenshot;
 use crate::view::worker::Command;
 use spherode_core::pipeline::{apply_overrides, ColorBy, StageSpec};
 
-impl LiveApp<'_> {
+impl LiveApp {
     pub(super) fn send_all(&mut self, cmd: Command) {
         let id = self.next_id;
         self.next_id += 1;
@@ -66,12 +66,12 @@ impl LiveApp<'_> {
                 }
             }
             Action::Screenshot => {
-                self.shot_pending = Some(
-                    self.opts
-                        .screenshot
-                        .clone()
-                        .unwrap_or_else(screenshot::next_free_name),
-                );
+                let path = self
+                    .opts
+                    .screenshot
+                    .clone()
+                    .unwrap_or_else(screenshot::next_free_name);
+                self.shot_pending = Some((path, self.next_frame));
             }
             Action::ResetCamera => self.orbit = self.home,
             Action::Restart => self.send_all(Command::Restart),

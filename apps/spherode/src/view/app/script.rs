@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 /// How long a scripted frame waits for the simulation before giving up.
 const SCRIPT_WAIT: Duration = Duration::from_secs(600);
 
-impl LiveApp<'_> {
+impl LiveApp {
     /// Scripted mode, before a frame is drawn: the frame's keys, its steps, and the wait for
     /// every variant to have done them.
     pub(super) fn script_step(&mut self) -> anyhow::Result<()> {

@@ -1,6 +1,6 @@
-// Pass 7: accelerations of moving particles: pressure (symmetric Müller eq. 10 or the
-// momentum-conserving form), viscosity (eq. 14), Akinci boundary pressure and friction from
-// static particles, gravity.
+// Accelerations of moving particles: pressure (symmetric Müller eq. 10 or the
+// momentum-conserving form), viscosity (eq. 14), Monaghan's artificial viscosity, Akinci
+// boundary pressure and friction from static particles, gravity.
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> phase: array<u32>;
@@ -26,6 +26,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let mu = P.fluid.z;
     let friction = P.fluid.w;
     let momentum = P.counts.z == 1u;
+    let alpha = P.extra.x;
+    let c_sound = P.extra.y;
+    let ls = 0.5 * h;
     let xi = pos[i].xyz;
     let vi = vel[i].xyz;
     let rpi = rho_p[i];
@@ -65,6 +68,15 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                             a = a - pj.w * (rpi.y + rpj.y) / (2.0 * rpj.x * rpi.x) * grad;
                         }
                         a = a + mu * pj.w * (vj - vi) / (rpj.x * rpi.x) * lap;
+                        if (alpha > 0.0) {
+                            // Monaghan 1992, on approaching pairs only (as on the CPU).
+                            let vr = dot(vi - vj, d);
+                            if (vr < 0.0) {
+                                let mu_ij = ls * vr / (r2 + 0.01 * ls * ls);
+                                let pi_ij = -alpha * c_sound * mu_ij / (0.5 * (rpi.x + rpj.x));
+                                a = a - grad * (pj.w * pi_ij);
+                            }
+                        }
                     } else {
                         // Static particle of (calibrated) mass ψ: Akinci 2012's boundary
                         // pressure, the gradient of the wall's share of the density, and

@@ -1,4 +1,5 @@
-// Pass 8: symplectic Euler for moving particles.
+// Symplectic Euler, before the evaluation: v ← v + a·dt, x ← x + v·dt, with the accelerations
+// of the last evaluation (at these positions).
 @group(0) @binding(1) var<storage, read_write> pos: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read_write> vel: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> phase: array<u32>;

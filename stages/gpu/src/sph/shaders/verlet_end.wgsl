@@ -1,0 +1,16 @@
+// Velocity Verlet, after the evaluation: v ← v* + ½(a′ − a)·dt (from the predicted velocity,
+// so a reflection by the clamp walls is kept, as on the CPU).
+@group(0) @binding(1) var<storage, read_write> vel: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> phase: array<u32>;
+@group(0) @binding(3) var<storage, read> acc: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> acc0: array<vec4<f32>>;
+
+@compute @workgroup_size(256)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= P.counts.x || !is_dynamic(phase[i])) {
+        return;
+    }
+    let dt = P.gravity.w;
+    vel[i] = vec4<f32>(vel[i].xyz + (acc[i].xyz - acc0[i].xyz) * (0.5 * dt), vel[i].w);
+}
