@@ -120,10 +120,10 @@ fn wgpu_and_cpu_agree_on_a_dam_break() {
 }
 
 /// What the shipped pipelines use beyond the core: artificial viscosity and XSPH with the
-/// leapfrog (`bench_32k`), velocity Verlet, and the clamp walls; each must move the water as
-/// the CPU does.
+/// leapfrog (`bench_32k`), velocity Verlet, the clamp walls, surface tension; each must move
+/// the water as the CPU does.
 #[test]
-fn wgpu_and_cpu_agree_with_artificial_viscosity_xsph_every_integrator_and_clamp_walls() {
+fn wgpu_and_cpu_agree_with_artificial_viscosity_xsph_every_integrator_clamp_walls_and_tension() {
     let base: Pipeline = parse_pipeline(SCENE, Path::new("gpu_vs_cpu.ron")).unwrap();
     let mut leapfrog = base.clone();
     leapfrog.sph.integrator = spherode_core::pipeline::StageSpec::named("leapfrog");
@@ -134,6 +134,9 @@ fn wgpu_and_cpu_agree_with_artificial_viscosity_xsph_every_integrator_and_clamp_
     verlet.sph.integrator = spherode_core::pipeline::StageSpec::named("velocity_verlet");
     verlet.sph.boundary.kind = spherode_core::pipeline::BoundaryKind::Clamp;
     backends_agree("velocity Verlet + clamp walls", &verlet);
+    let mut tension = base.clone();
+    tension.sph.surface_tension.coefficient = 0.0728;
+    backends_agree("surface tension", &tension);
 }
 
 /// The CPU's clamp-box test (`stages/sph/tests/integrator_walls.rs`) on the GPU: water held
@@ -188,7 +191,7 @@ fn a_clamp_box_stays_at_rest_on_the_gpu_under_every_integrator() {
 #[test]
 fn wgpu_refuses_what_it_does_not_simulate() {
     let mut pipeline: Pipeline = parse_pipeline(SCENE, Path::new("x.ron")).unwrap();
-    pipeline.sph.surface_tension.coefficient = 0.07;
+    pipeline.sph.pressure_solver = spherode_core::pipeline::StageSpec::named("dfsph");
     let reg = registry();
     let setup = SphSetup::resolve(&pipeline, &reg).unwrap();
     let world = build_world(&setup, &[]).unwrap();
@@ -197,7 +200,7 @@ fn wgpu_refuses_what_it_does_not_simulate() {
         .expect("refused")
         .to_string();
     assert!(
-        err.contains("sph.surface_tension.coefficient") && err.contains("cpu"),
+        err.contains("sph.pressure_solver") && err.contains("cpu"),
         "{err}"
     );
 }
@@ -229,4 +232,104 @@ fn cpu_and_wgpu_resolve_the_same_speed_of_sound_and_time_step_rule() {
     let gpu = WgpuSolver::new(setup, &world).expect("wgpu solver");
     assert_eq!(gpu.time_step_rule(), &rule);
     assert_eq!(gpu.time_step_rule(), cpu.time_step_rule());
+}
+
+/// The same seed gives the same bits on the same adapter: the grid's cells are ordered by
+/// particle index, so every sum runs in one order whatever order the threads ran.
+#[test]
+fn a_wgpu_run_is_the_same_bits_every_time() {
+    let adapter = spherode_gpu::context().err().map(|e| e.to_string());
+    if !spherode_tests::gpu_available_or_skip("wgpu determinism", adapter.as_deref()) {
+        return;
+    }
+    let mut pipeline: Pipeline = parse_pipeline(SCENE, Path::new("gpu_vs_cpu.ron")).unwrap();
+    pipeline.sph.artificial_viscosity = 0.05;
+    pipeline.sph.xsph = 0.5;
+    let reg = registry();
+    let run_once = || {
+        let setup = SphSetup::resolve(&pipeline, &reg).unwrap();
+        let mut world = build_world(&setup, &[]).unwrap();
+        let mut gpu = WgpuSolver::new(setup, &world).expect("wgpu solver");
+        for _ in 0..300 {
+            gpu.step(&mut world).expect("step");
+        }
+        gpu.sync(&mut world).expect("sync");
+        world.particles
+    };
+    let (a, b) = (run_once(), run_once());
+    let bits = |p: &spherode_core::Particles| -> Vec<u32> {
+        p.position
+            .iter()
+            .chain(&p.velocity)
+            .flat_map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()])
+            .chain(p.density.iter().map(|d| d.to_bits()))
+            .collect()
+    };
+    assert!(
+        a.position
+            != build_world(&SphSetup::resolve(&pipeline, &reg).unwrap(), &[])
+                .unwrap()
+                .particles
+                .position
+    );
+    assert_eq!(bits(&a), bits(&b), "two runs of one pipeline differ");
+}
+
+/// Every step reports what the device measured (the fastest speed, the density error) and
+/// takes its next dt from it, as the CPU does; a particle past `sph.max_speed` stops the run
+/// at that step, naming it.
+#[test]
+fn each_wgpu_step_measures_itself_and_a_blow_up_stops_at_its_step() {
+    let adapter = spherode_gpu::context().err().map(|e| e.to_string());
+    if !spherode_tests::gpu_available_or_skip("wgpu step figures", adapter.as_deref()) {
+        return;
+    }
+    let mut pipeline: Pipeline = parse_pipeline(SCENE, Path::new("gpu_vs_cpu.ron")).unwrap();
+    pipeline.sph.time_step.adaptive = true;
+    let reg = registry();
+    let setup = SphSetup::resolve(&pipeline, &reg).unwrap();
+    let mut world = build_world(&setup, &[]).unwrap();
+    let limit = setup.guard.max_speed;
+    let mut gpu = WgpuSolver::new(setup, &world).expect("wgpu solver");
+    let mut dts = Vec::new();
+    let mut last = None;
+    for _ in 0..200 {
+        let s = gpu.step(&mut world).expect("step");
+        dts.push(s.dt);
+        last = Some(s);
+    }
+    let s = last.expect("steps ran");
+    gpu.sync(&mut world).expect("sync");
+    let host_max = world.particles.max_speed();
+    assert!(
+        (s.max_speed - host_max).abs() <= 1e-4 * host_max.max(1e-3),
+        "the device's fastest speed {} against the host's {host_max}",
+        s.max_speed
+    );
+    assert!(s.max_speed > 0.05, "the column is falling: {}", s.max_speed);
+    assert!(
+        s.density_error > 0.0 && s.density_error < 0.2,
+        "{}",
+        s.density_error
+    );
+    assert!(
+        dts.windows(2).any(|w| w[0] != w[1]),
+        "the adaptive step never changed: {:?}",
+        &dts[..5]
+    );
+
+    // A particle thrown past the guard's limit: the very next step stops, naming it.
+    let setup = SphSetup::resolve(&pipeline, &reg).unwrap();
+    let mut world = build_world(&setup, &[]).unwrap();
+    let k = (0..world.particles.len())
+        .find(|&i| world.particles.phase[i] == Phase::Fluid)
+        .expect("fluid");
+    world.particles.velocity[k].x = 10.0 * limit;
+    let mut gpu = WgpuSolver::new(setup, &world).expect("wgpu solver");
+    match gpu.step(&mut world) {
+        Err(spherode_core::Error::BlowUp { step, particle, .. }) => {
+            assert_eq!((step, particle), (1, k));
+        }
+        other => panic!("expected a blow-up at step 1, particle {k}: {other:?}"),
+    }
 }

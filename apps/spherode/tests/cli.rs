@@ -302,9 +302,19 @@ fn validate_refuses_what_the_solver_would_refuse() {
     ]);
     let err = common::refused(&o);
     assert!(err.contains("nope") && err.contains("dfsph"), "{err}");
+    // The dam break runs on the GPU as it is; an implicit pressure solver does not.
     let o = spherode(&["validate", dam, "--set", "sph.backend=\"wgpu\""]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = spherode(&[
+        "validate",
+        dam,
+        "--set",
+        "sph.backend=\"wgpu\"",
+        "--set",
+        "sph.pressure_solver.kind=\"dfsph\"",
+    ]);
     let err = common::refused(&o);
-    assert!(err.contains("sph.integrator"), "{err}");
+    assert!(err.contains("sph.pressure_solver"), "{err}");
 }
 
 /// `--plugin NAME` without a slash is the file NAME in the current folder, the one that was

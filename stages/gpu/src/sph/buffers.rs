@@ -36,6 +36,12 @@ pub struct Buffers {
     pub block_sums: wgpu::Buffer,
     /// Pressure against density, sampled from the pipeline's equation of state.
     pub eos_table: wgpu::Buffer,
+    /// The step's figures per workgroup of 256 particles (`reduce.wgsl`).
+    pub partials: wgpu::Buffer,
+    /// The step's figures (`reduce_final.wgsl`), and the mappable copy read back each step.
+    pub figures: wgpu::Buffer,
+    /// Host-readable copy of `figures`.
+    pub figures_staging: wgpu::Buffer,
 }
 
 const STORAGE: wgpu::BufferUsages = wgpu::BufferUsages::STORAGE
@@ -102,6 +108,14 @@ impl Buffers {
                 sorted: zeroed("sorted", n * 4),
                 block_sums: zeroed("block_sums", blocks * 4),
                 eos_table: init("eos_table", bytemuck::cast_slice(eos_table)),
+                partials: zeroed("step partials", n.div_ceil(256).max(1) * 16),
+                figures: zeroed("step figures", 16),
+                figures_staging: d.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("step figures (read back)"),
+                    size: 16,
+                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                    mapped_at_creation: false,
+                }),
             }
         })
     }
@@ -137,4 +151,45 @@ pub fn download(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
         .to_vec();
     staging.unmap();
     Ok(bytes)
+}
+
+/// What the device measured at the end of a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepFigures {
+    /// The fastest moving particle's speed (m/s), among those the guard lets pass.
+    pub max_speed: f32,
+    /// Mean |ρ − ρ0| / ρ0 over fluid particles.
+    pub density_error: f32,
+    /// The first particle the blow-up guard would stop at, if any.
+    pub bad: Option<usize>,
+}
+
+impl Buffers {
+    /// Reads the figures the step's last passes copied into `figures_staging` (the step
+    /// has been waited for, so the map completes at once).
+    pub fn read_figures(&self, ctx: &GpuContext) -> Result<StepFigures> {
+        let (tx, rx) = std::sync::mpsc::channel();
+        self.figures_staging
+            .map_async(wgpu::MapMode::Read, .., move |r| {
+                let _ = tx.send(r);
+            });
+        wait_idle(ctx)?;
+        rx.recv()
+            .map_err(|_| Error::Gpu("step figures: map callback never ran".into()))?
+            .map_err(|e| Error::Gpu(format!("step figures: mapping failed: {e}")))?;
+        let words: [u32; 4] = {
+            let view = self
+                .figures_staging
+                .get_mapped_range(..)
+                .map_err(|e| Error::Gpu(format!("step figures: {e}")))?;
+            bytemuck::pod_read_unaligned(&view[..16])
+        };
+        self.figures_staging.unmap();
+        let fluid = words[2].max(1) as f32;
+        Ok(StepFigures {
+            max_speed: f32::from_bits(words[0]).sqrt(),
+            density_error: f32::from_bits(words[1]) / fluid,
+            bad: (words[3] != u32::MAX).then_some(words[3] as usize),
+        })
+    }
 }

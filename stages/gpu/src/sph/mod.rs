@@ -1,9 +1,13 @@
 //! The wgpu compute SPH solver: the same scene and physics as the CPU solver, with the grid
-//! built by a counting sort on the device (count, three-pass scan, scatter) and one thread
-//! per particle for density, forces and integration.
+//! built by a counting sort on the device (count, three-pass scan, scatter, each cell's
+//! slice then ordered by particle index so results are the same on every run) and one
+//! thread per particle for density, forces and integration.
 //!
 //! Particle arrays stay on the device between steps; [`Solver::sync`] copies them back when
-//! a frame is written, and checks them for blow-ups then.
+//! a frame is written. Every step ends with a reduction on the device (fastest speed,
+//! density error, the first particle the blow-up guard would stop at) whose 16 bytes are read
+//! back with the step: the time step adapts every step, and a blow-up stops the run at the
+//! step it happens, naming the particle.
 
 mod backend;
 mod buffers;
@@ -40,8 +44,6 @@ pub struct WgpuSolver {
     time_step: TimeStepRule,
     guard: BlowUpGuard,
     rest_density: f32,
-    /// The fastest speed seen at the last read-back, which the time-step rule is fed.
-    last_max_speed: f32,
 }
 
 impl WgpuSolver {
@@ -99,7 +101,7 @@ impl WgpuSolver {
                 sph.artificial_viscosity,
                 setup.speed_of_sound,
                 sph.xsph,
-                0.0,
+                setup.guard.max_speed,
             ],
             domain_lo: [d.min.x, d.min.y, d.min.z, sph.boundary.restitution],
             domain_hi: [
@@ -108,9 +110,16 @@ impl WgpuSolver {
                 d.max.z,
                 f32::from(u8::from(sph.boundary.open_top)),
             ],
+            tension: [
+                sph.surface_tension.coefficient,
+                sph.surface_tension.threshold,
+                0.0,
+                0.0,
+            ],
         };
         let scheme = Scheme::from_name(setup.integrator.name())
             .expect("unsupported() refused other integrators");
+        fits(&ctx.device.limits(), n, cells)?;
         let kernels = KernelSources::new(&setup.kernels)?;
         let needs = (scheme == Scheme::VelocityVerlet, sph.xsph > 0.0);
         let buffers = Buffers::upload(ctx, world, cells, &table, needs)?;
@@ -127,7 +136,6 @@ impl WgpuSolver {
             time_step: setup.time_step,
             guard: setup.guard,
             rest_density: rest,
-            last_max_speed: world.particles.max_speed(),
         })
     }
 
@@ -156,15 +164,48 @@ impl WgpuSolver {
     }
 }
 
+/// Refuses, before anything is allocated, a scene this device cannot hold: the limit that
+/// stops it, and how many particles (or grid cells) fit.
+fn fits(limits: &wgpu::Limits, n: usize, cells: usize) -> Result<()> {
+    // The widest per-particle array is a vec4<f32>; every pass runs 256 threads a group in
+    // one dimension.
+    let binding = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
+    let groups = limits.max_compute_workgroups_per_dimension as u64;
+    let refuse = |what: String| Err(Error::Invalid(format!("the wgpu backend: {what}")));
+    if n as u64 * 16 > binding {
+        return refuse(format!(
+            "{n} particles need storage buffers of {} bytes, past this device's \
+             max_storage_buffer_binding_size / max_buffer_size of {binding} bytes; \
+             at most {} particles fit",
+            n as u64 * 16,
+            binding / 16
+        ));
+    }
+    if (n as u64).div_ceil(256) > groups {
+        return refuse(format!(
+            "{n} particles need {} workgroups of 256, past this device's \
+             max_compute_workgroups_per_dimension of {groups}; at most {} particles fit",
+            (n as u64).div_ceil(256),
+            groups * 256
+        ));
+    }
+    if cells as u64 * 4 > binding || (cells as u64).div_ceil(256) > groups {
+        return refuse(format!(
+            "a grid of {cells} cells is past this device's limits \
+             (max_storage_buffer_binding_size {binding} bytes, \
+             max_compute_workgroups_per_dimension {groups}); make scene.domain smaller"
+        ));
+    }
+    Ok(())
+}
+
 /// The GPU loop covers the core of the method; settings it would ignore are refused, each
 /// by its pipeline key.
 fn unsupported(setup: &SphSetup) -> Result<()> {
     let p = &setup.pipeline;
-    let s = &p.sph;
     let mut missing = Vec::new();
-    if s.surface_tension.coefficient > 0.0 {
-        missing.push("sph.surface_tension.coefficient (surface tension)");
-    }
     if p.erosion.is_some() {
         missing.push("erosion");
     }
@@ -200,17 +241,37 @@ impl Solver for WgpuSolver {
         // One submission per step: the phases are not timed apart (that needs timestamp
         // queries), so the whole step is reported as integration.
         let t = Instant::now();
-        self.passes.step(self.ctx, &self.buffers)?;
+        let dt = self.dt;
+        let figures = self.passes.step(self.ctx, &self.buffers)?;
         let times = PhaseTimes {
             integrate: ms(t),
             ..PhaseTimes::default()
         };
         world.step += 1;
-        world.time += self.dt as f64;
+        world.time += dt as f64;
+        if figures.bad.is_some() {
+            // The device saw a particle the guard stops at: bring the world back and let
+            // the guard name it, with the step and time, as on the CPU.
+            self.sync(world)?;
+            return Err(Error::Gpu(format!(
+                "step {}: the device flagged particle {:?} but the read-back state passes the guard",
+                world.step, figures.bad
+            )));
+        }
+        // The time-step rule, fed this step's fastest speed, sets the next step.
+        let next = self
+            .time_step
+            .next(figures.max_speed, 0.0, world.step, world.time)?;
+        if next != self.dt {
+            self.dt = next;
+            self.params.gravity[3] = next;
+            self.passes.write_params(self.ctx, &self.params);
+        }
         world.dt = self.dt;
         Ok(StepStats {
-            dt: self.dt,
-            max_speed: self.last_max_speed,
+            dt,
+            max_speed: figures.max_speed,
+            density_error: figures.density_error,
             times,
             ..StepStats::default()
         })
@@ -222,22 +283,44 @@ impl Solver for WgpuSolver {
 
     fn sync(&mut self, world: &mut World) -> Result<()> {
         WgpuSolver::device_particles(self).download_into(self.ctx, &mut world.particles)?;
-        let p = &world.particles;
-        self.guard.check(p, world.step, world.time)?;
-        // The time-step rule, fed the speed read back now; the next frame's steps use it.
-        self.last_max_speed = p.max_speed();
-        let dt = self
-            .time_step
-            .next(self.last_max_speed, 0.0, world.step, world.time)?;
-        if dt != self.dt {
-            self.dt = dt;
-            self.params.gravity[3] = dt;
-            self.passes.write_params(self.ctx, &self.params);
-        }
-        Ok(())
+        self.guard.check(&world.particles, world.step, world.time)
     }
 }
 
 fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fits;
+
+    #[test]
+    fn a_scene_past_the_device_limits_is_refused_with_what_fits() {
+        // WebGPU's default limits: 128 MiB storage bindings, 65,535 workgroups a dimension.
+        let limits = wgpu::Limits::default();
+        assert!(fits(&limits, 1_000_000, 1_000_000).is_ok());
+        let err = fits(&limits, 10_000_000, 1_000_000)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("max_storage_buffer_binding_size")
+                && err.contains("8388608 particles fit"),
+            "{err}"
+        );
+        let roomy = wgpu::Limits {
+            max_storage_buffer_binding_size: 1 << 31,
+            max_buffer_size: 1 << 31,
+            ..wgpu::Limits::default()
+        };
+        assert!(
+            fits(&roomy, 10_000_000, 1_000_000).is_ok(),
+            "10M fit a roomy device"
+        );
+        let err = fits(&roomy, 20_000_000, 1_000_000).unwrap_err().to_string();
+        assert!(
+            err.contains("max_compute_workgroups_per_dimension") && err.contains("16776960"),
+            "{err}"
+        );
+    }
 }

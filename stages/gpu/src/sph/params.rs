@@ -19,10 +19,12 @@ pub struct Params {
     pub fluid: [f32; 4],
     /// density at the EOS table's start and end, table length, unused.
     pub eos: [f32; 4],
-    /// artificial viscosity α, speed of sound c, XSPH ε, unused.
+    /// artificial viscosity α, speed of sound c, XSPH ε, the blow-up guard's max speed.
     pub extra: [f32; 4],
     /// xyz: the domain's low corner, w: clamp restitution.
     pub domain_lo: [f32; 4],
     /// xyz: the domain's high corner, w: 1 when the top is open.
     pub domain_hi: [f32; 4],
+    /// surface tension σ, the colour field's |n| threshold, unused, unused.
+    pub tension: [f32; 4],
 }

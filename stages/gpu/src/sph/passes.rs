@@ -1,6 +1,6 @@
 //! The compute pipelines of one SPH step, their bind groups and dispatches.
 
-use super::buffers::Buffers;
+use super::buffers::{Buffers, StepFigures};
 use super::params::Params;
 use super::shader::KernelSources;
 use crate::{checked, wait_idle, GpuContext};
@@ -46,6 +46,7 @@ pub struct Passes {
     scan_sums: Pass,
     add_offsets: Pass,
     scatter: Pass,
+    sort_cells: Pass,
     clamp: Pass,
     density: Pass,
     forces: Pass,
@@ -54,6 +55,9 @@ pub struct Passes {
     end: Option<Pass>,
     /// XSPH: the corrections, and the move by them.
     xsph: Option<(Pass, Pass)>,
+    /// The step's figures: per workgroup, then folded.
+    reduce: Pass,
+    reduce_final: Pass,
     params: wgpu::Buffer,
 }
 
@@ -127,7 +131,7 @@ impl Passes {
                     &[
                         &b.pos, &b.vel, &b.phase, grid[0], grid[1], grid[2], &b.rho_p, &b.shift,
                     ],
-                    per(n, 128),
+                    per(n, 256),
                 )?,
                 make("xsph_apply", &[&b.pos, &b.shift], per(n, 256))?,
             ))
@@ -156,7 +160,18 @@ impl Passes {
                 &[&b.cell_of, &b.rank, &b.cell_start, &b.sorted],
                 per(n, 256),
             )?,
+            sort_cells: make(
+                "sort_cells",
+                &[&b.cell_start, &b.cell_count, &b.sorted],
+                per(cells, 256),
+            )?,
             clamp: make("clamp", &[&b.pos, &b.vel, &b.phase], per(n, 256))?,
+            reduce: make(
+                "reduce",
+                &[&b.pos, &b.vel, &b.phase, &b.rho_p, &b.partials],
+                per(n, 256),
+            )?,
+            reduce_final: make("reduce_final", &[&b.partials, &b.figures], 1)?,
             density: make(
                 "density",
                 &[
@@ -168,7 +183,7 @@ impl Passes {
                     &b.rho_p,
                     &b.eos_table,
                 ],
-                per(n, 128),
+                per(n, 256),
             )?,
             forces: make(
                 "forces",
@@ -182,7 +197,7 @@ impl Passes {
                     &b.rho_p,
                     &b.acc,
                 ],
-                per(n, 128),
+                per(n, 256),
             )?,
             start,
             end,
@@ -193,7 +208,7 @@ impl Passes {
 
     /// The evaluation that ends every step: the clamp walls, the cell grid (counting sort
     /// of particle indices by cell), density and pressure, accelerations.
-    fn evaluation(&self) -> [&Pass; 8] {
+    fn evaluation(&self) -> [&Pass; 9] {
         [
             &self.clamp,
             &self.count,
@@ -201,6 +216,7 @@ impl Passes {
             &self.scan_sums,
             &self.add_offsets,
             &self.scatter,
+            &self.sort_cells,
             &self.density,
             &self.forces,
         ]
@@ -209,22 +225,31 @@ impl Passes {
     /// The first evaluation, at the uploaded positions, so the first step starts from its
     /// accelerations as every later one does.
     pub fn prime(&self, ctx: &GpuContext, b: &Buffers) -> Result<()> {
-        run(ctx, Some(&b.cell_count), &self.evaluation())
+        run(ctx, Some(&b.cell_count), &self.evaluation(), None)
     }
 
     /// One whole step in one command encoder and one submission: the XSPH correction (with
     /// the last evaluation's grid and densities), the integrator's first part, the
-    /// evaluation, the integrator's last part. The GPU never idles between phases; the
-    /// caller waits once, at the step's end.
-    pub fn step(&self, ctx: &GpuContext, b: &Buffers) -> Result<()> {
-        let mut passes: Vec<&Pass> = Vec::with_capacity(13);
+    /// evaluation, the integrator's last part, and the step's figures (fastest speed,
+    /// density error, the guard's first bad particle) reduced on the device and copied for
+    /// reading. The GPU never idles between phases; the step is waited for once, and its
+    /// 16 bytes of figures read then.
+    pub fn step(&self, ctx: &GpuContext, b: &Buffers) -> Result<StepFigures> {
+        let mut passes: Vec<&Pass> = Vec::with_capacity(16);
         if let Some((shift, apply)) = &self.xsph {
             passes.extend([shift, apply]);
         }
         passes.push(&self.start);
         passes.extend(self.evaluation());
         passes.extend(&self.end);
-        run(ctx, Some(&b.cell_count), &passes)
+        passes.extend([&self.reduce, &self.reduce_final]);
+        run(
+            ctx,
+            Some(&b.cell_count),
+            &passes,
+            Some((&b.figures, &b.figures_staging)),
+        )?;
+        b.read_figures(ctx)
     }
 }
 
@@ -277,7 +302,12 @@ fn build(
 /// count pass, which accumulates into it; passes before it still read the last grid),
 /// submits once, and waits for it (one wait per step, so steps cannot queue up without
 /// bound).
-fn run(ctx: &GpuContext, cell_count: Option<&wgpu::Buffer>, passes: &[&Pass]) -> Result<()> {
+fn run(
+    ctx: &GpuContext,
+    cell_count: Option<&wgpu::Buffer>,
+    passes: &[&Pass],
+    copy: Option<(&wgpu::Buffer, &wgpu::Buffer)>,
+) -> Result<()> {
     let label = passes.iter().map(|p| p.name).collect::<Vec<_>>().join("+");
     checked(ctx, &format!("SPH {label}"), |d| {
         let mut enc = d.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
@@ -292,6 +322,9 @@ fn run(ctx: &GpuContext, cell_count: Option<&wgpu::Buffer>, passes: &[&Pass]) ->
             pass.set_pipeline(&p.pipeline);
             pass.set_bind_group(0, &p.bind_group, &[]);
             pass.dispatch_workgroups(p.workgroups, 1, 1);
+        }
+        if let Some((from, to)) = copy {
+            enc.copy_buffer_to_buffer(from, 0, to, 0, from.size());
         }
         ctx.queue.submit([enc.finish()]);
     })?;

@@ -9,7 +9,8 @@ pub struct KernelSources {
 }
 
 impl KernelSources {
-    /// The WGSL of the kernels resolved for density, pressure and viscosity, each kernel's
+    /// The WGSL of the kernels resolved for density, pressure, viscosity and the colour
+    /// field of surface tension, each kernel's
     /// functions given a prefix of its own so that two roles may share one kernel and two
     /// kernels may not collide.
     pub fn new(kernels: &KernelSet) -> Result<Self> {
@@ -35,10 +36,13 @@ impl KernelSources {
         let d = prefix_of(&kernels.density, &mut wgsl)?;
         let p = prefix_of(&kernels.pressure, &mut wgsl)?;
         let v = prefix_of(&kernels.viscosity, &mut wgsl)?;
+        let t = prefix_of(&kernels.surface_tension, &mut wgsl)?;
         wgsl.push_str(&format!(
             "fn density_w(r: f32, h: f32) -> f32 {{ return {d}w(r, h); }}\n\
              fn pressure_grad_w(r: vec3<f32>, h: f32) -> vec3<f32> {{ return {p}grad_w(r, h); }}\n\
-             fn viscosity_laplacian_w(r: f32, h: f32) -> f32 {{ return {v}laplacian_w(r, h); }}\n"
+             fn viscosity_laplacian_w(r: f32, h: f32) -> f32 {{ return {v}laplacian_w(r, h); }}\n\
+             fn tension_grad_w(r: vec3<f32>, h: f32) -> vec3<f32> {{ return {t}grad_w(r, h); }}\n\
+             fn tension_laplacian_w(r: f32, h: f32) -> f32 {{ return {t}laplacian_w(r, h); }}\n"
         ));
         Ok(KernelSources { wgsl })
     }
@@ -61,6 +65,9 @@ impl KernelSources {
             "clamp" => include_str!("shaders/clamp.wgsl"),
             "xsph" => include_str!("shaders/xsph.wgsl"),
             "xsph_apply" => include_str!("shaders/xsph_apply.wgsl"),
+            "sort_cells" => include_str!("shaders/sort_cells.wgsl"),
+            "reduce" => include_str!("shaders/reduce.wgsl"),
+            "reduce_final" => include_str!("shaders/reduce_final.wgsl"),
             other => panic!("no SPH pass called {other}"),
         };
         let kernels = if matches!(pass, "density" | "forces" | "xsph") {
@@ -117,6 +124,9 @@ mod tests {
                 "clamp",
                 "xsph",
                 "xsph_apply",
+                "sort_cells",
+                "reduce",
+                "reduce_final",
             ] {
                 validate(&format!("{pass} with {kernel}"), &sources.pass_source(pass));
             }

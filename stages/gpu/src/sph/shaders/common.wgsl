@@ -6,9 +6,10 @@ struct Params {
     gravity: vec4<f32>,  // xyz: gravity, w: dt
     fluid: vec4<f32>,    // h, rest density, dynamic viscosity, wall friction
     eos: vec4<f32>,      // density at table start, density at table end, table length, 0
-    extra: vec4<f32>,    // artificial viscosity α, speed of sound c, XSPH ε, 0
+    extra: vec4<f32>,    // artificial viscosity α, speed of sound c, XSPH ε, the guard's max speed
     domain_lo: vec4<f32>, // xyz: the domain's low corner, w: clamp restitution
     domain_hi: vec4<f32>, // xyz: the domain's high corner, w: 1 when the top is open
+    tension: vec4<f32>,  // surface tension σ, colour-field threshold |n|, 0, 0
 }
 
 @group(0) @binding(0) var<uniform> P: Params;

@@ -17,7 +17,7 @@ fn eos_pressure(rho: f32) -> f32 {
     return mix(eos_table[k], eos_table[k + 1u], f);
 }
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if (i >= P.counts.x) {

@@ -1,6 +1,7 @@
 // Accelerations of moving particles: pressure (symmetric Müller eq. 10 or the
-// momentum-conserving form), viscosity (eq. 14), Monaghan's artificial viscosity, Akinci
-// boundary pressure and friction from static particles, gravity.
+// momentum-conserving form), viscosity (eq. 14), Monaghan's artificial viscosity, Müller's
+// colour-field surface tension (eqs. 15–19), Akinci boundary pressure and friction from
+// static particles, gravity.
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> phase: array<u32>;
@@ -10,7 +11,7 @@
 @group(0) @binding(7) var<storage, read> rho_p: array<vec2<f32>>;
 @group(0) @binding(8) var<storage, read_write> acc: array<vec4<f32>>;
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if (i >= P.counts.x) {
@@ -35,6 +36,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let pi_term = rpi.y / (rpi.x * rpi.x);
     let ci = cell_coord(xi);
     var a = P.gravity.xyz;
+    // The colour field's gradient (the surface normal) and Laplacian, over fluid neighbours;
+    // the particle itself adds only to the Laplacian (the gradient of W at 0 is 0).
+    var n = vec3<f32>(0.0);
+    var lap_c = tension_laplacian_w(0.0, h) * (pos[i].w / rpi.x);
     for (var dz = -1; dz <= 1; dz = dz + 1) {
         for (var dy = -1; dy <= 1; dy = dy + 1) {
             for (var dx = -1; dx <= 1; dx = dx + 1) {
@@ -68,6 +73,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                             a = a - pj.w * (rpi.y + rpj.y) / (2.0 * rpj.x * rpi.x) * grad;
                         }
                         a = a + mu * pj.w * (vj - vi) / (rpj.x * rpi.x) * lap;
+                        let vol_j = pj.w / rpj.x;
+                        n = n + tension_grad_w(d, h) * vol_j;
+                        lap_c = lap_c + tension_laplacian_w(r, h) * vol_j;
                         if (alpha > 0.0) {
                             // Monaghan 1992, on approaching pairs only (as on the CPU).
                             let vr = dot(vi - vj, d);
@@ -87,6 +95,11 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                 }
             }
         }
+    }
+    let sigma = P.tension.x;
+    let nl = length(n);
+    if (sigma > 0.0 && nl > P.tension.y) {
+        a = a - n * (sigma * lap_c / (nl * rpi.x));
     }
     acc[i] = vec4<f32>(a, 0.0);
 }

@@ -10,7 +10,7 @@
 @group(0) @binding(7) var<storage, read> rho_p: array<vec2<f32>>;
 @group(0) @binding(8) var<storage, read_write> shift: array<vec4<f32>>;
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if (i >= P.counts.x) {
