@@ -37,6 +37,23 @@ pub fn gpu_available_or_skip(test: &str, adapter_error: Option<&str>) -> bool {
     }
 }
 
+/// A small dam break (a 0.08 × 0.16 m column of ~1,000 particles in a 0.3 m tank, fixed
+/// dt 0.1 ms, symplectic Euler): the scene the GPU tests run on both backends, short enough
+/// for a software adapter.
+pub const SMALL_DAM: &str = r#"(
+    name: "small_dam",
+    seed: 5,
+    scene: (
+        domain: (min: (0.0, 0.0, 0.0), max: (0.3, 0.2, 0.04)),
+        spacing: 0.008,
+        fluid: [(min: (0.0, 0.0, 0.0), max: (0.08, 0.16, 0.04))],
+    ),
+    sph: (
+        integrator: (kind: "symplectic_euler"),
+        time_step: (adaptive: false, dt: 0.0001),
+    ),
+)"#;
+
 /// A fresh, empty temporary directory for one test.
 pub fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("spherode-test-{}-{name}", std::process::id()));

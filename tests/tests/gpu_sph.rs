@@ -7,19 +7,7 @@ use spherode_gpu::sph::WgpuSolver;
 use spherode_sph::{build_world, CpuSolver, SphSetup};
 use std::path::Path;
 
-const SCENE: &str = r#"(
-    name: "gpu_vs_cpu",
-    seed: 5,
-    scene: (
-        domain: (min: (0.0, 0.0, 0.0), max: (0.3, 0.2, 0.04)),
-        spacing: 0.008,
-        fluid: [(min: (0.0, 0.0, 0.0), max: (0.08, 0.16, 0.04))],
-    ),
-    sph: (
-        integrator: (kind: "symplectic_euler"),
-        time_step: (adaptive: false, dt: 0.0001),
-    ),
-)"#;
+const SCENE: &str = spherode_tests::SMALL_DAM;
 
 fn registry() -> Registry {
     let mut reg = Registry::new();

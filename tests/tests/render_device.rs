@@ -9,19 +9,7 @@ use spherode_render::{DeviceLook, GpuParams, GpuSplatRenderer, GpuStyle};
 use spherode_sph::{build_world, SphSetup};
 use std::path::Path;
 
-const SCENE: &str = r#"(
-    name: "device_render",
-    seed: 5,
-    scene: (
-        domain: (min: (0.0, 0.0, 0.0), max: (0.3, 0.2, 0.04)),
-        spacing: 0.008,
-        fluid: [(min: (0.0, 0.0, 0.0), max: (0.08, 0.16, 0.04))],
-    ),
-    sph: (
-        integrator: (kind: "symplectic_euler"),
-        time_step: (adaptive: false, dt: 0.0001),
-    ),
-)"#;
+const SCENE: &str = spherode_tests::SMALL_DAM;
 
 /// Fraction of pixels whose channels differ by more than two levels.
 fn differing(a: &Image, b: &Image) -> f64 {

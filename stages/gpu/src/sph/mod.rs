@@ -85,6 +85,8 @@ impl WgpuSolver {
             setup.time_step.dt
         };
 
+        let scheme = Scheme::from_name(setup.integrator.name())
+            .expect("unsupported() refused other integrators");
         let params = Params {
             origin: [bounds.min.x, bounds.min.y, bounds.min.z, cell],
             dims: [dims.x, dims.y, dims.z, cells as u32],
@@ -116,9 +118,9 @@ impl WgpuSolver {
                 0.0,
                 0.0,
             ],
+            scheme: scheme.coefficients(),
         };
-        let scheme = Scheme::from_name(setup.integrator.name())
-            .expect("unsupported() refused other integrators");
+
         fits(&ctx.device.limits(), n, cells)?;
         let kernels = KernelSources::new(&setup.kernels)?;
         let needs = (scheme == Scheme::VelocityVerlet, sph.xsph > 0.0);

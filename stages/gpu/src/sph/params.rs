@@ -27,4 +27,7 @@ pub struct Params {
     pub domain_hi: [f32; 4],
     /// surface tension σ, the colour field's |n| threshold, unused, unused.
     pub tension: [f32; 4],
+    /// The integrator's coefficients: q and k before the evaluation, c and w after it
+    /// (`shaders/integrate.wgsl`, `integrate_end.wgsl`).
+    pub scheme: [f32; 4],
 }

@@ -28,6 +28,16 @@ pub enum Scheme {
 }
 
 impl Scheme {
+    /// The coefficients `integrate.wgsl` and `integrate_end.wgsl` read (`Params::scheme`):
+    /// q, k before the evaluation, c, w after it.
+    pub fn coefficients(self) -> [f32; 4] {
+        match self {
+            Scheme::SymplecticEuler => [1.0, 1.0, 0.0, 0.0],
+            Scheme::Leapfrog => [0.5, 0.5, 0.5, 0.0],
+            Scheme::VelocityVerlet => [0.5, 1.0, 0.5, 0.5],
+        }
+    }
+
     /// The scheme `sph.integrator` names, if the GPU has it.
     pub fn from_name(name: &str) -> Option<Scheme> {
         match name {
@@ -90,39 +100,18 @@ impl Passes {
             build(ctx, k, name, &uniform, buffers, workgroups)
         };
         let grid = [&b.cell_start, &b.cell_count, &b.sorted];
-        let (start, end) = match scheme {
-            Scheme::SymplecticEuler => (
-                make(
-                    "integrate",
-                    &[&b.pos, &b.vel, &b.phase, &b.acc],
-                    per(n, 256),
-                )?,
-                None,
-            ),
-            Scheme::Leapfrog => (
-                make(
-                    "leapfrog_start",
-                    &[&b.pos, &b.vel, &b.phase, &b.acc],
-                    per(n, 256),
-                )?,
-                Some(make(
-                    "leapfrog_end",
-                    &[&b.vel, &b.phase, &b.acc],
-                    per(n, 256),
-                )?),
-            ),
-            Scheme::VelocityVerlet => (
-                make(
-                    "verlet_start",
-                    &[&b.pos, &b.vel, &b.phase, &b.acc, &b.acc0],
-                    per(n, 256),
-                )?,
-                Some(make(
-                    "verlet_end",
-                    &[&b.vel, &b.phase, &b.acc, &b.acc0],
-                    per(n, 256),
-                )?),
-            ),
+        let start = make(
+            "integrate",
+            &[&b.pos, &b.vel, &b.phase, &b.acc, &b.acc0],
+            per(n, 256),
+        )?;
+        let end = match scheme {
+            Scheme::SymplecticEuler => None,
+            Scheme::Leapfrog | Scheme::VelocityVerlet => Some(make(
+                "integrate_end",
+                &[&b.vel, &b.phase, &b.acc, &b.acc0],
+                per(n, 256),
+            )?),
         };
         let xsph = if params.extra[2] > 0.0 {
             Some((

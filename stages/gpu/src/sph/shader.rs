@@ -58,10 +58,7 @@ impl KernelSources {
             "density" => include_str!("shaders/density.wgsl"),
             "forces" => include_str!("shaders/forces.wgsl"),
             "integrate" => include_str!("shaders/integrate.wgsl"),
-            "leapfrog_start" => include_str!("shaders/leapfrog_start.wgsl"),
-            "leapfrog_end" => include_str!("shaders/leapfrog_end.wgsl"),
-            "verlet_start" => include_str!("shaders/verlet_start.wgsl"),
-            "verlet_end" => include_str!("shaders/verlet_end.wgsl"),
+            "integrate_end" => include_str!("shaders/integrate_end.wgsl"),
             "clamp" => include_str!("shaders/clamp.wgsl"),
             "xsph" => include_str!("shaders/xsph.wgsl"),
             "xsph_apply" => include_str!("shaders/xsph_apply.wgsl"),
@@ -72,6 +69,8 @@ impl KernelSources {
         };
         let kernels = if matches!(pass, "density" | "forces" | "xsph") {
             self.wgsl.as_str()
+        } else if matches!(pass, "reduce" | "reduce_final") {
+            include_str!("shaders/reduce_common.wgsl")
         } else {
             ""
         };
@@ -117,10 +116,7 @@ mod tests {
                 "density",
                 "forces",
                 "integrate",
-                "leapfrog_start",
-                "leapfrog_end",
-                "verlet_start",
-                "verlet_end",
+                "integrate_end",
                 "clamp",
                 "xsph",
                 "xsph_apply",

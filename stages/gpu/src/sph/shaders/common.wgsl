@@ -10,6 +10,7 @@ struct Params {
     domain_lo: vec4<f32>, // xyz: the domain's low corner, w: clamp restitution
     domain_hi: vec4<f32>, // xyz: the domain's high corner, w: 1 when the top is open
     tension: vec4<f32>,  // surface tension σ, colour-field threshold |n|, 0, 0
+    scheme: vec4<f32>,   // the integrator's q, k (integrate.wgsl), c, w (integrate_end.wgsl)
 }
 
 @group(0) @binding(0) var<uniform> P: Params;

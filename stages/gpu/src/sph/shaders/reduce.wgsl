@@ -1,17 +1,12 @@
 // The step's figures, part 1: per workgroup of 256 particles, the largest squared speed of a
 // moving particle, the sum of |ρ − ρ0|/ρ0 and the count over fluid particles, and the lowest
 // index of a particle the blow-up guard would stop at (not finite, or faster than
-// sph.max_speed). A tree in workgroup memory, so the result does not depend on thread order.
+// sph.max_speed), folded by `reduce_common.wgsl`'s tree.
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> phase: array<u32>;
 @group(0) @binding(4) var<storage, read> rho_p: array<vec2<f32>>;
 @group(0) @binding(5) var<storage, read_write> partials: array<vec4<u32>>;
-
-var<workgroup> v2s: array<f32, 256>;
-var<workgroup> errs: array<f32, 256>;
-var<workgroup> fluids: array<u32, 256>;
-var<workgroup> bads: array<u32, 256>;
 
 const NONE: u32 = 0xffffffffu;
 
@@ -49,21 +44,8 @@ fn main(
             fluid = 1u;
         }
     }
-    v2s[lid] = v2;
-    errs[lid] = err;
-    fluids[lid] = fluid;
-    bads[lid] = bad;
-    workgroupBarrier();
-    for (var stride = 128u; stride > 0u; stride = stride / 2u) {
-        if (lid < stride) {
-            v2s[lid] = max(v2s[lid], v2s[lid + stride]);
-            errs[lid] = errs[lid] + errs[lid + stride];
-            fluids[lid] = fluids[lid] + fluids[lid + stride];
-            bads[lid] = min(bads[lid], bads[lid + stride]);
-        }
-        workgroupBarrier();
-    }
+    let folded = fold(lid, v2, err, fluid, bad);
     if (lid == 0u) {
-        partials[wid.x] = vec4<u32>(bitcast<u32>(v2s[0]), bitcast<u32>(errs[0]), fluids[0], bads[0]);
+        partials[wid.x] = folded;
     }
 }

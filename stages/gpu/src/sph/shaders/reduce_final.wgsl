@@ -4,11 +4,6 @@
 @group(0) @binding(1) var<storage, read> partials: array<vec4<u32>>;
 @group(0) @binding(2) var<storage, read_write> figures: array<vec4<u32>>;
 
-var<workgroup> v2s: array<f32, 256>;
-var<workgroup> errs: array<f32, 256>;
-var<workgroup> fluids: array<u32, 256>;
-var<workgroup> bads: array<u32, 256>;
-
 @compute @workgroup_size(256)
 fn main(@builtin(local_invocation_index) lid: u32) {
     let groups = (P.counts.x + 255u) / 256u;
@@ -23,21 +18,8 @@ fn main(@builtin(local_invocation_index) lid: u32) {
         fluid = fluid + p.z;
         bad = min(bad, p.w);
     }
-    v2s[lid] = v2;
-    errs[lid] = err;
-    fluids[lid] = fluid;
-    bads[lid] = bad;
-    workgroupBarrier();
-    for (var stride = 128u; stride > 0u; stride = stride / 2u) {
-        if (lid < stride) {
-            v2s[lid] = max(v2s[lid], v2s[lid + stride]);
-            errs[lid] = errs[lid] + errs[lid + stride];
-            fluids[lid] = fluids[lid] + fluids[lid + stride];
-            bads[lid] = min(bads[lid], bads[lid + stride]);
-        }
-        workgroupBarrier();
-    }
+    let folded = fold(lid, v2, err, fluid, bad);
     if (lid == 0u) {
-        figures[0] = vec4<u32>(bitcast<u32>(v2s[0]), bitcast<u32>(errs[0]), fluids[0], bads[0]);
+        figures[0] = folded;
     }
 }
