@@ -305,6 +305,18 @@ fn each_wgpu_step_measures_itself_and_a_blow_up_stops_at_its_step() {
         "the adaptive step never changed: {:?}",
         &dts[..5]
     );
+    // Phases timed apart by timestamp queries where the device has them.
+    let t = s.times;
+    let stamped = spherode_gpu::context().expect("adapter").has_timestamps();
+    eprintln!("timestamp queries: {stamped}; phase times (ms): {t:?}");
+    if stamped {
+        assert!(
+            t.neighbors > 0.0 && t.density > 0.0 && t.forces > 0.0 && t.integrate > 0.0,
+            "{t:?}"
+        );
+    } else {
+        assert!(t.integrate > 0.0 && t.neighbors == 0.0, "{t:?}");
+    }
 
     // A particle thrown past the guard's limit: the very next step stops, naming it.
     let setup = SphSetup::resolve(&pipeline, &reg).unwrap();

@@ -42,6 +42,14 @@ impl std::fmt::Debug for GpuContext {
 }
 
 impl GpuContext {
+    /// True when the device times passes with timestamp queries (the SPH solver then reports
+    /// each step's phases apart).
+    pub fn has_timestamps(&self) -> bool {
+        self.device
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY)
+    }
+
     /// One line for logs and `--version`-style reports: "llvmpipe (Vulkan, software)".
     pub fn describe(&self) -> String {
         let kind = if self.is_software {
@@ -94,7 +102,8 @@ fn create() -> Result<GpuContext> {
     let info = adapter.get_info();
     let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
         label: Some("spherode"),
-        required_features: wgpu::Features::empty(),
+        // Timestamp queries time the SPH passes apart where the adapter has them.
+        required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
         required_limits: adapter.limits(),
         ..Default::default()
     }))

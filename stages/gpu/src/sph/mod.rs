@@ -15,6 +15,7 @@ mod params;
 mod passes;
 mod shader;
 mod shared;
+mod timing;
 
 pub use backend::{register, WgpuBackend};
 pub use shared::DeviceParticles;
@@ -240,15 +241,15 @@ impl Solver for WgpuSolver {
     }
 
     fn step(&mut self, world: &mut World) -> Result<StepStats> {
-        // One submission per step: the phases are not timed apart (that needs timestamp
-        // queries), so the whole step is reported as integration.
+        // One submission per step: its phases are timed apart by timestamp queries where
+        // the device has them; elsewhere the whole step counts as integration.
         let t = Instant::now();
         let dt = self.dt;
-        let figures = self.passes.step(self.ctx, &self.buffers)?;
-        let times = PhaseTimes {
+        let (figures, phases) = self.passes.step(self.ctx, &self.buffers)?;
+        let times = phases.unwrap_or(PhaseTimes {
             integrate: ms(t),
             ..PhaseTimes::default()
-        };
+        });
         world.step += 1;
         world.time += dt as f64;
         if figures.bad.is_some() {

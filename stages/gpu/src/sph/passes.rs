@@ -3,7 +3,9 @@
 use super::buffers::{Buffers, StepFigures};
 use super::params::Params;
 use super::shader::KernelSources;
+use super::timing::{self, Timing};
 use crate::{checked, wait_idle, GpuContext};
+use spherode_core::PhaseTimes;
 use spherode_core::Result;
 use wgpu::util::DeviceExt;
 
@@ -68,6 +70,8 @@ pub struct Passes {
     /// The step's figures: per workgroup, then folded.
     reduce: Pass,
     reduce_final: Pass,
+    /// Timestamp queries, where the device has them.
+    timing: Option<Timing>,
     params: wgpu::Buffer,
 }
 
@@ -161,6 +165,7 @@ impl Passes {
                 per(n, 256),
             )?,
             reduce_final: make("reduce_final", &[&b.partials, &b.figures], 1)?,
+            timing: Timing::new(ctx)?,
             density: make(
                 "density",
                 &[
@@ -214,7 +219,7 @@ impl Passes {
     /// The first evaluation, at the uploaded positions, so the first step starts from its
     /// accelerations as every later one does.
     pub fn prime(&self, ctx: &GpuContext, b: &Buffers) -> Result<()> {
-        run(ctx, Some(&b.cell_count), &self.evaluation(), None)
+        run(ctx, Some(&b.cell_count), &self.evaluation(), None, None)
     }
 
     /// One whole step in one command encoder and one submission: the XSPH correction (with
@@ -222,23 +227,40 @@ impl Passes {
     /// evaluation, the integrator's last part, and the step's figures (fastest speed,
     /// density error, the guard's first bad particle) reduced on the device and copied for
     /// reading. The GPU never idles between phases; the step is waited for once, and its
-    /// 16 bytes of figures read then.
-    pub fn step(&self, ctx: &GpuContext, b: &Buffers) -> Result<StepFigures> {
+    /// 16 bytes of figures (and, with timestamp queries, its phase times) read then.
+    pub fn step(&self, ctx: &GpuContext, b: &Buffers) -> Result<(StepFigures, Option<PhaseTimes>)> {
         let mut passes: Vec<&Pass> = Vec::with_capacity(16);
         if let Some((shift, apply)) = &self.xsph {
             passes.extend([shift, apply]);
         }
         passes.push(&self.start);
+        let integrated = passes.len() - 1;
         passes.extend(self.evaluation());
+        let forces = passes.len() - 1;
         passes.extend(&self.end);
         passes.extend([&self.reduce, &self.reduce_final]);
+        // Each mark at the end of the last pass of its phase (the grid ends with sort_cells,
+        // two passes before forces).
+        let mut stamps: Vec<Stamps> = vec![(None, None); passes.len()];
+        stamps[0].0 = Some(timing::START);
+        stamps[integrated].1 = Some(timing::INTEGRATED);
+        stamps[forces - 2].1 = Some(timing::GRID);
+        stamps[forces - 1].1 = Some(timing::DENSITY);
+        stamps[forces].1 = Some(timing::FORCES);
+        stamps[passes.len() - 1].1 = Some(timing::END);
         run(
             ctx,
             Some(&b.cell_count),
             &passes,
             Some((&b.figures, &b.figures_staging)),
+            self.timing.as_ref().map(|t| (t, stamps.as_slice())),
         )?;
-        b.read_figures(ctx)
+        let figures = b.read_figures(ctx)?;
+        let times = match &self.timing {
+            Some(t) => t.read(ctx)?,
+            None => None,
+        };
+        Ok((figures, times))
     }
 }
 
@@ -287,6 +309,9 @@ fn build(
     })
 }
 
+/// The timestamp marks a pass writes at its beginning and its end.
+type Stamps = (Option<u32>, Option<u32>);
+
 /// Encodes `passes` in order into one encoder (clearing `cell_count` right before the grid's
 /// count pass, which accumulates into it; passes before it still read the last grid),
 /// submits once, and waits for it (one wait per step, so steps cannot queue up without
@@ -296,17 +321,22 @@ fn run(
     cell_count: Option<&wgpu::Buffer>,
     passes: &[&Pass],
     copy: Option<(&wgpu::Buffer, &wgpu::Buffer)>,
+    timing: Option<(&Timing, &[Stamps])>,
 ) -> Result<()> {
     let label = passes.iter().map(|p| p.name).collect::<Vec<_>>().join("+");
     checked(ctx, &format!("SPH {label}"), |d| {
         let mut enc = d.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-        for p in passes {
+        for (k, p) in passes.iter().enumerate() {
             if let (Some(buf), "count") = (cell_count, p.name) {
                 enc.clear_buffer(buf, 0, None);
             }
+            let timestamp_writes = timing.and_then(|(t, stamps)| {
+                let (begin, end) = stamps.get(k).copied().unwrap_or((None, None));
+                t.writes(begin, end)
+            });
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some(p.name),
-                timestamp_writes: None,
+                timestamp_writes,
             });
             pass.set_pipeline(&p.pipeline);
             pass.set_bind_group(0, &p.bind_group, &[]);
@@ -314,6 +344,9 @@ fn run(
         }
         if let Some((from, to)) = copy {
             enc.copy_buffer_to_buffer(from, 0, to, 0, from.size());
+        }
+        if let Some((t, _)) = timing {
+            t.resolve(&mut enc);
         }
         ctx.queue.submit([enc.finish()]);
     })?;

@@ -1,0 +1,113 @@
+//! Phase times of a GPU step from timestamp queries, where the adapter has them: the step's
+//! passes write six marks (its start, and the ends of the integrator's first part, the grid,
+//! density, forces and the step), resolved and read back with the step's figures.
+
+use crate::{checked, wait_idle, GpuContext};
+use spherode_core::{Error, PhaseTimes, Result};
+
+/// The marks, as query indices.
+pub const START: u32 = 0;
+/// End of the integrator's first part (and XSPH before it).
+pub const INTEGRATED: u32 = 1;
+/// End of the clamp walls and the grid.
+pub const GRID: u32 = 2;
+/// End of density and pressure.
+pub const DENSITY: u32 = 3;
+/// End of the forces.
+pub const FORCES: u32 = 4;
+/// End of the step (the integrator's last part and the reductions).
+pub const END: u32 = 5;
+const MARKS: u32 = 6;
+
+/// The query set and the buffers its marks go through.
+pub struct Timing {
+    set: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    staging: wgpu::Buffer,
+    /// Nanoseconds per timestamp tick.
+    period_ns: f64,
+}
+
+impl Timing {
+    /// Timestamp queries on `ctx`, or `None` when its device has no `TIMESTAMP_QUERY`.
+    pub fn new(ctx: &GpuContext) -> Result<Option<Timing>> {
+        if !ctx.has_timestamps() {
+            return Ok(None);
+        }
+        let bytes = MARKS as u64 * 8;
+        checked(ctx, "SPH timestamps", |d| {
+            Some(Timing {
+                set: d.create_query_set(&wgpu::QuerySetDescriptor {
+                    label: Some("sph phases"),
+                    ty: wgpu::QueryType::Timestamp,
+                    count: MARKS,
+                }),
+                resolve: d.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("sph phases (resolved)"),
+                    size: bytes,
+                    usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                    mapped_at_creation: false,
+                }),
+                staging: d.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("sph phases (read back)"),
+                    size: bytes,
+                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                    mapped_at_creation: false,
+                }),
+                period_ns: ctx.queue.get_timestamp_period() as f64,
+            })
+        })
+    }
+
+    /// What a pass writes: `begin` and `end` mark indices, if any.
+    pub fn writes(
+        &self,
+        begin: Option<u32>,
+        end: Option<u32>,
+    ) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
+        (begin.is_some() || end.is_some()).then_some(wgpu::ComputePassTimestampWrites {
+            query_set: &self.set,
+            beginning_of_pass_write_index: begin,
+            end_of_pass_write_index: end,
+        })
+    }
+
+    /// Resolves the marks and copies them for reading, at the end of the step's encoder.
+    pub fn resolve(&self, enc: &mut wgpu::CommandEncoder) {
+        enc.resolve_query_set(&self.set, 0..MARKS, &self.resolve, 0);
+        enc.copy_buffer_to_buffer(&self.resolve, 0, &self.staging, 0, MARKS as u64 * 8);
+    }
+
+    /// The step's phase times (ms) from its marks; `None` when they do not run forward (a
+    /// clock that wrapped or an adapter that writes zeros).
+    pub fn read(&self, ctx: &GpuContext) -> Result<Option<PhaseTimes>> {
+        let (tx, rx) = std::sync::mpsc::channel();
+        self.staging.map_async(wgpu::MapMode::Read, .., move |r| {
+            let _ = tx.send(r);
+        });
+        wait_idle(ctx)?;
+        rx.recv()
+            .map_err(|_| Error::Gpu("SPH timestamps: map callback never ran".into()))?
+            .map_err(|e| Error::Gpu(format!("SPH timestamps: mapping failed: {e}")))?;
+        let marks: [u64; MARKS as usize] = {
+            let view = self
+                .staging
+                .get_mapped_range(..)
+                .map_err(|e| Error::Gpu(format!("SPH timestamps: {e}")))?;
+            bytemuck::pod_read_unaligned(&view[..MARKS as usize * 8])
+        };
+        self.staging.unmap();
+        if marks.windows(2).any(|w| w[1] < w[0]) || marks[END as usize] == marks[0] {
+            return Ok(None);
+        }
+        let ms =
+            |a: u32, b: u32| (marks[b as usize] - marks[a as usize]) as f64 * self.period_ns * 1e-6;
+        Ok(Some(PhaseTimes {
+            neighbors: ms(INTEGRATED, GRID),
+            density: ms(GRID, DENSITY),
+            forces: ms(DENSITY, FORCES),
+            integrate: ms(START, INTEGRATED) + ms(FORCES, END),
+            ..PhaseTimes::default()
+        }))
+    }
+}
