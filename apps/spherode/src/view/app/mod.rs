@@ -1,7 +1,7 @@
 //! The live viewer's state on the window thread: the views, the camera and the frame loop;
 //! what keys do is in `actions.rs`, the scripted mode's pacing and ending in `script.rs`.
-//! Frames are drawn by the painter thread (`painter.rs`): this thread only asks for them and
-//! presents them, so input is handled at once however slow a frame is.
+//! Frames are drawn and presented by the painter thread (`painter.rs`): this thread only asks
+//! for them and takes them back, so input is handled at once however slow a frame is.
 
 mod actions;
 mod script;
@@ -221,8 +221,8 @@ impl LiveApp {
         self.pump()
     }
 
-    /// Interactive: presents a frame the painter has finished, then asks for the next one
-    /// when something changed and the painter is free. Never waits.
+    /// Interactive: takes in a frame the painter has finished (and presented), then asks for
+    /// the next one when something changed and the painter is free. Never waits.
     pub(super) fn pump(&mut self) -> anyhow::Result<()> {
         if self.gfx.is_none() || self.done || self.scripted() {
             return Ok(());
