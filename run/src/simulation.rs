@@ -112,6 +112,9 @@ impl Simulation {
 
     fn build(pipeline: Pipeline, reg: &Registry, resume: Option<Checkpoint>) -> Result<Simulation> {
         let setup = SphSetup::resolve(&pipeline, reg)?;
+        // Refused settings (and a scene too large for the device) stop here, before the
+        // world is built.
+        spherode_sph::check_backend(&setup, reg)?;
         let c = match resume {
             Some(c) => c,
             None => {

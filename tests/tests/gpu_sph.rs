@@ -333,3 +333,40 @@ fn each_wgpu_step_measures_itself_and_a_blow_up_stops_at_its_step() {
         other => panic!("expected a blow-up at step 1, particle {k}: {other:?}"),
     }
 }
+
+/// A scene whose fluid alone is past the device's buffer limits is refused before its world
+/// is built, naming the limit and how many particles fit.
+#[test]
+fn a_scene_too_large_for_the_device_is_refused_before_it_is_built() {
+    let Ok(ctx) = spherode_gpu::context() else {
+        spherode_tests::gpu_available_or_skip("device limits", Some("no adapter"));
+        return;
+    };
+    let limits = ctx.device.limits();
+    let fit = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
+        / 16;
+    if fit > 20_000_000 {
+        eprintln!(
+            "skipping: this device holds {fit} particles, too many to build a scene past it here"
+        );
+        return;
+    }
+    let mut p: Pipeline = parse_pipeline(SCENE, Path::new("too_large.ron")).unwrap();
+    p.sph.backend = spherode_core::pipeline::Backend::Wgpu;
+    // A fluid block of 1.1 × fit particles.
+    let side = ((fit as f64 * 1.1).cbrt().ceil() as f32) * p.scene.spacing;
+    p.scene.domain.max = glam::Vec3::splat(side * 1.2);
+    p.scene.fluid[0].max = glam::Vec3::splat(side);
+    let reg = spherode_run::builtin_registry();
+    let err = spherode_run::Simulation::without_outputs(p, &reg)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        err.contains("max_storage_buffer_binding_size")
+            && err.contains(&format!("at most {fit} particles fit")),
+        "{err}"
+    );
+}

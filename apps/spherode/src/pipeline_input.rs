@@ -30,8 +30,7 @@ pub fn load_checked(path: &Path, sets: &[String], reg: &mut Registry) -> anyhow:
 /// `validate` refuses what the run would refuse, before any set-up time is spent.
 fn check_solver(p: &Pipeline, reg: &Registry) -> anyhow::Result<()> {
     let setup = spherode_sph::SphSetup::resolve(p, reg)?;
-    let backend = reg.create::<spherode_sph::BackendKind>(&setup.backend, &ron::Value::Unit)?;
-    backend.check(&setup)?;
+    spherode_sph::check_backend(&setup, reg)?;
     Ok(())
 }
 

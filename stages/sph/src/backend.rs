@@ -60,6 +60,15 @@ pub fn register(reg: &mut Registry) {
     });
 }
 
+/// Asks the backend `setup.backend` names whether it honours `setup` (its settings, and for a
+/// device the scene's size), so a run, `validate` and a benchmark refuse before the world is
+/// built.
+pub fn check_backend(setup: &SphSetup, registry: &Registry) -> Result<Box<dyn Backend>> {
+    let backend = registry.create::<BackendKind>(&setup.backend, &ron::Value::Unit)?;
+    backend.check(setup)?;
+    Ok(backend)
+}
+
 /// The solver `setup.backend` names, from `registry`, with `world` prepared for it: settled
 /// first (`scene.settle`) on the CPU, whatever the backend, so every backend starts from the
 /// same equilibrium.
@@ -68,8 +77,7 @@ pub fn create_solver(
     registry: &Registry,
     world: &mut World,
 ) -> Result<Box<dyn Solver>> {
-    let backend = registry.create::<BackendKind>(&setup.backend, &ron::Value::Unit)?;
-    backend.check(&setup)?;
+    let backend = check_backend(&setup, registry)?;
     settle(&setup.pipeline, registry, world)?;
     backend.create(setup, world)
 }

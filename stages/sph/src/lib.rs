@@ -20,7 +20,9 @@ mod solver;
 pub mod validation;
 mod world_build;
 
-pub use backend::{cpu_start, create_solver, settle, Backend, BackendKind, CpuBackend};
+pub use backend::{
+    check_backend, cpu_start, create_solver, settle, Backend, BackendKind, CpuBackend,
+};
 pub use kernels::{KernelImpl, SphKernel, TabulatedKernel};
 pub use setup::{expected_top_speed, SphSetup};
 pub use solver::{phase_counts, CpuSolver};

@@ -17,12 +17,35 @@ impl Backend for WgpuBackend {
     }
 
     fn check(&self, setup: &SphSetup) -> Result<()> {
-        super::unsupported(setup)
+        super::unsupported(setup)?;
+        // The fluid alone must fit the device (walls and the grid are checked, exactly, when
+        // the solver is made); without an adapter the solver's creation says so itself.
+        match crate::context() {
+            Ok(ctx) => super::fits(&ctx.device.limits(), fluid_at_least(setup), 0),
+            Err(_) => Ok(()),
+        }
     }
 
     fn create(&self, setup: SphSetup, world: &mut World) -> Result<Box<dyn Solver>> {
         Ok(Box::new(WgpuSolver::new(setup, world)?))
     }
+}
+
+/// Fluid particles the scene's blocks make at least (its lattice, before walls and solids).
+fn fluid_at_least(setup: &SphSetup) -> usize {
+    let scene = &setup.pipeline.scene;
+    let s = scene.spacing;
+    scene
+        .fluid
+        .iter()
+        .map(|b| {
+            let e = (b.max - b.min) / s;
+            [e.x, e.y, e.z]
+                .iter()
+                .map(|x| x.floor().max(0.0) as usize)
+                .product::<usize>()
+        })
+        .sum()
 }
 
 #[derive(Debug, Default, serde::Deserialize)]
