@@ -37,25 +37,19 @@ fn registry(packages: &[&str]) -> Registry {
     reg
 }
 
-/// A small dam break with a fixed step, so two runs can be compared step by step.
-const DAM: &str = r#"(
-    name: "plugin_dam",
-    seed: 5,
-    scene: (
-        domain: (min: (0.0, 0.0, 0.0), max: (0.3, 0.2, 0.04)),
-        spacing: 0.008,
-        fluid: [(min: (0.0, 0.0, 0.0), max: (0.08, 0.16, 0.04))],
-    ),
-    sph: (
-        integrator: (kind: "symplectic_euler"),
-        eos: (kind: "tait", params: (speed_of_sound: Some(20.0))),
-        time_step: (adaptive: false, dt: 0.0001),
-    ),
-    run: (duration: 0.03, fps: 100.0),
-)"#;
-
+/// The small dam break (fixed step, so two runs can be compared step by step) with Tait at
+/// c = 20 m/s and 0.03 s of run.
 fn dam() -> Pipeline {
-    spherode_core::pipeline::parse_pipeline(DAM, Path::new("plugin_dam.ron")).unwrap()
+    let mut p = spherode_core::pipeline::parse_pipeline(
+        spherode_tests::SMALL_DAM,
+        Path::new("plugin_dam.ron"),
+    )
+    .unwrap();
+    p.sph.eos.kind = "tait".into();
+    p.sph.eos.params = ron::from_str("(speed_of_sound: Some(20.0))").unwrap();
+    p.run.duration = 0.03;
+    p.run.fps = 100.0;
+    p
 }
 
 /// Steps a CPU solver for `p` `steps` times and returns the world.

@@ -454,23 +454,6 @@ fn a_pipeline_using_wendland_c2_runs_on_the_cpu_solver() {
     assert!(world.time > 0.03, "simulated {} s", world.time);
 }
 
-/// A small dam break both backends simulate (the wgpu loop has no surface tension, XSPH or
-/// artificial viscosity), with the plugin kernel for density and pressure.
-const WENDLAND_DAM: &str = r#"(
-    name: "wendland_gpu_vs_cpu",
-    seed: 5,
-    scene: (
-        domain: (min: (0.0, 0.0, 0.0), max: (0.3, 0.2, 0.04)),
-        spacing: 0.008,
-        fluid: [(min: (0.0, 0.0, 0.0), max: (0.08, 0.16, 0.04))],
-    ),
-    sph: (
-        kernels: (density: "wendland.c2", pressure: "wendland.c2"),
-        integrator: (kind: "symplectic_euler"),
-        time_step: (adaptive: false, dt: 0.0001),
-    ),
-)"#;
-
 /// Mean position and density of the fluid.
 fn fluid_summary(w: &spherode_core::World) -> (Vec3, f32) {
     let p = &w.particles;
@@ -506,9 +489,14 @@ fn backends(p: &spherode_core::Pipeline, reg: &Registry) -> Backends {
 #[test]
 fn wendland_c2_runs_on_wgpu_through_its_wgsl_and_agrees_with_the_cpu() {
     use spherode_core::Solver;
-    let mut p =
-        spherode_core::pipeline::parse_pipeline(WENDLAND_DAM, Path::new("wendland_dam.ron"))
-            .unwrap();
+    // The GPU tests' small dam break, with the plugin kernel for density and pressure.
+    let mut p = spherode_core::pipeline::parse_pipeline(
+        spherode_tests::SMALL_DAM,
+        Path::new("wendland_dam.ron"),
+    )
+    .unwrap();
+    p.sph.kernels.density = "wendland.c2".into();
+    p.sph.kernels.pressure = "wendland.c2".into();
     p.plugins = vec![wendland()];
     let mut reg = Registry::new();
     spherode_sph::register_builtin(&mut reg);
