@@ -94,6 +94,58 @@ fn one_row_per_combination_with_sane_values() {
     }
 }
 
+/// Pressure solvers side by side: each row says how many iterations per step its solve
+/// took (none for WCSPH) and how compressed the fluid ended, mean and max of
+/// max(ρ/ρ0 − 1, 0), in `summary.csv` and in the report's table.
+#[test]
+fn pressure_solvers_report_their_iterations_and_compression() {
+    let (d, p) = setup("solvers");
+    let out = d.join("out");
+    let o = spherode(&[
+        "-q",
+        "compare",
+        &p,
+        "--vary",
+        "sph.pressure_solver.kind=wcsph,dfsph",
+        "--steps",
+        "10",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name}: {}", lines[0]))
+    };
+    let value = |line: &str, name: &str| -> f64 {
+        line.split(',').nth(col(name)).unwrap().parse().unwrap()
+    };
+    let (wcsph, dfsph) = (lines[1], lines[2]);
+    assert!(
+        wcsph.starts_with("\"wcsph\",") && dfsph.starts_with("\"dfsph\","),
+        "{csv}"
+    );
+    assert_eq!(value(wcsph, "pressure_iterations"), 0.0, "{csv}");
+    assert!(value(dfsph, "pressure_iterations") >= 1.0, "{csv}");
+    for line in [wcsph, dfsph] {
+        let (mean, max) = (
+            value(line, "compression_mean"),
+            value(line, "compression_max"),
+        );
+        assert!((0.0..=max).contains(&mean) && max < 0.5, "{line}");
+    }
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("compression mean / max") && report.contains("iterations ρ / div"),
+        "{report}"
+    );
+}
+
 #[test]
 fn unknown_vary_key_lists_the_valid_ones() {
     let (_, p) = setup("badkey");

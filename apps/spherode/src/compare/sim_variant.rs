@@ -22,6 +22,12 @@ pub struct SimResult {
     pub sim_time: f64,
     /// Mean |ρ−ρ0|/ρ0 of the fluid at the end.
     pub density_error: f32,
+    /// Compression at the end as the literature reports it: mean and max over the fluid of
+    /// max(ρ/ρ0 − 1, 0).
+    pub compression: (f32, f32),
+    /// Pressure-solver iterations per step, mean over the first repeat: the density solve
+    /// and the divergence solve (0 for WCSPH).
+    pub iterations: (f64, f64),
     /// Kinetic energy at the end (J).
     pub kinetic_energy: f64,
     /// Fluid centre of mass at the end (m).
@@ -58,6 +64,7 @@ pub fn measure(
     let mut per_repeat: Vec<PhaseTimes> = Vec::new();
     let mut end: Option<(spherode_run::Row, World)> = None;
     let mut series = Vec::new();
+    let mut iterations = (0u64, 0u64);
     let column = DamColumn::of(p);
     let record_every = (args.steps / 100).max(1);
     for r in 0..args.repeat.max(1) {
@@ -70,6 +77,10 @@ pub fn measure(
             }
             let stats = sim.step()?;
             sum.accumulate(&stats.times);
+            if r == 0 {
+                iterations.0 += u64::from(stats.pressure_iterations);
+                iterations.1 += u64::from(stats.divergence_iterations);
+            }
             if r == 0 && s % record_every == 0 {
                 sim.sync()?;
                 series.push(match &column {
@@ -121,6 +132,11 @@ pub fn measure(
             ms_total: median(per_repeat.iter().map(|t| t.total())),
             sim_time: world.time,
             density_error: row.density_error,
+            compression: (row.compression_mean, row.compression_max),
+            iterations: {
+                let n = args.steps.max(1) as f64;
+                (iterations.0 as f64 / n, iterations.1 as f64 / n)
+            },
             kinetic_energy: row.kinetic_energy,
             center_of_mass: fluid_center_of_mass(&world.particles).to_array(),
             dam_break,
