@@ -36,31 +36,46 @@ fn setup(name: &str) -> (PathBuf, String) {
     (d, p.to_str().unwrap().to_string())
 }
 
-#[test]
-fn one_row_per_combination_with_sane_values() {
-    let (d, p) = setup("rows");
+/// `spherode compare` on the test scene with `args` (the `--vary`s and run lengths) into a
+/// fresh folder named `name`; returns the output folder and `summary.csv`.
+fn compare(name: &str, args: &[&str]) -> (PathBuf, String) {
+    let (d, p) = setup(name);
     let out = d.join("out");
-    let o = spherode(&[
-        "-q",
-        "compare",
-        &p,
-        "--vary",
-        "sph.neighbor_search.kind=hash_grid,sorted_grid",
-        "--vary",
-        "sph.kernels.pressure=spiky,cubic_spline",
-        "--steps",
-        "20",
-        "--repeat",
-        "2",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let mut all = vec!["-q", "compare", &p];
+    all.extend_from_slice(args);
+    all.extend(["--out", out.to_str().unwrap()]);
+    let o = spherode(&all);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    (out, csv)
+}
+
+/// The index of column `name` in `summary.csv`'s header line.
+fn column(header: &str, name: &str) -> usize {
+    header
+        .split(',')
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name}: {header}"))
+}
+
+#[test]
+fn one_row_per_combination_with_sane_values() {
+    let (out, csv) = compare(
+        "rows",
+        &[
+            "--vary",
+            "sph.neighbor_search.kind=hash_grid,sorted_grid",
+            "--vary",
+            "sph.kernels.pressure=spiky,cubic_spline",
+            "--steps",
+            "20",
+            "--repeat",
+            "2",
+        ],
+    );
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 1 + 4, "{csv}");
-    let header: Vec<&str> = lines[0].split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let col = |name: &str| column(lines[0], name);
     for (line, label) in lines[1..].iter().zip([
         "hash_grid / spiky",
         "hash_grid / cubic_spline",
@@ -99,31 +114,22 @@ fn one_row_per_combination_with_sane_values() {
 /// max(ρ/ρ0 − 1, 0), in `summary.csv` and in the report's table.
 #[test]
 fn pressure_solvers_report_their_iterations_and_compression() {
-    let (d, p) = setup("solvers");
-    let out = d.join("out");
-    let o = spherode(&[
-        "-q",
-        "compare",
-        &p,
-        "--vary",
-        "sph.pressure_solver.kind=wcsph,dfsph",
-        "--steps",
-        "10",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let (out, csv) = compare(
+        "solvers",
+        &[
+            "--vary",
+            "sph.pressure_solver.kind=wcsph,dfsph",
+            "--steps",
+            "10",
+        ],
+    );
     let lines: Vec<&str> = csv.lines().collect();
-    let header: Vec<&str> = lines[0].split(',').collect();
-    let col = |name: &str| {
-        header
-            .iter()
-            .position(|h| *h == name)
-            .unwrap_or_else(|| panic!("no column {name}: {}", lines[0]))
-    };
     let value = |line: &str, name: &str| -> f64 {
-        line.split(',').nth(col(name)).unwrap().parse().unwrap()
+        line.split(',')
+            .nth(column(lines[0], name))
+            .unwrap()
+            .parse()
+            .unwrap()
     };
     let (wcsph, dfsph) = (lines[1], lines[2]);
     assert!(

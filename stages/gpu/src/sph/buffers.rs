@@ -121,36 +121,62 @@ impl Buffers {
     }
 }
 
-/// Copies `buffer` back to the host.
-pub fn download(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
-    let size = buffer.size();
-    let staging = checked(ctx, "staging buffer", |d| {
-        d.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("sph staging"),
-            size,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        })
+/// Copies `buffers` back to the host in one submission and one wait.
+pub fn download(ctx: &GpuContext, buffers: &[&wgpu::Buffer]) -> Result<Vec<Vec<u8>>> {
+    let staging = checked(ctx, "staging buffers", |d| {
+        buffers
+            .iter()
+            .map(|b| {
+                d.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("sph staging"),
+                    size: b.size(),
+                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                    mapped_at_creation: false,
+                })
+            })
+            .collect::<Vec<_>>()
     })?;
     checked(ctx, "buffer copy", |d| {
         let mut enc = d.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-        enc.copy_buffer_to_buffer(buffer, 0, &staging, 0, size);
+        for (b, s) in buffers.iter().zip(&staging) {
+            enc.copy_buffer_to_buffer(b, 0, s, 0, b.size());
+        }
         ctx.queue.submit([enc.finish()]);
     })?;
+    read_mapped(ctx, &staging.iter().collect::<Vec<_>>(), "SPH readback")
+}
+
+/// Maps every buffer of `staging` (all `MAP_READ`), waits once for the device, and returns
+/// their bytes; `what` names the read in errors.
+pub fn read_mapped(
+    ctx: &GpuContext,
+    staging: &[&wgpu::Buffer],
+    what: &str,
+) -> Result<Vec<Vec<u8>>> {
     let (tx, rx) = std::sync::mpsc::channel();
-    staging.map_async(wgpu::MapMode::Read, .., move |r| {
-        let _ = tx.send(r);
-    });
+    for b in staging {
+        let tx = tx.clone();
+        b.map_async(wgpu::MapMode::Read, .., move |r| {
+            let _ = tx.send(r);
+        });
+    }
+    drop(tx);
     wait_idle(ctx)?;
-    rx.recv()
-        .map_err(|_| Error::Gpu("SPH readback: map callback never ran".into()))?
-        .map_err(|e| Error::Gpu(format!("SPH readback: mapping failed: {e}")))?;
-    let bytes = staging
-        .get_mapped_range(..)
-        .map_err(|e| Error::Gpu(format!("SPH readback: {e}")))?
-        .to_vec();
-    staging.unmap();
-    Ok(bytes)
+    for _ in staging {
+        rx.recv()
+            .map_err(|_| Error::Gpu(format!("{what}: map callback never ran")))?
+            .map_err(|e| Error::Gpu(format!("{what}: mapping failed: {e}")))?;
+    }
+    let mut out = Vec::with_capacity(staging.len());
+    for b in staging {
+        let bytes = b
+            .get_mapped_range(..)
+            .map_err(|e| Error::Gpu(format!("{what}: {e}")))?
+            .to_vec();
+        b.unmap();
+        out.push(bytes);
+    }
+    Ok(out)
 }
 
 /// What the device measured at the end of a step.
@@ -164,27 +190,12 @@ pub struct StepFigures {
     pub bad: Option<usize>,
 }
 
-impl Buffers {
-    /// Reads the figures the step's last passes copied into `figures_staging` (the step
-    /// has been waited for, so the map completes at once).
-    pub fn read_figures(&self, ctx: &GpuContext) -> Result<StepFigures> {
-        let (tx, rx) = std::sync::mpsc::channel();
-        self.figures_staging
-            .map_async(wgpu::MapMode::Read, .., move |r| {
-                let _ = tx.send(r);
-            });
-        wait_idle(ctx)?;
-        rx.recv()
-            .map_err(|_| Error::Gpu("step figures: map callback never ran".into()))?
-            .map_err(|e| Error::Gpu(format!("step figures: mapping failed: {e}")))?;
-        let words: [u32; 4] = {
-            let view = self
-                .figures_staging
-                .get_mapped_range(..)
-                .map_err(|e| Error::Gpu(format!("step figures: {e}")))?;
-            bytemuck::pod_read_unaligned(&view[..16])
-        };
-        self.figures_staging.unmap();
+impl StepFigures {
+    /// The figures from the 16 bytes `reduce_final.wgsl` wrote: the largest squared speed
+    /// and the summed density error (f32 bits), the fluid count, the first flagged particle.
+    pub fn from_bytes(bytes: &[u8]) -> Result<StepFigures> {
+        let words: [u32; 4] = bytemuck::try_pod_read_unaligned(bytes.get(..16).unwrap_or(&[]))
+            .map_err(|e| Error::Gpu(format!("step figures: {e}")))?;
         let fluid = words[2].max(1) as f32;
         Ok(StepFigures {
             max_speed: f32::from_bits(words[0]).sqrt(),

@@ -1,6 +1,6 @@
 //! The compute pipelines of one SPH step, their bind groups and dispatches.
 
-use super::buffers::{Buffers, StepFigures};
+use super::buffers::{read_mapped, Buffers, StepFigures};
 use super::params::Params;
 use super::shader::KernelSources;
 use super::timing::{self, Timing};
@@ -255,10 +255,14 @@ impl Passes {
             Some((&b.figures, &b.figures_staging)),
             self.timing.as_ref().map(|t| (t, stamps.as_slice())),
         )?;
-        let figures = b.read_figures(ctx)?;
-        let times = match &self.timing {
-            Some(t) => t.read(ctx)?,
-            None => None,
+        // One wait for both reads.
+        let mut staging = vec![&b.figures_staging];
+        staging.extend(self.timing.as_ref().map(Timing::staging));
+        let bytes = read_mapped(ctx, &staging, "SPH step figures")?;
+        let figures = StepFigures::from_bytes(&bytes[0])?;
+        let times = match (&self.timing, bytes.get(1)) {
+            (Some(t), Some(marks)) => t.phases(marks)?,
+            _ => None,
         };
         Ok((figures, times))
     }

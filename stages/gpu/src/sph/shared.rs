@@ -40,9 +40,11 @@ impl DeviceParticles {
                 p.len()
             )));
         }
-        let pos: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&download(ctx, &self.pos)?);
-        let vel: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&download(ctx, &self.vel)?);
-        let rho_p: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&download(ctx, &self.rho_p)?);
+        // One copy, one submission and one wait for the three arrays.
+        let bytes = download(ctx, &[&self.pos, &self.vel, &self.rho_p])?;
+        let pos: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes[0]);
+        let vel: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes[1]);
+        let rho_p: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&bytes[2]);
         for i in 0..p.len() {
             p.position[i] = Vec3A::new(pos[i][0], pos[i][1], pos[i][2]);
             p.velocity[i] = Vec3A::new(vel[i][0], vel[i][1], vel[i][2]);

@@ -2,7 +2,7 @@
 //! passes write six marks (its start, and the ends of the integrator's first part, the grid,
 //! density, forces and the step), resolved and read back with the step's figures.
 
-use crate::{checked, wait_idle, GpuContext};
+use crate::{checked, GpuContext};
 use spherode_core::{Error, PhaseTimes, Result};
 
 /// The marks, as query indices.
@@ -78,25 +78,20 @@ impl Timing {
         enc.copy_buffer_to_buffer(&self.resolve, 0, &self.staging, 0, MARKS as u64 * 8);
     }
 
-    /// The step's phase times (ms) from its marks; `None` when they do not run forward (a
-    /// clock that wrapped or an adapter that writes zeros).
-    pub fn read(&self, ctx: &GpuContext) -> Result<Option<PhaseTimes>> {
-        let (tx, rx) = std::sync::mpsc::channel();
-        self.staging.map_async(wgpu::MapMode::Read, .., move |r| {
-            let _ = tx.send(r);
-        });
-        wait_idle(ctx)?;
-        rx.recv()
-            .map_err(|_| Error::Gpu("SPH timestamps: map callback never ran".into()))?
-            .map_err(|e| Error::Gpu(format!("SPH timestamps: mapping failed: {e}")))?;
-        let marks: [u64; MARKS as usize] = {
-            let view = self
-                .staging
-                .get_mapped_range(..)
+    /// The buffer the marks are read from, after the step.
+    pub fn staging(&self) -> &wgpu::Buffer {
+        &self.staging
+    }
+
+    /// The step's phase times (ms) from the marks' bytes (read from [`staging`]);
+    /// `None` when they do not run forward (a clock that wrapped or an adapter that writes
+    /// zeros).
+    ///
+    /// [`staging`]: Self::staging
+    pub fn phases(&self, bytes: &[u8]) -> Result<Option<PhaseTimes>> {
+        let marks: [u64; MARKS as usize] =
+            bytemuck::try_pod_read_unaligned(bytes.get(..MARKS as usize * 8).unwrap_or(&[]))
                 .map_err(|e| Error::Gpu(format!("SPH timestamps: {e}")))?;
-            bytemuck::pod_read_unaligned(&view[..MARKS as usize * 8])
-        };
-        self.staging.unmap();
         if marks.windows(2).any(|w| w[1] < w[0]) || marks[END as usize] == marks[0] {
             return Ok(None);
         }

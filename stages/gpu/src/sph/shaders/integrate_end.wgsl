@@ -15,6 +15,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let dt = P.gravity.w;
-    let kick = acc[i].xyz * P.scheme.z - acc0[i].xyz * P.scheme.w;
+    var kick = acc[i].xyz * P.scheme.z;
+    if (P.scheme.w > 0.0) {
+        // acc0 has room for every particle only under velocity Verlet.
+        kick = kick - acc0[i].xyz * P.scheme.w;
+    }
     vel[i] = vec4<f32>(vel[i].xyz + kick * dt, vel[i].w);
 }
