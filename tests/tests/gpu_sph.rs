@@ -19,6 +19,8 @@ struct Summary {
     front: f32,
     com: glam::Vec3,
     mean_density: f32,
+    /// Pressure-solver iterations (constant density, divergence) per step over the run.
+    iterations: [f64; 2],
 }
 
 fn summarize(w: &World) -> Summary {
@@ -40,26 +42,41 @@ fn summarize(w: &World) -> Summary {
         front,
         com,
         mean_density,
+        iterations: [0.0; 2],
     }
 }
 
 fn run(solver: &mut dyn Solver, world: &mut World, steps: usize) -> Summary {
+    let mut iterations = [0u64; 2];
     for _ in 0..steps {
-        solver.step(world).expect("step");
+        let s = solver.step(world).expect("step");
+        iterations[0] += s.pressure_iterations as u64;
+        iterations[1] += s.divergence_iterations as u64;
     }
     solver.sync(world).expect("sync");
-    summarize(world)
+    Summary {
+        iterations: iterations.map(|k| k as f64 / steps as f64),
+        ..summarize(world)
+    }
 }
+
+/// Steps to run, then the tolerances on the front (relative), the centre of mass (of the
+/// column's width) and the mean density (of ρ0) after them.
+type Checkpoint = (usize, f32, f32, f32);
+
+/// Early on the flow is smooth and the two must agree closely; later the free surface is
+/// chaotic (tiny differences in summation order grow), so the check loosens.
+const WCSPH_CHECKS: [Checkpoint; 2] = [(300, 0.03, 0.02, 0.01), (700, 0.1, 0.1, 0.05)];
 
 /// Runs `pipeline` on both backends from the same world and holds them to the same dam
 /// break: close early on, looser once the free surface turns chaotic.
-fn backends_agree(test: &str, pipeline: &Pipeline) {
+fn backends_agree(test: &str, pipeline: &Pipeline, checks: &[Checkpoint]) -> Vec<[Summary; 2]> {
     let reg = registry();
     let setup = SphSetup::resolve(pipeline, &reg).unwrap();
     let start = build_world(&setup, &[]).unwrap();
     let adapter = spherode_gpu::context().err().map(|e| e.to_string());
     if !spherode_tests::gpu_available_or_skip(test, adapter.as_deref()) {
-        return;
+        return Vec::new();
     }
     let mut gpu_world = start.clone();
     let mut gpu = WgpuSolver::new(setup, &gpu_world).expect("wgpu solver");
@@ -67,9 +84,8 @@ fn backends_agree(test: &str, pipeline: &Pipeline) {
     let mut cpu_world = start.clone();
     let mut cpu = CpuSolver::from_pipeline(pipeline, &reg).unwrap();
     let a = 0.08;
-    // Early on the flow is smooth and the two must agree closely; later the free surface is
-    // chaotic (tiny differences in summation order grow), so the check loosens.
-    for (steps, front_tol, com_tol, rho_tol) in [(300, 0.03, 0.02, 0.01), (700, 0.1, 0.1, 0.05)] {
+    let mut out = Vec::new();
+    for &(steps, front_tol, com_tol, rho_tol) in checks {
         let c = run(&mut cpu, &mut cpu_world, steps);
         let g = run(&mut gpu, &mut gpu_world, steps);
         assert!((gpu_world.time - cpu_world.time).abs() < 1e-9);
@@ -95,16 +111,61 @@ fn backends_agree(test: &str, pipeline: &Pipeline) {
             c.mean_density,
             g.mean_density
         );
+        out.push([c, g]);
     }
     // By 0.1 s the column has collapsed well past its width in both.
     let c = summarize(&cpu_world);
-    assert!(c.front > 1.5 * a, "{test}: front {}", c.front);
+    if cpu_world.time > 0.099 {
+        assert!(c.front > 1.5 * a, "{test}: front {}", c.front);
+    }
+    out
 }
 
 #[test]
 fn wgpu_and_cpu_agree_on_a_dam_break() {
     let pipeline: Pipeline = parse_pipeline(SCENE, Path::new("gpu_vs_cpu.ron")).unwrap();
-    backends_agree("dam break", &pipeline);
+    backends_agree("dam break", &pipeline, &WCSPH_CHECKS);
+}
+
+/// DFSPH on the device: the same dam break at a 1 ms step (ten times the WCSPH one), both
+/// solves iterating on the GPU as on the CPU, to the same flow and about as many iterations.
+#[test]
+fn wgpu_and_cpu_agree_on_a_dfsph_dam_break() {
+    let mut pipeline: Pipeline = parse_pipeline(SCENE, Path::new("gpu_vs_cpu.ron")).unwrap();
+    pipeline.sph.pressure_solver = spherode_core::pipeline::StageSpec::named("dfsph");
+    pipeline.sph.time_step.dt = 0.001;
+    let mut runs = backends_agree(
+        "dfsph dam break",
+        &pipeline,
+        &[(30, 0.03, 0.02, 0.005), (70, 0.1, 0.1, 0.02)],
+    );
+    // At least 12 iterations a solve: more than the first step encodes, so it is undone
+    // and run again with every round, and must still match the CPU.
+    pipeline.sph.pressure_solver.params = ron::from_str("(min_iterations: 12)").unwrap();
+    let again = backends_agree(
+        "dfsph dam break, a step run again",
+        &pipeline,
+        &[(10, 0.03, 0.02, 0.005)],
+    );
+    if let Some([_, g]) = again.first() {
+        assert!(g.iterations[0] >= 12.0, "{:?}", g.iterations);
+    }
+    runs.extend(again);
+    for [c, g] in &runs {
+        eprintln!(
+            "dfsph iterations per step: density cpu {:.2} gpu {:.2}; divergence cpu {:.2} gpu {:.2}",
+            c.iterations[0], g.iterations[0], c.iterations[1], g.iterations[1]
+        );
+        for k in 0..2 {
+            assert!(g.iterations[k] >= 1.0, "the GPU's solve {k} never iterated");
+            assert!(
+                (c.iterations[k] - g.iterations[k]).abs() <= 0.25 * c.iterations[k] + 1.0,
+                "solve {k}: cpu {} gpu {} iterations per step",
+                c.iterations[k],
+                g.iterations[k]
+            );
+        }
+    }
 }
 
 /// What the shipped pipelines use beyond the core: artificial viscosity and XSPH with the
@@ -117,14 +178,14 @@ fn wgpu_and_cpu_agree_with_artificial_viscosity_xsph_every_integrator_clamp_wall
     leapfrog.sph.integrator = spherode_core::pipeline::StageSpec::named("leapfrog");
     leapfrog.sph.artificial_viscosity = 0.05;
     leapfrog.sph.xsph = 0.5;
-    backends_agree("leapfrog + AV + XSPH", &leapfrog);
+    backends_agree("leapfrog + AV + XSPH", &leapfrog, &WCSPH_CHECKS);
     let mut verlet = base.clone();
     verlet.sph.integrator = spherode_core::pipeline::StageSpec::named("velocity_verlet");
     verlet.sph.boundary.kind = spherode_core::pipeline::BoundaryKind::Clamp;
-    backends_agree("velocity Verlet + clamp walls", &verlet);
+    backends_agree("velocity Verlet + clamp walls", &verlet, &WCSPH_CHECKS);
     let mut tension = base.clone();
     tension.sph.surface_tension.coefficient = 0.0728;
-    backends_agree("surface tension", &tension);
+    backends_agree("surface tension", &tension, &WCSPH_CHECKS);
 }
 
 /// The CPU's clamp-box test (`stages/sph/tests/integrator_walls.rs`) on the GPU: water held
@@ -179,7 +240,7 @@ fn a_clamp_box_stays_at_rest_on_the_gpu_under_every_integrator() {
 #[test]
 fn wgpu_refuses_what_it_does_not_simulate() {
     let mut pipeline: Pipeline = parse_pipeline(SCENE, Path::new("x.ron")).unwrap();
-    pipeline.sph.pressure_solver = spherode_core::pipeline::StageSpec::named("dfsph");
+    pipeline.sph.neighbor_search = spherode_core::pipeline::StageSpec::named("hash_grid");
     let reg = registry();
     let setup = SphSetup::resolve(&pipeline, &reg).unwrap();
     let world = build_world(&setup, &[]).unwrap();
@@ -188,7 +249,7 @@ fn wgpu_refuses_what_it_does_not_simulate() {
         .expect("refused")
         .to_string();
     assert!(
-        err.contains("sph.pressure_solver") && err.contains("cpu"),
+        err.contains("sph.neighbor_search") && err.contains("cpu"),
         "{err}"
     );
 }

@@ -1,7 +1,8 @@
-//! `spherode bench sph`: solver throughput on the benchmark scene for each neighbor search,
-//! with the split by phase, at one or more particle counts.
+//! `spherode bench sph`: solver throughput on the benchmark scene for each backend, neighbor
+//! search and pressure solver, with the split by phase, at one or more particle counts.
 
 use crate::out::outln;
+use spherode_core::pipeline::Backend;
 use spherode_core::registry::NeighborSearchKind;
 use spherode_core::{Neighborhoods, Phase, PhaseTimes, Registry};
 use spherode_run::Simulation;
@@ -27,6 +28,10 @@ pub struct BenchSphArgs {
     /// Pressure solvers to compare (comma separated): `wcsph`, `dfsph`.
     #[arg(long, value_delimiter = ',', default_value = "wcsph")]
     pub pressure_solver: Vec<String>,
+    /// Backends to compare (comma separated): `cpu`, `wgpu`. The GPU builds its own grid, so
+    /// a `wgpu` run takes `sorted_grid` whatever `--neighbor-search` lists.
+    #[arg(long, value_delimiter = ',', default_value = "cpu")]
+    pub backend: Vec<String>,
     /// Pipeline to scale instead of the built-in bench_32k.
     #[arg(long)]
     pub pipeline: Option<PathBuf>,
@@ -45,6 +50,39 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
         Some(path) => spherode_core::pipeline::load_pipeline(path)?,
         None => bench::bench_32k()?,
     };
+    let backends = args
+        .backend
+        .iter()
+        .map(|b| {
+            b.parse::<Backend>()
+                .map_err(|e| anyhow::anyhow!("--backend: {e}"))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    // Every run: (backend, neighbor search, pressure solver); the GPU's grid is its own.
+    let mut variants: Vec<(Backend, &str, &str)> = Vec::new();
+    for &backend in &backends {
+        for search in &args.neighbor_search {
+            let search = match backend {
+                Backend::Wgpu => "sorted_grid",
+                Backend::Cpu => search.as_str(),
+            };
+            for solver in &args.pressure_solver {
+                if !variants.contains(&(backend, search, solver)) {
+                    variants.push((backend, search, solver));
+                }
+            }
+        }
+    }
+    // The adapter a wgpu run uses (named so a figure says what card gave it).
+    let adapter = if backends.contains(&Backend::Wgpu) {
+        Some(
+            spherode_gpu::context()
+                .map_err(|e| anyhow::anyhow!("--backend wgpu: {e}"))?
+                .describe(),
+        )
+    } else {
+        None
+    };
     if !args.json {
         outln!(
             "{} rayon threads; {} timed steps after {} warm-up steps",
@@ -52,10 +90,13 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
             args.steps,
             args.warmup
         )?;
+        if let Some(a) = &adapter {
+            outln!("GPU adapter: {a}")?;
+        }
         outln!(
-            "{:>9} {:>9} {:>13} {:>6} {:>9} {:>12} {:>10} | ms/step: {:>9} {:>8} {:>8} {:>9} | {:>8} | {:>12} | {:>9}",
-            "fluid", "total", "search", "solver", "steps/s", "Mpart-st/s", "ns/pt-st", "neighbors", "density", "forces", "integrate",
-            "find ms", "cpu ms/step", "s/sim-s"
+            "{:>9} {:>9} {:>7} {:>13} {:>6} {:>9} {:>12} {:>10} | ms/step: {:>9} {:>8} {:>8} {:>9} | {:>8} | {:>12} | {:>9} | {:>6}",
+            "fluid", "total", "backend", "search", "solver", "steps/s", "Mpart-st/s", "ns/pt-st", "neighbors", "density", "forces", "integrate",
+            "find ms", "cpu ms/step", "s/sim-s", "iters"
         )?;
     }
     // Every particle count is checked before the first runs.
@@ -75,17 +116,14 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
             eprintln!("warning: {w}");
         }
 
-        for (search, solver) in args
-            .neighbor_search
-            .iter()
-            .flat_map(|s| args.pressure_solver.iter().map(move |v| (s, v)))
-        {
+        for &(backend, search, solver) in &variants {
             let mut p = p0.clone();
-            if &p.sph.neighbor_search.kind != search {
+            p.sph.backend = backend;
+            if p.sph.neighbor_search.kind != search {
                 // Another search: its own default params, not the pipeline's.
                 p.sph.neighbor_search = spherode_core::pipeline::StageSpec::named(search);
             }
-            if &p.sph.pressure_solver.kind != solver {
+            if p.sph.pressure_solver.kind != solver {
                 p.sph.pressure_solver = spherode_core::pipeline::StageSpec::named(solver);
             }
             // The run's own set-up and step (frame schedule included), writing nothing, so
@@ -97,11 +135,14 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                 sim.step()?;
             }
             let mut times = PhaseTimes::default();
+            let mut iterations = 0u64;
             let cpu0 = cpu_seconds();
             let t0 = sim.world.time;
             let start = Instant::now();
             for _ in 0..args.steps {
-                times.accumulate(&sim.step()?.times);
+                let stats = sim.step()?;
+                times.accumulate(&stats.times);
+                iterations += u64::from(stats.pressure_iterations + stats.divergence_iterations);
             }
             let secs = start.elapsed().as_secs_f64();
             let cpu_ms = cpu_seconds()
@@ -113,12 +154,18 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
             let pps = steps_per_s * fluid as f64;
             let per = |x: f64| x / args.steps as f64;
             sim.sync()?;
+            let iterations = iterations as f64 / args.steps as f64;
+            // The search alone is a CPU stage; the GPU's grid is timed within its step.
             let h = p.sph.support_ratio * p.scene.spacing;
-            let find_ms = time_find(registry, &p.sph.neighbor_search, &sim.world, h)?;
+            let find_ms = match backend {
+                Backend::Cpu => Some(time_find(registry, &p.sph.neighbor_search, &sim.world, h)?),
+                Backend::Wgpu => None,
+            };
             if args.json {
                 rows.push(serde_json::json!({
                     "fluid": fluid,
                     "total": sim.world.particles.len(),
+                    "backend": backend.as_str(),
                     "search": search,
                     "pressure_solver": solver,
                     "wall_seconds_per_simulated_second": per_sim_s,
@@ -134,13 +181,15 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                     },
                     "find_ms": find_ms,
                     "cpu_ms_per_step": cpu_ms,
+                    "pressure_iterations_per_step": iterations,
                 }));
                 continue;
             }
             outln!(
-                "{:>9} {:>9} {:>13} {:>6} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>9.2} | {:>8.2} | {:>12} | {:>9.1}",
+                "{:>9} {:>9} {:>7} {:>13} {:>6} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>9.2} | {:>8} | {:>12} | {:>9.1} | {:>6.1}",
                 fluid,
                 sim.world.particles.len(),
+                backend.as_str(),
                 search,
                 solver,
                 steps_per_s,
@@ -150,9 +199,10 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                 per(times.density),
                 per(times.forces),
                 per(times.integrate + times.erosion),
-                find_ms,
+                find_ms.map_or_else(|| "n/a".into(), |f| format!("{f:.2}")),
                 cpu_ms.map(|c| format!("{c:.2}")).unwrap_or_else(|| "n/a".into()),
                 per_sim_s,
+                iterations,
             )?;
         }
     }
@@ -160,6 +210,7 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
         let v = serde_json::json!({
             "bench": "sph",
             "threads": rayon::current_num_threads(),
+            "adapter": adapter,
             "steps": args.steps,
             "warmup": args.warmup,
             "runs": rows,

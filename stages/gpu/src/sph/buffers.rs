@@ -1,5 +1,6 @@
 //! The particle and grid buffers on the device, and copying them back.
 
+use super::dfsph::DfsphBuffers;
 use crate::{checked, wait_idle, GpuContext};
 use spherode_core::{Error, Result, World};
 use wgpu::util::DeviceExt;
@@ -42,22 +43,25 @@ pub struct Buffers {
     pub figures: wgpu::Buffer,
     /// Host-readable copy of `figures`.
     pub figures_staging: wgpu::Buffer,
+    /// DFSPH's arrays, when the pipeline's pressure solver is `dfsph`.
+    pub dfsph: Option<DfsphBuffers>,
 }
 
-const STORAGE: wgpu::BufferUsages = wgpu::BufferUsages::STORAGE
+/// Usage of every storage buffer: bound to passes, cleared, uploaded to and read back.
+pub(super) const STORAGE: wgpu::BufferUsages = wgpu::BufferUsages::STORAGE
     .union(wgpu::BufferUsages::COPY_DST)
     .union(wgpu::BufferUsages::COPY_SRC);
 
 impl Buffers {
     /// Uploads the world; static particles carry their Akinci mass ψ = ρ0·V_b in `pos.w`.
-    /// `verlet` and `xsph` say whether the start-of-step accelerations and the XSPH
-    /// corrections need room for every particle.
+    /// `verlet`, `xsph` and `dfsph` say whether the start-of-step accelerations, the XSPH
+    /// corrections and DFSPH's arrays need room for every particle.
     pub fn upload(
         ctx: &GpuContext,
         world: &World,
         cells: usize,
         eos_table: &[f32],
-        (verlet, xsph): (bool, bool),
+        (verlet, xsph, dfsph): (bool, bool, bool),
     ) -> Result<Buffers> {
         let p = &world.particles;
         let n = p.len();
@@ -76,6 +80,11 @@ impl Buffers {
         let phase: Vec<u32> = p.phase.iter().map(|ph| ph.code() as u32).collect();
         let normal: Vec<[f32; 4]> = p.normal.iter().map(|v| [v.x, v.y, v.z, 0.0]).collect();
         let blocks = cells.div_ceil(256).max(1);
+        let dfsph = if dfsph {
+            Some(DfsphBuffers::new(ctx, n)?)
+        } else {
+            None
+        };
         checked(ctx, "SPH buffers", |d| {
             let init = |label: &str, bytes: &[u8]| {
                 d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -116,6 +125,7 @@ impl Buffers {
                     usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
                     mapped_at_creation: false,
                 }),
+                dfsph,
             }
         })
     }

@@ -11,6 +11,7 @@
 
 mod backend;
 mod buffers;
+mod dfsph;
 mod params;
 mod passes;
 mod shader;
@@ -45,6 +46,12 @@ pub struct WgpuSolver {
     time_step: TimeStepRule,
     guard: BlowUpGuard,
     rest_density: f32,
+    /// A warning was printed for a DFSPH solve hitting `max_iterations`.
+    warned: bool,
+    /// DFSPH iteration rounds the next step encodes per solve (see the `dfsph` module),
+    /// and the most it may (`max_iterations`).
+    rounds: u32,
+    max_rounds: u32,
 }
 
 impl WgpuSolver {
@@ -88,6 +95,11 @@ impl WgpuSolver {
 
         let scheme = Scheme::from_name(setup.integrator.name())
             .expect("unsupported() refused other integrators");
+        let dfsph = setup
+            .pressure_solver
+            .as_any()
+            .downcast_ref::<spherode_sph::pressure::Dfsph>()
+            .map(|d| d.0);
         let params = Params {
             origin: [bounds.min.x, bounds.min.y, bounds.min.z, cell],
             dims: [dims.x, dims.y, dims.z, cells as u32],
@@ -120,15 +132,33 @@ impl WgpuSolver {
                 0.0,
             ],
             scheme: scheme.coefficients(),
+            dfsph: dfsph.map_or([0.0; 4], |d| {
+                [
+                    d.max_density_error,
+                    d.max_divergence_error,
+                    d.min_iterations as f32,
+                    d.max_iterations as f32,
+                ]
+            }),
+            flags: [
+                u32::from(dfsph.is_some()),
+                u32::from(dfsph.is_some_and(|d| d.warm_start)),
+                0,
+                0,
+            ],
         };
 
         fits(&ctx.device.limits(), n, cells)?;
         let kernels = KernelSources::new(&setup.kernels)?;
-        let needs = (scheme == Scheme::VelocityVerlet, sph.xsph > 0.0);
+        let needs = (
+            scheme == Scheme::VelocityVerlet,
+            sph.xsph > 0.0,
+            dfsph.is_some(),
+        );
         let buffers = Buffers::upload(ctx, world, cells, &table, needs)?;
-        let passes = Passes::new(ctx, &kernels, &buffers, &params, scheme)?;
+        let passes = Passes::new(ctx, &kernels, &buffers, &params, scheme, dfsph)?;
         // Every step ends with an evaluation; the first starts from one at the upload.
-        passes.prime(ctx, &buffers)?;
+        passes.prime(ctx)?;
         Ok(WgpuSolver {
             ctx,
             buffers,
@@ -139,6 +169,9 @@ impl WgpuSolver {
             time_step: setup.time_step,
             guard: setup.guard,
             rest_density: rest,
+            warned: false,
+            rounds: dfsph.map_or(0, |d| d.max_iterations.min(dfsph::MIN_ROUNDS)),
+            max_rounds: dfsph.map_or(0, |d| d.max_iterations),
         })
     }
 
@@ -217,8 +250,8 @@ fn unsupported(setup: &SphSetup) -> Result<()> {
             "sph.integrator (the GPU integrates with \"symplectic_euler\", \"leapfrog\" or \"velocity_verlet\")",
         );
     }
-    if setup.pressure_solver.name() != "wcsph" {
-        missing.push("sph.pressure_solver (the GPU solves pressure with \"wcsph\" only)");
+    if !matches!(setup.pressure_solver.name(), "wcsph" | "dfsph") {
+        missing.push("sph.pressure_solver (the GPU solves pressure with \"wcsph\" or \"dfsph\")");
     }
     if setup.search.name() != "sorted_grid" {
         missing.push(
@@ -245,8 +278,25 @@ impl Solver for WgpuSolver {
         // the device has them; elsewhere the whole step counts as integration.
         let t = Instant::now();
         let dt = self.dt;
-        let (figures, phases) = self.passes.step(self.ctx, &self.buffers)?;
-        let times = phases.unwrap_or(PhaseTimes {
+        let mut result = self.passes.step(self.ctx, &self.buffers, self.rounds)?;
+        if let Some(s) = result.solves {
+            if s.done.contains(&false) {
+                // A solve ran out of the rounds encoded: the step again, with all of them.
+                self.passes.undo_dfsph_step(self.ctx, &self.buffers)?;
+                result = self.passes.step(self.ctx, &self.buffers, self.max_rounds)?;
+            }
+        }
+        if let Some(s) = result.solves {
+            // Room for half as many again as this step needed (and two more), so the next
+            // rarely runs out; rounds after convergence dispatch no workgroups, but each
+            // still costs a dispatch.
+            let needed = s.iterations[0].max(s.iterations[1]);
+            self.rounds = (needed + 2 + needed / 2)
+                .max(dfsph::MIN_ROUNDS)
+                .min(self.max_rounds);
+        }
+        let figures = result.figures;
+        let times = result.times.unwrap_or(PhaseTimes {
             integrate: ms(t),
             ..PhaseTimes::default()
         });
@@ -271,10 +321,24 @@ impl Solver for WgpuSolver {
             self.passes.write_params(self.ctx, &self.params);
         }
         world.dt = self.dt;
+        let solves = result.solves;
+        if let Some(s) = solves.filter(|s| s.hit_max.contains(&true) && !self.warned) {
+            self.warned = true;
+            let which = if s.hit_max[0] { 0 } else { 1 };
+            eprintln!(
+                "warning: dfsph {} solve hit max_iterations = {} (mean error {:e}) on the GPU; \
+                 raise sph.pressure_solver.params.max_iterations or lower sph.time_step.max_dt",
+                ["constant-density", "divergence"][which],
+                s.iterations[which],
+                s.errors[which],
+            );
+        }
         Ok(StepStats {
             dt,
             max_speed: figures.max_speed,
             density_error: figures.density_error,
+            pressure_iterations: solves.map_or(0, |s| s.iterations[0]),
+            divergence_iterations: solves.map_or(0, |s| s.iterations[1]),
             times,
             ..StepStats::default()
         })

@@ -30,4 +30,10 @@ pub struct Params {
     /// The integrator's coefficients: q and k before the evaluation, c and w after it
     /// (`shaders/integrate.wgsl`, `integrate_end.wgsl`).
     pub scheme: [f32; 4],
+    /// DFSPH (`shaders/dfsph_check.wgsl`): the constant-density and divergence solves'
+    /// mean-error bounds, and the least and most iterations of each.
+    pub dfsph: [f32; 4],
+    /// 1 when an implicit solver owns pressure (the forces pass leaves it out), 1 when DFSPH
+    /// starts from last step's stiffness, unused, unused.
+    pub flags: [u32; 4],
 }

@@ -1,6 +1,7 @@
 //! The compute pipelines of one SPH step, their bind groups and dispatches.
 
 use super::buffers::{read_mapped, Buffers, StepFigures};
+use super::dfsph::{Bound, DfsphPasses, SolveFigures};
 use super::params::Params;
 use super::shader::KernelSources;
 use super::timing::{self, Timing};
@@ -9,11 +10,18 @@ use spherode_core::PhaseTimes;
 use spherode_core::Result;
 use wgpu::util::DeviceExt;
 
-struct Pass {
+/// One compute dispatch, ready to encode.
+pub(super) struct Pass {
     name: &'static str,
     pipeline: wgpu::ComputePipeline,
     bind_group: wgpu::BindGroup,
     workgroups: u32,
+    /// A buffer zeroed right before this pass (one it accumulates into, or state it
+    /// starts).
+    pub clear: Option<wgpu::Buffer>,
+    /// Workgroup counts read from this buffer at this offset instead of `workgroups`, so an
+    /// earlier pass can switch it off on the device (DFSPH's iterations after convergence).
+    pub indirect: Option<(wgpu::Buffer, u64)>,
 }
 
 /// The integrators the GPU runs: the CPU's built-in schemes, each split around the one
@@ -70,9 +78,21 @@ pub struct Passes {
     /// The step's figures: per workgroup, then folded.
     reduce: Pass,
     reduce_final: Pass,
+    /// DFSPH's passes, when it solves pressure (the forces pass then leaves it out).
+    dfsph: Option<DfsphPasses>,
     /// Timestamp queries, where the device has them.
     timing: Option<Timing>,
     params: wgpu::Buffer,
+}
+
+/// What one step measured on the device.
+pub struct StepResult {
+    /// The step's figures (fastest speed, density error, the guard's first bad particle).
+    pub figures: StepFigures,
+    /// DFSPH's iterations and errors, when it solved pressure.
+    pub solves: Option<SolveFigures>,
+    /// Phase times from timestamp queries, where the device has them.
+    pub times: Option<PhaseTimes>,
 }
 
 impl Passes {
@@ -89,6 +109,7 @@ impl Passes {
         b: &Buffers,
         params: &Params,
         scheme: Scheme,
+        dfsph: Option<spherode_sph::pressure::DfsphParams>,
     ) -> Result<Passes> {
         let n = params.counts[0];
         let cells = params.dims[3];
@@ -131,12 +152,28 @@ impl Passes {
         } else {
             None
         };
+        let mut count = make(
+            "count",
+            &[&b.pos, &b.cell_count, &b.cell_of, &b.rank],
+            per(n, 256),
+        )?;
+        count.clear = Some(b.cell_count.clone());
+        let dfsph = match (dfsph, &b.dfsph) {
+            (Some(params), Some(d)) => {
+                let bound = Bound {
+                    pos: &b.pos,
+                    vel: &b.vel,
+                    phase: &b.phase,
+                    rho_p: &b.rho_p,
+                    acc: &b.acc,
+                    grid,
+                };
+                Some(DfsphPasses::new(ctx, k, &uniform, &bound, d, params, n)?)
+            }
+            _ => None,
+        };
         Ok(Passes {
-            count: make(
-                "count",
-                &[&b.pos, &b.cell_count, &b.cell_of, &b.rank],
-                per(n, 256),
-            )?,
+            count,
             scan_blocks: make(
                 "scan_blocks",
                 &[&b.cell_count, &b.cell_start, &b.block_sums],
@@ -196,13 +233,13 @@ impl Passes {
             start,
             end,
             xsph,
+            dfsph,
             params: uniform,
         })
     }
 
-    /// The evaluation that ends every step: the clamp walls, the cell grid (counting sort
-    /// of particle indices by cell), density and pressure, accelerations.
-    fn evaluation(&self) -> [&Pass; 9] {
+    /// The clamp walls and the cell grid (counting sort of particle indices by cell).
+    fn grid(&self) -> [&Pass; 7] {
         [
             &self.clamp,
             &self.count,
@@ -211,25 +248,106 @@ impl Passes {
             &self.add_offsets,
             &self.scatter,
             &self.sort_cells,
-            &self.density,
-            &self.forces,
         ]
     }
 
-    /// The first evaluation, at the uploaded positions, so the first step starts from its
-    /// accelerations as every later one does.
-    pub fn prime(&self, ctx: &GpuContext, b: &Buffers) -> Result<()> {
-        run(ctx, Some(&b.cell_count), &self.evaluation(), None, None)
+    /// What every step ends with and the next starts from: the grid and densities, then
+    /// accelerations (WCSPH) or DFSPH's factors.
+    fn evaluation(&self) -> Vec<&Pass> {
+        let mut passes = self.grid().to_vec();
+        passes.push(&self.density);
+        match &self.dfsph {
+            Some(d) => passes.push(&d.factor),
+            None => passes.push(&self.forces),
+        }
+        passes
     }
 
-    /// One whole step in one command encoder and one submission: the XSPH correction (with
-    /// the last evaluation's grid and densities), the integrator's first part, the
-    /// evaluation, the integrator's last part, and the step's figures (fastest speed,
-    /// density error, the guard's first bad particle) reduced on the device and copied for
-    /// reading. The GPU never idles between phases; the step is waited for once, and its
-    /// 16 bytes of figures (and, with timestamp queries, its phase times) read then.
-    pub fn step(&self, ctx: &GpuContext, b: &Buffers) -> Result<(StepFigures, Option<PhaseTimes>)> {
-        let mut passes: Vec<&Pass> = Vec::with_capacity(16);
+    /// The first evaluation, at the uploaded positions, so the first step starts from its
+    /// accelerations (or factors) as every later one does.
+    pub fn prime(&self, ctx: &GpuContext) -> Result<()> {
+        run(ctx, &[], &self.evaluation(), &[], None)
+    }
+
+    /// Undoes a DFSPH step that ran out of rounds: its start copied back, and the grid,
+    /// densities and factors it started from made again.
+    pub fn undo_dfsph_step(&self, ctx: &GpuContext, b: &Buffers) -> Result<()> {
+        let Some(d) = &b.dfsph else {
+            return Ok(());
+        };
+        let back: Vec<_> = d.keep(&b.pos, &b.vel).map(|(a, c)| (c, a)).into();
+        run(ctx, &back, &self.evaluation(), &[], None)
+    }
+
+    /// One whole step in one command encoder and one submission (see [`Passes::wcsph`] and
+    /// [`Passes::dfsph`]), ending with the step's figures (fastest speed, density error,
+    /// the guard's first bad particle) reduced on the device and copied for reading. The
+    /// GPU never idles between phases; the step is waited for once, and its figures (with
+    /// DFSPH's iteration counts and, with timestamp queries, its phase times) read then.
+    /// `rounds` is how many iterations each DFSPH solve may take in this submission.
+    pub fn step(&self, ctx: &GpuContext, b: &Buffers, rounds: u32) -> Result<StepResult> {
+        let (mut passes, marks) = match &self.dfsph {
+            Some(d) => self.dfsph(d, rounds),
+            None => self.wcsph(),
+        };
+        let keep: Vec<_> = match &b.dfsph {
+            Some(d) => d.keep(&b.pos, &b.vel).into(),
+            None => Vec::new(),
+        };
+        passes.extend([&self.reduce, &self.reduce_final]);
+        let mut stamps: Vec<Stamps> = vec![(None, None); passes.len()];
+        stamps[0].0 = Some(timing::START);
+        for (mark, at) in [
+            timing::INTEGRATED,
+            timing::GRID,
+            timing::DENSITY,
+            timing::FORCES,
+        ]
+        .into_iter()
+        .zip(marks)
+        {
+            stamps[at].1 = Some(mark);
+        }
+        stamps[passes.len() - 1].1 = Some(timing::END);
+        let mut copies = vec![(&b.figures, &b.figures_staging)];
+        let mut staging = vec![&b.figures_staging];
+        if let Some(d) = &b.dfsph {
+            copies.push((&d.state, &d.state_staging));
+            staging.push(&d.state_staging);
+        }
+        run(
+            ctx,
+            &keep,
+            &passes,
+            &copies,
+            self.timing.as_ref().map(|t| (t, stamps.as_slice())),
+        )?;
+        // One wait for every read.
+        let marks_at = staging.len();
+        staging.extend(self.timing.as_ref().map(Timing::staging));
+        let bytes = read_mapped(ctx, &staging, "SPH step figures")?;
+        let figures = StepFigures::from_bytes(&bytes[0])?;
+        let solves = match &b.dfsph {
+            Some(_) => Some(SolveFigures::from_bytes(&bytes[1])?),
+            None => None,
+        };
+        let times = match &self.timing {
+            Some(t) => t.phases(&bytes[marks_at], self.dfsph.is_some())?,
+            None => None,
+        };
+        Ok(StepResult {
+            figures,
+            solves,
+            times,
+        })
+    }
+
+    /// A WCSPH step: the XSPH correction (with the last evaluation's grid and densities),
+    /// the integrator's first part, the evaluation, the integrator's last part. Returns the
+    /// passes and where the timestamp marks go: the ends of the integrator's first part,
+    /// the grid, density and forces.
+    fn wcsph(&self) -> (Vec<&Pass>, [usize; 4]) {
+        let mut passes: Vec<&Pass> = Vec::with_capacity(20);
         if let Some((shift, apply)) = &self.xsph {
             passes.extend([shift, apply]);
         }
@@ -238,37 +356,38 @@ impl Passes {
         passes.extend(self.evaluation());
         let forces = passes.len() - 1;
         passes.extend(&self.end);
-        passes.extend([&self.reduce, &self.reduce_final]);
-        // Each mark at the end of the last pass of its phase (the grid ends with sort_cells,
-        // two passes before forces).
-        let mut stamps: Vec<Stamps> = vec![(None, None); passes.len()];
-        stamps[0].0 = Some(timing::START);
-        stamps[integrated].1 = Some(timing::INTEGRATED);
-        stamps[forces - 2].1 = Some(timing::GRID);
-        stamps[forces - 1].1 = Some(timing::DENSITY);
-        stamps[forces].1 = Some(timing::FORCES);
-        stamps[passes.len() - 1].1 = Some(timing::END);
-        run(
-            ctx,
-            Some(&b.cell_count),
-            &passes,
-            Some((&b.figures, &b.figures_staging)),
-            self.timing.as_ref().map(|t| (t, stamps.as_slice())),
-        )?;
-        // One wait for both reads.
-        let mut staging = vec![&b.figures_staging];
-        staging.extend(self.timing.as_ref().map(Timing::staging));
-        let bytes = read_mapped(ctx, &staging, "SPH step figures")?;
-        let figures = StepFigures::from_bytes(&bytes[0])?;
-        let times = match (&self.timing, bytes.get(1)) {
-            (Some(t), Some(marks)) => t.phases(marks)?,
-            _ => None,
-        };
-        Ok((figures, times))
+        (passes, [integrated, forces - 2, forces - 1, forces])
+    }
+
+    /// A DFSPH step (see the `dfsph` module): the XSPH correction (then the grid, densities
+    /// and factors again), non-pressure forces, v*, the constant-density solve, the drift,
+    /// the grid, densities and factors, the divergence solve, the output pressure. Returns
+    /// the passes and the timestamp marks: the ends of the forces, the drift, the grid and
+    /// the factors.
+    fn dfsph<'a>(&'a self, d: &'a DfsphPasses, rounds: u32) -> (Vec<&'a Pass>, [usize; 4]) {
+        let mut passes: Vec<&Pass> = Vec::with_capacity(40 + 6 * rounds as usize);
+        if let Some((shift, apply)) = &self.xsph {
+            passes.extend([shift, apply]);
+            passes.extend(self.evaluation());
+        }
+        passes.push(&self.forces);
+        let forces = passes.len() - 1;
+        passes.push(&d.predict);
+        d.density.push(&mut passes, &d.params, rounds);
+        passes.push(&d.drift);
+        let drifted = passes.len() - 1;
+        passes.extend(self.evaluation());
+        let factors = passes.len() - 1;
+        if let Some(div) = &d.divergence {
+            div.push(&mut passes, &d.params, rounds);
+        }
+        passes.push(&d.finish);
+        (passes, [forces, drifted, factors - 2, factors])
     }
 }
 
-fn build(
+/// Compiles pass `name` (its source from `k`) and binds `uniform` at 0 and `buffers` from 1.
+pub(super) fn build(
     ctx: &GpuContext,
     k: &KernelSources,
     name: &'static str,
@@ -309,6 +428,8 @@ fn build(
             pipeline,
             bind_group,
             workgroups,
+            clear: None,
+            indirect: None,
         }
     })
 }
@@ -316,37 +437,58 @@ fn build(
 /// The timestamp marks a pass writes at its beginning and its end.
 type Stamps = (Option<u32>, Option<u32>);
 
-/// Encodes `passes` in order into one encoder (clearing `cell_count` right before the grid's
-/// count pass, which accumulates into it; passes before it still read the last grid),
-/// submits once, and waits for it (one wait per step, so steps cannot queue up without
-/// bound).
+/// Encodes the `before` copies, then `passes` in order into one encoder, then the `after`
+/// copies, submits once, and waits
+/// for it (one wait per step, so steps cannot queue up without bound). Consecutive passes
+/// share one compute pass (wgpu orders their dispatches by what they read and write); a new
+/// one starts where a buffer is zeroed first or a timestamp is written.
 fn run(
     ctx: &GpuContext,
-    cell_count: Option<&wgpu::Buffer>,
+    before: &[(&wgpu::Buffer, &wgpu::Buffer)],
     passes: &[&Pass],
-    copy: Option<(&wgpu::Buffer, &wgpu::Buffer)>,
+    after: &[(&wgpu::Buffer, &wgpu::Buffer)],
     timing: Option<(&Timing, &[Stamps])>,
 ) -> Result<()> {
-    let label = passes.iter().map(|p| p.name).collect::<Vec<_>>().join("+");
-    checked(ctx, &format!("SPH {label}"), |d| {
+    let stamp = |k: usize| -> Stamps {
+        timing
+            .and_then(|(_, stamps)| stamps.get(k).copied())
+            .unwrap_or((None, None))
+    };
+    // Runs of passes that can share a compute pass.
+    let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
+    for (k, pass) in passes.iter().enumerate() {
+        let starts = pass.clear.is_some() || stamp(k).0.is_some();
+        let after_end = k > 0 && stamp(k - 1).1.is_some();
+        match runs.last_mut() {
+            Some(r) if !starts && !after_end => r.end = k + 1,
+            _ => runs.push(k..k + 1),
+        }
+    }
+    checked(ctx, "SPH step", |d| {
         let mut enc = d.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-        for (k, p) in passes.iter().enumerate() {
-            if let (Some(buf), "count") = (cell_count, p.name) {
+        for (from, to) in before {
+            enc.copy_buffer_to_buffer(from, 0, to, 0, from.size());
+        }
+        for r in runs {
+            if let Some(buf) = &passes[r.start].clear {
                 enc.clear_buffer(buf, 0, None);
             }
-            let timestamp_writes = timing.and_then(|(t, stamps)| {
-                let (begin, end) = stamps.get(k).copied().unwrap_or((None, None));
-                t.writes(begin, end)
-            });
+            let timestamp_writes =
+                timing.and_then(|(t, _)| t.writes(stamp(r.start).0, stamp(r.end - 1).1));
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some(p.name),
+                label: Some(passes[r.start].name),
                 timestamp_writes,
             });
-            pass.set_pipeline(&p.pipeline);
-            pass.set_bind_group(0, &p.bind_group, &[]);
-            pass.dispatch_workgroups(p.workgroups, 1, 1);
+            for p in &passes[r] {
+                pass.set_pipeline(&p.pipeline);
+                pass.set_bind_group(0, &p.bind_group, &[]);
+                match &p.indirect {
+                    Some((args, offset)) => pass.dispatch_workgroups_indirect(args, *offset),
+                    None => pass.dispatch_workgroups(p.workgroups, 1, 1),
+                }
+            }
         }
-        if let Some((from, to)) = copy {
+        for (from, to) in after {
             enc.copy_buffer_to_buffer(from, 0, to, 0, from.size());
         }
         if let Some((t, _)) = timing {

@@ -39,6 +39,7 @@ impl KernelSources {
         let t = prefix_of(&kernels.surface_tension, &mut wgsl)?;
         wgsl.push_str(&format!(
             "fn density_w(r: f32, h: f32) -> f32 {{ return {d}w(r, h); }}\n\
+             fn density_grad_w(r: vec3<f32>, h: f32) -> vec3<f32> {{ return {d}grad_w(r, h); }}\n\
              fn pressure_grad_w(r: vec3<f32>, h: f32) -> vec3<f32> {{ return {p}grad_w(r, h); }}\n\
              fn viscosity_laplacian_w(r: f32, h: f32) -> f32 {{ return {v}laplacian_w(r, h); }}\n\
              fn tension_grad_w(r: vec3<f32>, h: f32) -> vec3<f32> {{ return {t}grad_w(r, h); }}\n\
@@ -47,9 +48,16 @@ impl KernelSources {
         Ok(KernelSources { wgsl })
     }
 
-    /// Full source of one pass.
+    /// Full source of one pass. DFSPH's solve passes come in two variants, `_density` and
+    /// `_divergence` (the constant-density and the divergence-free solve), which differ
+    /// only in the `SOLVE` constant they are compiled with.
     pub fn pass_source(&self, pass: &str) -> String {
-        let body = match pass {
+        let (base, solve) = match pass.rsplit_once('_') {
+            Some((base, "density")) if base.starts_with("dfsph_") => (base, Some(0)),
+            Some((base, "divergence")) if base.starts_with("dfsph_") => (base, Some(1)),
+            _ => (pass, None),
+        };
+        let body = match base {
             "count" => include_str!("shaders/count.wgsl"),
             "scan_blocks" => include_str!("shaders/scan_blocks.wgsl"),
             "scan_sums" => include_str!("shaders/scan_sums.wgsl"),
@@ -65,18 +73,69 @@ impl KernelSources {
             "sort_cells" => include_str!("shaders/sort_cells.wgsl"),
             "reduce" => include_str!("shaders/reduce.wgsl"),
             "reduce_final" => include_str!("shaders/reduce_final.wgsl"),
+            "dfsph_factor" => include_str!("shaders/dfsph_factor.wgsl"),
+            "dfsph_rate" => include_str!("shaders/dfsph_rate.wgsl"),
+            "dfsph_check" => include_str!("shaders/dfsph_check.wgsl"),
+            "dfsph_kick" => include_str!("shaders/dfsph_kick.wgsl"),
+            "dfsph_warm" => include_str!("shaders/dfsph_warm.wgsl"),
+            "dfsph_predict" => include_str!("shaders/dfsph_predict.wgsl"),
+            "dfsph_drift" => include_str!("shaders/dfsph_drift.wgsl"),
+            "dfsph_finish" => include_str!("shaders/dfsph_finish.wgsl"),
             other => panic!("no SPH pass called {other}"),
         };
-        let kernels = if matches!(pass, "density" | "forces" | "xsph") {
-            self.wgsl.as_str()
-        } else if matches!(pass, "reduce" | "reduce_final") {
-            include_str!("shaders/reduce_common.wgsl")
+        let neighbours = matches!(base, "dfsph_factor" | "dfsph_rate" | "dfsph_kick");
+        let kernels = if matches!(base, "density" | "forces" | "xsph") {
+            self.wgsl.clone()
+        } else if neighbours {
+            format!(
+                "{}\n{}",
+                self.wgsl,
+                include_str!("shaders/dfsph_common.wgsl")
+            )
+        } else if matches!(base, "reduce" | "reduce_final") {
+            include_str!("shaders/reduce_common.wgsl").to_string()
         } else {
-            ""
+            String::new()
         };
-        format!("{}\n{kernels}\n{body}", include_str!("shaders/common.wgsl"))
+        let solve = solve.map_or(String::new(), |s| format!("const SOLVE: u32 = {s}u;\n"));
+        format!(
+            "{}\n{solve}{kernels}\n{body}",
+            include_str!("shaders/common.wgsl")
+        )
     }
 }
+
+/// Every pass [`KernelSources::pass_source`] builds, for the tests that validate them all.
+#[cfg(test)]
+pub const PASSES: [&str; 27] = [
+    "count",
+    "scan_blocks",
+    "scan_sums",
+    "add_offsets",
+    "scatter",
+    "density",
+    "forces",
+    "integrate",
+    "integrate_end",
+    "clamp",
+    "xsph",
+    "xsph_apply",
+    "sort_cells",
+    "reduce",
+    "reduce_final",
+    "dfsph_factor",
+    "dfsph_rate_density",
+    "dfsph_rate_divergence",
+    "dfsph_check_density",
+    "dfsph_check_divergence",
+    "dfsph_kick_density",
+    "dfsph_kick_divergence",
+    "dfsph_warm_density",
+    "dfsph_warm_divergence",
+    "dfsph_predict",
+    "dfsph_drift",
+    "dfsph_finish",
+];
 
 #[cfg(test)]
 mod tests {
@@ -107,23 +166,7 @@ mod tests {
             let h = 0.02;
             let set = KernelSet::resolve(&p.sph.kernels, h, &reg).unwrap();
             let sources = KernelSources::new(&set).unwrap();
-            for pass in [
-                "count",
-                "scan_blocks",
-                "scan_sums",
-                "add_offsets",
-                "scatter",
-                "density",
-                "forces",
-                "integrate",
-                "integrate_end",
-                "clamp",
-                "xsph",
-                "xsph_apply",
-                "sort_cells",
-                "reduce",
-                "reduce_final",
-            ] {
+            for pass in PASSES {
                 validate(&format!("{pass} with {kernel}"), &sources.pass_source(pass));
             }
         }

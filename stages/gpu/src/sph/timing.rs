@@ -85,10 +85,12 @@ impl Timing {
 
     /// The step's phase times (ms) from the marks' bytes (read from [`staging`]);
     /// `None` when they do not run forward (a clock that wrapped or an adapter that writes
-    /// zeros).
+    /// zeros). An `implicit` (DFSPH) step sets its marks in its own order: the ends of the
+    /// forces, the solves and drift, the grid and the densities with their factors; the
+    /// solves count as integration, as on the CPU.
     ///
     /// [`staging`]: Self::staging
-    pub fn phases(&self, bytes: &[u8]) -> Result<Option<PhaseTimes>> {
+    pub fn phases(&self, bytes: &[u8], implicit: bool) -> Result<Option<PhaseTimes>> {
         let marks: [u64; MARKS as usize] =
             bytemuck::try_pod_read_unaligned(bytes.get(..MARKS as usize * 8).unwrap_or(&[]))
                 .map_err(|e| Error::Gpu(format!("SPH timestamps: {e}")))?;
@@ -97,6 +99,15 @@ impl Timing {
         }
         let ms =
             |a: u32, b: u32| (marks[b as usize] - marks[a as usize]) as f64 * self.period_ns * 1e-6;
+        if implicit {
+            return Ok(Some(PhaseTimes {
+                forces: ms(START, INTEGRATED),
+                neighbors: ms(GRID, DENSITY),
+                density: ms(DENSITY, FORCES),
+                integrate: ms(INTEGRATED, GRID) + ms(FORCES, END),
+                ..PhaseTimes::default()
+            }));
+        }
         Ok(Some(PhaseTimes {
             neighbors: ms(INTEGRATED, GRID),
             density: ms(GRID, DENSITY),

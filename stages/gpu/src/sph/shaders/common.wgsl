@@ -11,6 +11,8 @@ struct Params {
     domain_hi: vec4<f32>, // xyz: the domain's high corner, w: 1 when the top is open
     tension: vec4<f32>,  // surface tension σ, colour-field threshold |n|, 0, 0
     scheme: vec4<f32>,   // the integrator's q, k (integrate.wgsl), c, w (integrate_end.wgsl)
+    dfsph: vec4<f32>,    // DFSPH: density and divergence error bounds, min and max iterations
+    flags: vec4<u32>,    // 1 when pressure is implicit (forces leave it out), DFSPH warm start, 0, 0
 }
 
 @group(0) @binding(0) var<uniform> P: Params;

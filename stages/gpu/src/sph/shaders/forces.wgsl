@@ -27,6 +27,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let mu = P.fluid.z;
     let friction = P.fluid.w;
     let momentum = P.counts.z == 1u;
+    // An implicit solver (DFSPH) applies pressure itself: here only the other forces.
+    let explicit_pressure = P.flags.x == 0u;
     let alpha = P.extra.x;
     let c_sound = P.extra.y;
     let ls = 0.5 * h;
@@ -67,9 +69,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                     let vj = vel[j].xyz;
                     if (is_dynamic(phase[j])) {
                         let rpj = rho_p[j];
-                        if (momentum) {
+                        if (explicit_pressure && momentum) {
                             a = a - pj.w * (pi_term + rpj.y / (rpj.x * rpj.x)) * grad;
-                        } else {
+                        } else if (explicit_pressure) {
                             a = a - pj.w * (rpi.y + rpj.y) / (2.0 * rpj.x * rpi.x) * grad;
                         }
                         a = a + mu * pj.w * (vj - vi) / (rpj.x * rpi.x) * lap;
@@ -89,7 +91,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                         // Static particle of (calibrated) mass ψ: Akinci 2012's boundary
                         // pressure, the gradient of the wall's share of the density, and
                         // wall friction.
-                        a = a - pj.w * pi_term * grad;
+                        if (explicit_pressure) {
+                            a = a - pj.w * pi_term * grad;
+                        }
                         a = a + friction * mu * pj.w * (vj - vi) / (rest * rpi.x) * lap;
                     }
                 }

@@ -1,0 +1,294 @@
+//! Divergence-free SPH on the device (Bender & Koschier 2015, 2017), the same step as
+//! `spherode_sph`'s CPU solver (`solver/dfsph.rs`), encoded with the rest of the step in one
+//! submission:
+//!
+//! 1. non-pressure accelerations (the forces pass with pressure left out), v* = v + dt a;
+//! 2. the constant-density solve: warm start, then Jacobi iterations (`dfsph_rate`,
+//!    `dfsph_check`, `dfsph_kick`), each checking the mean error on the device;
+//! 3. x ← x + dt v*; the clamp walls, grid, densities and factors α at the new positions;
+//! 4. the divergence-free solve, the same iterations on the density's rate of change;
+//! 5. pressure for output and the stiffnesses kept for the next warm start.
+//!
+//! A solve's stopping test runs on the device, so the host never waits inside a step: the
+//! step encodes a number of iteration rounds (half as many again as the last step needed
+//! and two more, at least [`MIN_ROUNDS`], at most `max_iterations`), and once `dfsph_check` has marked the solve
+//! done, the dispatches after it have no workgroups. The iteration counts come back with
+//! the step's figures. Should a solve still be short of its bound when the rounds run out,
+//! the step is undone from the copies of its start it made on the device and run again with
+//! every round up to `max_iterations`, so the result is always the one the CPU's loop gives.
+
+use super::buffers::STORAGE;
+use super::passes::{build, Pass};
+use super::shader::KernelSources;
+use crate::{checked, GpuContext};
+use spherode_core::{Error, Result};
+use spherode_sph::pressure::DfsphParams;
+
+/// Bytes of the solves' state: eight words per solve (`DONE`, `ITERATIONS`, `ERROR`,
+/// `HIT_MAX` in `shaders/dfsph_common.wgsl`).
+const STATE_BYTES: u64 = 64;
+/// Bytes of one solve's indirect dispatch arguments (three dispatches of three words).
+const ARGS_BYTES: u64 = 36;
+
+/// Iteration rounds a step encodes at least (per solve).
+pub const MIN_ROUNDS: u32 = 4;
+
+/// DFSPH's per-particle arrays and the solves' state.
+pub struct DfsphBuffers {
+    /// α_i, at the current lists.
+    pub factor: wgpu::Buffer,
+    /// Stiffness of the constant-density solve (dt²κ between steps).
+    pub kappa: wgpu::Buffer,
+    /// Stiffness of the divergence solve (dt·κ between steps).
+    pub kappa_v: wgpu::Buffer,
+    /// This iteration's increments.
+    pub delta: wgpu::Buffer,
+    /// Each workgroup's summed error and particle count (`dfsph_rate`).
+    pub partials: wgpu::Buffer,
+    /// The two solves' state, cleared at the start of every step.
+    pub state: wgpu::Buffer,
+    /// Host-readable copy of `state`.
+    pub state_staging: wgpu::Buffer,
+    /// Each solve's indirect dispatch arguments: rate, (unused), kick, three words each.
+    pub args: [wgpu::Buffer; 2],
+    /// Copies of what a step changes and starts from (positions, velocities and both
+    /// stiffnesses), made at its start so a step whose solve ran out of rounds can be run
+    /// again: (copy, of the array `Buffers` or this struct holds).
+    pub start_of_step: StartOfStep,
+}
+
+/// The copies a DFSPH step keeps of its start.
+pub struct StartOfStep {
+    /// Positions and masses.
+    pub pos: wgpu::Buffer,
+    /// Velocities.
+    pub vel: wgpu::Buffer,
+    /// The constant-density solve's kept stiffness.
+    pub kappa: wgpu::Buffer,
+    /// The divergence solve's kept stiffness.
+    pub kappa_v: wgpu::Buffer,
+}
+
+impl DfsphBuffers {
+    /// (from, to) pairs that copy the step's start aside (`pos` and `vel` are the solver's).
+    pub fn keep<'a>(
+        &'a self,
+        pos: &'a wgpu::Buffer,
+        vel: &'a wgpu::Buffer,
+    ) -> [(&'a wgpu::Buffer, &'a wgpu::Buffer); 4] {
+        let s = &self.start_of_step;
+        [
+            (pos, &s.pos),
+            (vel, &s.vel),
+            (&self.kappa, &s.kappa),
+            (&self.kappa_v, &s.kappa_v),
+        ]
+    }
+}
+
+impl DfsphBuffers {
+    /// Zeroed arrays for `n` particles.
+    pub fn new(ctx: &GpuContext, n: usize) -> Result<DfsphBuffers> {
+        checked(ctx, "DFSPH buffers", |d| {
+            let zeroed = |label: &str, size: u64| {
+                d.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(label),
+                    size: size.max(16),
+                    usage: STORAGE,
+                    mapped_at_creation: false,
+                })
+            };
+            let n = n as u64;
+            DfsphBuffers {
+                factor: zeroed("dfsph factor", n * 4),
+                kappa: zeroed("dfsph kappa", n * 4),
+                kappa_v: zeroed("dfsph kappa_v", n * 4),
+                delta: zeroed("dfsph delta", n * 4),
+                partials: zeroed("dfsph partials", n.div_ceil(256).max(1) * 8),
+                state: zeroed("dfsph state", STATE_BYTES),
+                start_of_step: StartOfStep {
+                    pos: zeroed("dfsph start pos", n * 16),
+                    vel: zeroed("dfsph start vel", n * 16),
+                    kappa: zeroed("dfsph start kappa", n * 4),
+                    kappa_v: zeroed("dfsph start kappa_v", n * 4),
+                },
+                args: ["density", "divergence"].map(|which| {
+                    d.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some(&format!("dfsph {which} solve dispatches")),
+                        size: ARGS_BYTES,
+                        usage: STORAGE.union(wgpu::BufferUsages::INDIRECT),
+                        mapped_at_creation: false,
+                    })
+                }),
+                state_staging: d.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("dfsph state (read back)"),
+                    size: STATE_BYTES,
+                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                    mapped_at_creation: false,
+                }),
+            }
+        })
+    }
+}
+
+/// The passes of one solve (constant density or divergence).
+pub struct SolvePasses {
+    /// Turns the kept stiffness into the warm start's increment (and clears the state at
+    /// the step's first solve).
+    warm: Pass,
+    rate: Pass,
+    check: Pass,
+    kick: Pass,
+}
+
+impl SolvePasses {
+    /// The solve in order: the warm start (its kick only when warm start is on), then
+    /// `rounds` rounds of rate, check and kick, and a last rate and check.
+    pub fn push<'a>(&'a self, out: &mut Vec<&'a Pass>, params: &DfsphParams, rounds: u32) {
+        out.push(&self.warm);
+        if params.warm_start {
+            out.push(&self.kick);
+        }
+        for _ in 0..rounds {
+            out.extend([&self.rate, &self.check, &self.kick]);
+        }
+        out.extend([&self.rate, &self.check]);
+    }
+}
+
+/// What DFSPH adds to a step's passes.
+pub struct DfsphPasses {
+    /// The factors α at the current grid and densities.
+    pub factor: Pass,
+    /// v* = v + dt a (non-pressure).
+    pub predict: Pass,
+    /// x ← x + dt v.
+    pub drift: Pass,
+    /// The constant-density solve.
+    pub density: SolvePasses,
+    /// The divergence-free solve, when the pipeline runs it.
+    pub divergence: Option<SolvePasses>,
+    /// Output pressure, kept stiffnesses.
+    pub finish: Pass,
+    /// The solver's parameters (iteration bounds, warm start).
+    pub params: DfsphParams,
+}
+
+/// The particle and grid buffers DFSPH's passes bind (besides its own).
+pub struct Bound<'a> {
+    /// Positions (xyz) and masses or ψ (w).
+    pub pos: &'a wgpu::Buffer,
+    /// Velocities.
+    pub vel: &'a wgpu::Buffer,
+    /// Phase codes.
+    pub phase: &'a wgpu::Buffer,
+    /// Densities and pressures.
+    pub rho_p: &'a wgpu::Buffer,
+    /// Accelerations.
+    pub acc: &'a wgpu::Buffer,
+    /// The grid: first slot and count per cell, particle indices by cell.
+    pub grid: [&'a wgpu::Buffer; 3],
+}
+
+impl DfsphPasses {
+    /// Compiles DFSPH's passes for `params`, bound to `b` and `d`.
+    pub fn new(
+        ctx: &GpuContext,
+        k: &KernelSources,
+        uniform: &wgpu::Buffer,
+        b: &Bound,
+        d: &DfsphBuffers,
+        params: DfsphParams,
+        n: u32,
+    ) -> Result<DfsphPasses> {
+        let groups = n.div_ceil(256).max(1);
+        let make = |name: &'static str, buffers: &[&wgpu::Buffer], workgroups: u32| {
+            build(ctx, k, name, uniform, buffers, workgroups)
+        };
+        let near = [b.pos, b.phase, b.grid[0], b.grid[1], b.grid[2]];
+        let solve = |which: &'static str,
+                     kappa: &wgpu::Buffer,
+                     args: &wgpu::Buffer|
+         -> Result<SolvePasses> {
+            let name = |pass: &str| -> &'static str {
+                match (pass, which) {
+                    ("warm", "density") => "dfsph_warm_density",
+                    ("warm", _) => "dfsph_warm_divergence",
+                    ("rate", "density") => "dfsph_rate_density",
+                    ("rate", _) => "dfsph_rate_divergence",
+                    ("check", "density") => "dfsph_check_density",
+                    ("check", _) => "dfsph_check_divergence",
+                    ("kick", "density") => "dfsph_kick_density",
+                    _ => "dfsph_kick_divergence",
+                }
+            };
+            let mut warm = make(name("warm"), &[kappa, &d.delta, args], groups)?;
+            if which == "density" {
+                warm.clear = Some(d.state.clone());
+            }
+            let mut rate_bufs = near.to_vec();
+            rate_bufs.extend([b.vel, b.rho_p, &d.factor, &d.delta, &d.partials, &d.state]);
+            let mut kick_bufs = near.to_vec();
+            kick_bufs.extend([b.vel, &d.delta, kappa, &d.state]);
+            let indirect = |mut pass: Pass, at: u64| {
+                pass.indirect = Some((args.clone(), at));
+                pass
+            };
+            Ok(SolvePasses {
+                warm,
+                rate: indirect(make(name("rate"), &rate_bufs, groups)?, 0),
+                // One workgroup, dispatched directly: it writes the arguments it would read.
+                check: make(name("check"), &[&d.partials, &d.state, args], 1)?,
+                kick: indirect(make(name("kick"), &kick_bufs, groups)?, 24),
+            })
+        };
+        let mut factor_bufs = near.to_vec();
+        factor_bufs.push(&d.factor);
+        Ok(DfsphPasses {
+            factor: make("dfsph_factor", &factor_bufs, groups)?,
+            predict: make("dfsph_predict", &[b.vel, b.phase, b.acc], groups)?,
+            drift: make("dfsph_drift", &[b.pos, b.vel, b.phase], groups)?,
+            density: solve("density", &d.kappa, &d.args[0])?,
+            divergence: if params.divergence_solver {
+                Some(solve("divergence", &d.kappa_v, &d.args[1])?)
+            } else {
+                None
+            },
+            finish: make(
+                "dfsph_finish",
+                &[b.phase, b.rho_p, &d.kappa, &d.kappa_v],
+                groups,
+            )?,
+            params,
+        })
+    }
+}
+
+/// What the two solves of a step did, as `dfsph_check` left it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolveFigures {
+    /// Iterations of the constant-density and of the divergence solve.
+    pub iterations: [u32; 2],
+    /// Their final mean errors.
+    pub errors: [f32; 2],
+    /// Whether each stopped at `max_iterations` rather than within its bound.
+    pub hit_max: [bool; 2],
+    /// Whether each solve stopped at all (false: the encoded rounds ran out first).
+    pub done: [bool; 2],
+}
+
+impl SolveFigures {
+    /// The figures from the state's bytes.
+    pub fn from_bytes(bytes: &[u8]) -> Result<SolveFigures> {
+        let words: [u32; 16] =
+            bytemuck::try_pod_read_unaligned(bytes.get(..STATE_BYTES as usize).unwrap_or(&[]))
+                .map_err(|e| Error::Gpu(format!("DFSPH state: {e}")))?;
+        let word = |s: usize, k: usize| words[8 * s + k];
+        Ok(SolveFigures {
+            iterations: [word(0, 1), word(1, 1)],
+            errors: [f32::from_bits(word(0, 2)), f32::from_bits(word(1, 2))],
+            hit_max: [word(0, 3) != 0, word(1, 3) != 0],
+            done: [word(0, 0) != 0, word(1, 0) != 0],
+        })
+    }
+}

@@ -1,0 +1,84 @@
+// One Jacobi iteration of a DFSPH solve, part 1 (SOLVE 0: constant density, 1: divergence):
+// the normalized density rate r_i = Σ_j V_j (v_i − v_j)·∇W_ij under the current velocities,
+// the error it leaves (density: max(ρ_i/ρ0 + dt r_i − 1, 0); divergence: max(r_i, 0) where
+// the fluid is dense), the stiffness increment δ_i = error·α_i/dt² (or /dt), and the
+// workgroup's summed error and particle count for `dfsph_check`. Nothing runs once the
+// solve has converged.
+@group(0) @binding(6) var<storage, read> vel: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read> rho_p: array<vec2<f32>>;
+@group(0) @binding(8) var<storage, read> factor: array<f32>;
+@group(0) @binding(9) var<storage, read_write> delta: array<f32>;
+@group(0) @binding(10) var<storage, read_write> partials: array<vec2<f32>>;
+@group(0) @binding(11) var<storage, read> state: array<u32>;
+
+var<workgroup> errs: array<f32, 256>;
+var<workgroup> counts: array<f32, 256>;
+
+@compute @workgroup_size(256)
+fn main(
+    @builtin(global_invocation_id) gid: vec3<u32>,
+    @builtin(local_invocation_index) lid: u32,
+    @builtin(workgroup_id) wid: vec3<u32>,
+) {
+    if (state[SOLVE * 8u + DONE] != 0u) {
+        return;
+    }
+    let i = gid.x;
+    let dt = P.gravity.w;
+    var err = 0.0;
+    var count = 0.0;
+    if (i < P.counts.x && is_dynamic(phase[i])) {
+        var r = 0.0;
+        if (phase[i] == 0u) {
+            let xi = pos[i].xyz;
+            let vi = vel[i].xyz;
+            let ci = cell_coord(xi);
+            for (var dz = -1; dz <= 1; dz = dz + 1) {
+                for (var dy = -1; dy <= 1; dy = dy + 1) {
+                    for (var dx = -1; dx <= 1; dx = dx + 1) {
+                        let c = ci + vec3<i32>(dx, dy, dz);
+                        if (!in_grid(c)) {
+                            continue;
+                        }
+                        let id = cell_id(c);
+                        let s = cell_start[id];
+                        let e = s + cell_count[id];
+                        for (var k = s; k < e; k = k + 1u) {
+                            let j = sorted[k];
+                            var vj = vec3<f32>(0.0);
+                            if (is_dynamic(phase[j])) {
+                                vj = vel[j].xyz;
+                            }
+                            r = r + dot(vi - vj, vol_grad(xi - pos[j].xyz, j));
+                        }
+                    }
+                }
+            }
+        }
+        let rho = rho_p[i].x / P.fluid.y;
+        if (SOLVE == 0u) {
+            err = max(rho + dt * r - 1.0, 0.0);
+            delta[i] = err * factor[i] / (dt * dt);
+        } else {
+            let e = select(0.0, max(r, 0.0), rho >= 0.999);
+            delta[i] = e * factor[i] / dt;
+            err = e * dt;
+        }
+        count = 1.0;
+    } else if (i < P.counts.x) {
+        delta[i] = 0.0;
+    }
+    errs[lid] = err;
+    counts[lid] = count;
+    workgroupBarrier();
+    for (var stride = 128u; stride > 0u; stride = stride / 2u) {
+        if (lid < stride) {
+            errs[lid] = errs[lid] + errs[lid + stride];
+            counts[lid] = counts[lid] + counts[lid + stride];
+        }
+        workgroupBarrier();
+    }
+    if (lid == 0u) {
+        partials[wid.x] = vec2<f32>(errs[0], counts[0]);
+    }
+}
