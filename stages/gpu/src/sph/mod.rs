@@ -185,6 +185,29 @@ impl WgpuSolver {
         self.ctx.describe()
     }
 
+    /// The device's cell grid as the last evaluation built it, read back: for the tests
+    /// that hold the counting sort to a CPU one.
+    pub fn grid(&self) -> Result<GridSnapshot> {
+        let b = &self.buffers;
+        let bytes = buffers::download(self.ctx, &[&b.cell_start, &b.cell_count, &b.sorted])?;
+        let words = |k: usize, len: usize| -> Vec<u32> {
+            bytemuck::pod_collect_to_vec::<u8, u32>(&bytes[k])
+                .into_iter()
+                .take(len)
+                .collect()
+        };
+        let (o, d) = (self.params.origin, self.params.dims);
+        let cells = d[3] as usize;
+        Ok(GridSnapshot {
+            origin: Vec3::new(o[0], o[1], o[2]),
+            cell: o[3],
+            dims: glam::UVec3::new(d[0], d[1], d[2]),
+            cell_start: words(0, cells),
+            cell_count: words(1, cells),
+            sorted: words(2, self.n),
+        })
+    }
+
     /// Handles on the particle buffers, for a renderer on the same device.
     pub fn device_particles(&self) -> DeviceParticles {
         let b = &self.buffers;
@@ -198,6 +221,23 @@ impl WgpuSolver {
             rest_density: self.rest_density,
         }
     }
+}
+
+/// The solver's cell grid, read back ([`WgpuSolver::grid`]).
+#[derive(Debug, Clone)]
+pub struct GridSnapshot {
+    /// The grid's low corner.
+    pub origin: Vec3,
+    /// Cell edge length.
+    pub cell: f32,
+    /// Cells along x, y and z (cell id = x + nx (y + ny z)).
+    pub dims: glam::UVec3,
+    /// Each cell's first slot in `sorted`.
+    pub cell_start: Vec<u32>,
+    /// Particles in each cell.
+    pub cell_count: Vec<u32>,
+    /// Particle indices by cell, each cell's in ascending order.
+    pub sorted: Vec<u32>,
 }
 
 /// Refuses, before anything is allocated, a scene this device cannot hold: the limit that
