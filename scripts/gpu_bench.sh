@@ -3,35 +3,44 @@
 # release, prints the adapter, then
 #   1. bench_32k scaled to 32k, 262k and 1M fluid particles, WCSPH and DFSPH, both backends
 #      (the CPU only up to 262k unless GPU_BENCH_CPU_1M=1: at 1M it takes minutes);
-#   2. the dam break (pipelines/dam_break.ron) scaled to 1M fluid particles with DFSPH on the
-#      GPU: wall seconds per simulated second, the figure the issue's target is in;
-#   3. one GPU step at 10M fluid particles (fits, or the limit that stops it).
+#   2. SPlisHSPlasH's dam break (pipelines/dam_break_splash.ron) scaled to 1M fluid
+#      particles, DFSPH on the GPU: wall seconds per simulated second, the figure the
+#      issue's target is in;
+#   3. one GPU step at 10M fluid particles (or, on a device too small, the limit that stops
+#      it and how many particles fit).
 # Every line is `spherode bench sph`'s own output. It runs in well under 10 minutes on an
 # H100 machine (16 cores): the build takes most of it.
 #
 #   scripts/gpu_bench.sh            # everything
 #   GPU_BENCH_STEPS=10 scripts/gpu_bench.sh
+#   GPU_BENCH_SIZES=8192 GPU_BENCH_LARGE=32768 GPU_BENCH_HUGE=65536 scripts/gpu_bench.sh
+#                                   # the same runs, small enough for a software adapter
 set -euo pipefail
 cd "$(dirname "$0")/.."
 steps="${GPU_BENCH_STEPS:-20}"
+sizes="${GPU_BENCH_SIZES:-32768,262144}"
+large="${GPU_BENCH_LARGE:-1048576}"
+huge="${GPU_BENCH_HUGE:-10000000}"
 
 cargo build --release -p spherode
 bin=target/release/spherode
-export SPHERODE_REQUIRE_GPU=1
 
-echo "== 1. bench_32k: cpu and wgpu, wcsph and dfsph"
+echo "== 1. bench_32k: cpu and wgpu, wcsph and dfsph ($sizes, then $large)"
 "$bin" bench sph --backend cpu,wgpu --pressure-solver wcsph,dfsph --neighbor-search sorted_grid \
-  --particles 32768,262144 --steps "$steps"
+  --particles "$sizes" --steps "$steps"
 if [ "${GPU_BENCH_CPU_1M:-0}" = 1 ]; then
   "$bin" bench sph --backend cpu,wgpu --pressure-solver wcsph,dfsph --neighbor-search sorted_grid \
-    --particles 1048576 --steps "$steps"
+    --particles "$large" --steps "$steps"
 else
-  "$bin" bench sph --backend wgpu --pressure-solver wcsph,dfsph --particles 1048576 --steps "$steps"
+  "$bin" bench sph --backend wgpu --pressure-solver wcsph,dfsph --particles "$large" --steps "$steps"
 fi
 
-echo "== 2. dam break at 1M fluid particles, dfsph on the GPU"
-"$bin" bench sph --pipeline pipelines/dam_break.ron --backend wgpu --pressure-solver dfsph \
-  --particles 1048576 --steps "$steps"
+echo "== 2. dam break at $large fluid particles, dfsph on the GPU"
+"$bin" bench sph --pipeline pipelines/dam_break_splash.ron --backend wgpu --pressure-solver dfsph \
+  --particles "$large" --steps "$steps"
 
-echo "== 3. one step at 10M fluid particles on the GPU"
-"$bin" bench sph --backend wgpu --pressure-solver wcsph --particles 10000000 --steps 1 --warmup 1
+echo "== 3. one step at $huge fluid particles on the GPU"
+# A device too small for it refuses, naming the limit and how many particles fit.
+if ! "$bin" bench sph --backend wgpu --pressure-solver wcsph --particles "$huge" --steps 1 --warmup 1; then
+  echo "(refused by this device: see the line above)"
+fi

@@ -168,6 +168,39 @@ fn wgpu_and_cpu_agree_on_a_dfsph_dam_break() {
     }
 }
 
+/// Warm start on the device saves iterations as on the CPU: the same dam break with a tight
+/// density bound, with and without it.
+#[test]
+fn the_gpu_needs_fewer_dfsph_iterations_with_warm_start() {
+    let adapter = spherode_gpu::context().err().map(|e| e.to_string());
+    if !spherode_tests::gpu_available_or_skip("dfsph warm start", adapter.as_deref()) {
+        return;
+    }
+    let reg = registry();
+    let mut per_step = Vec::new();
+    for warm in [true, false] {
+        let mut p: Pipeline = parse_pipeline(SCENE, Path::new("warm.ron")).unwrap();
+        p.sph.pressure_solver = spherode_core::pipeline::StageSpec {
+            kind: "dfsph".into(),
+            params: ron::from_str(&format!(
+                "(max_density_error: 0.00005, min_iterations: 1, warm_start: {warm})"
+            ))
+            .unwrap(),
+        };
+        p.sph.time_step.dt = 0.001;
+        let setup = SphSetup::resolve(&p, &reg).unwrap();
+        let mut world = build_world(&setup, &[]).unwrap();
+        let mut gpu = WgpuSolver::new(setup, &world).unwrap();
+        let s = run(&mut gpu, &mut world, 40);
+        per_step.push(s.iterations[0]);
+    }
+    eprintln!(
+        "constant-density iterations per step on the GPU: {:.2} with warm start, {:.2} without",
+        per_step[0], per_step[1]
+    );
+    assert!(per_step[0] < per_step[1], "{per_step:?}");
+}
+
 /// What the shipped pipelines use beyond the core: artificial viscosity and XSPH with the
 /// leapfrog (`bench_32k`), velocity Verlet, the clamp walls, surface tension; each must move
 /// the water as the CPU does.
