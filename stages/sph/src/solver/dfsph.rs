@@ -130,17 +130,77 @@ pub(crate) fn factor_pass(
         });
 }
 
-/// The normalized density change rate of every dynamic particle under velocities `v`:
-/// Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b v_i·∇W_ib, into `out`.
-fn rate_pass(nb: &Neighborhoods, p: &Particles, grads: &[Vec3A], out: &mut [f32]) {
-    let (vel, phase) = (&p.velocity, &p.phase);
-    out.par_iter_mut()
+/// v_i −= dt (Σ_j V_j (s_i + s_j) ∇W_ij + Σ_b V_b s_i ∇W_ib) for the stiffnesses `s`, in
+/// place (the sum reads stiffnesses and the lists' gradients, never a velocity), and, with
+/// `into`, s_i added to the solve's κ_i in the same pass.
+fn kick_pass(
+    nb: &Neighborhoods,
+    p: &mut Particles,
+    grads: &[Vec3A],
+    s: &[f32],
+    dt: f32,
+    into: Option<&mut [f32]>,
+) {
+    let phase = &p.phase;
+    let kick = |i: usize, v: &mut Vec3A| {
+        let si = s[i];
+        let (start, end) = (nb.offsets[i] as usize, nb.offsets[i + 1] as usize);
+        let mut a = Vec3A::ZERO;
+        for (&j, g) in nb.indices[start..end].iter().zip(&grads[start..end]) {
+            let j = j as usize;
+            let sj = if phase[j].is_dynamic() { s[j] } else { 0.0 };
+            a += *g * (si + sj);
+        }
+        *v -= a * dt;
+    };
+    match into {
+        Some(kappa) => (&mut p.velocity[..], kappa)
+            .into_par_iter()
+            .with_min_len(256)
+            .enumerate()
+            .for_each(|(i, (v, k))| {
+                if phase[i].is_dynamic() {
+                    kick(i, v);
+                    *k += s[i];
+                }
+            }),
+        None => p
+            .velocity
+            .par_iter_mut()
+            .with_min_len(256)
+            .enumerate()
+            .for_each(|(i, v)| {
+                if phase[i].is_dynamic() {
+                    kick(i, v);
+                }
+            }),
+    }
+}
+
+/// One Jacobi iteration's measure: each dynamic particle's normalized density rate
+/// r_i = Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b v_i·∇W_ib under the current velocities, the error
+/// it leaves (the density after the step above ρ0, or the compressing rate where the fluid
+/// is dense), its stiffness increment into `delta`; returns the summed error.
+#[allow(clippy::too_many_arguments)]
+fn error_pass(
+    nb: &Neighborhoods,
+    p: &Particles,
+    grads: &[Vec3A],
+    factor: &[f32],
+    rho0: f32,
+    dt: f32,
+    which: Solve,
+    delta: &mut [f32],
+) -> f64 {
+    let (vel, phase, dens) = (&p.velocity, &p.phase, &p.density);
+    delta
+        .par_iter_mut()
         .with_min_len(256)
         .enumerate()
-        .for_each(|(i, o)| {
-            *o = 0.0;
+        .map(|(i, d)| {
+            *d = 0.0;
             if !phase[i].is_dynamic() {
-                return;
+                return 0.0;
             }
             let vi = vel[i];
             let (start, end) = (nb.offsets[i] as usize, nb.offsets[i + 1] as usize);
@@ -154,44 +214,26 @@ fn rate_pass(nb: &Neighborhoods, p: &Particles, grads: &[Vec3A], out: &mut [f32]
                 };
                 r += (vi - vj).dot(*g);
             }
-            *o = r;
-        });
-}
-
-/// v_i −= dt (Σ_j V_j (κ_i + κ_j) ∇W_ij + Σ_b V_b κ_i ∇W_ib) for the stiffnesses `kappa`.
-fn kick_pass(
-    nb: &Neighborhoods,
-    p: &mut Particles,
-    grads: &[Vec3A],
-    kappa: &[f32],
-    dt: f32,
-    scratch: &mut Vec<Vec3A>,
-) {
-    scratch.resize(p.len(), Vec3A::ZERO);
-    let phase = &p.phase;
-    scratch
-        .par_iter_mut()
-        .with_min_len(256)
-        .enumerate()
-        .for_each(|(i, dv)| {
-            *dv = Vec3A::ZERO;
-            if !phase[i].is_dynamic() {
-                return;
+            match which {
+                // ρ̃ after the step: now plus dt times the rate; only compression counts.
+                Solve::Density => {
+                    let e = (dens[i] / rho0 + dt * r - 1.0).max(0.0);
+                    *d = e * factor[i] / (dt * dt);
+                    e as f64
+                }
+                // Only compressing motion counts, and only where the fluid is dense.
+                Solve::Divergence => {
+                    let e = if dens[i] >= 0.999 * rho0 {
+                        r.max(0.0)
+                    } else {
+                        0.0
+                    };
+                    *d = e * factor[i] / dt;
+                    (e * dt) as f64
+                }
             }
-            let ki = kappa[i];
-            let (start, end) = (nb.offsets[i] as usize, nb.offsets[i + 1] as usize);
-            let mut a = Vec3A::ZERO;
-            for (&j, g) in nb.indices[start..end].iter().zip(&grads[start..end]) {
-                let j = j as usize;
-                let kj = if phase[j].is_dynamic() { kappa[j] } else { 0.0 };
-                a += *g * (ki + kj);
-            }
-            *dv = a * (-dt);
-        });
-    p.velocity
-        .par_iter_mut()
-        .zip(scratch.par_iter())
-        .for_each(|(v, dv)| *v += *dv);
+        })
+        .sum()
 }
 
 /// Which solve: the constant-density one (on the density the velocities lead to) or the
@@ -213,11 +255,8 @@ pub(crate) fn solve(
     params: &DfsphParams,
     dt: f32,
     which: Solve,
-    rate: &mut Vec<f32>,
-    scratch: &mut Vec<Vec3A>,
 ) -> (u32, f32) {
     let n = p.len();
-    rate.resize(n, 0.0);
     st.delta.resize(n, 0.0);
     let (kappa, bound) = match which {
         Solve::Density => {
@@ -238,7 +277,7 @@ pub(crate) fn solve(
         for x in kappa.iter_mut() {
             *x *= WARM * scale;
         }
-        kick_pass(nb, p, &st.grads, kappa, dt, scratch);
+        kick_pass(nb, p, &st.grads, kappa, dt, None);
     } else {
         kappa.iter_mut().for_each(|x| *x = 0.0);
     }
@@ -246,51 +285,23 @@ pub(crate) fn solve(
     let mut iterations = 0;
     let mut error;
     loop {
-        rate_pass(nb, p, &st.grads, rate);
-        // The error each particle would be left with, and its stiffness increment.
-        let (dens, phase, factor) = (&p.density, &p.phase, &st.factor);
-        let err_sum: f64 = (&mut st.delta[..], &rate[..])
-            .into_par_iter()
-            .with_min_len(1024)
-            .enumerate()
-            .map(|(i, (d, &r))| {
-                *d = 0.0;
-                if !phase[i].is_dynamic() {
-                    return 0.0;
-                }
-                let e = match which {
-                    // ρ̃ after the step: now plus dt times the rate; only compression counts.
-                    Solve::Density => (dens[i] / cfg.rho0 + dt * r - 1.0).max(0.0),
-                    // Only compressing motion counts, and only where the fluid is dense.
-                    Solve::Divergence => {
-                        let dense = dens[i] >= 0.999 * cfg.rho0;
-                        if dense {
-                            r.max(0.0)
-                        } else {
-                            0.0
-                        }
-                    }
-                };
-                *d = match which {
-                    Solve::Density => e * factor[i] / (dt * dt),
-                    Solve::Divergence => e * factor[i] / dt,
-                };
-                match which {
-                    Solve::Density => e as f64,
-                    Solve::Divergence => (e * dt) as f64,
-                }
-            })
-            .sum();
+        let err_sum = error_pass(
+            nb,
+            p,
+            &st.grads,
+            &st.factor,
+            cfg.rho0,
+            dt,
+            which,
+            &mut st.delta,
+        );
         error = (err_sum / fluid) as f32;
         if (iterations >= params.min_iterations && error <= bound)
             || iterations >= params.max_iterations
         {
             break;
         }
-        kick_pass(nb, p, &st.grads, &st.delta, dt, scratch);
-        for (x, d) in kappa.iter_mut().zip(&st.delta) {
-            *x += *d;
-        }
+        kick_pass(nb, p, &st.grads, &st.delta, dt, Some(&mut kappa[..]));
         iterations += 1;
     }
     if iterations >= params.max_iterations && !st.warned {

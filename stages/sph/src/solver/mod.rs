@@ -51,8 +51,6 @@ pub struct CpuSolver {
     /// The implicit pressure solver's parameters (`None`: WCSPH through the integrator).
     dfsph: Option<crate::pressure::DfsphParams>,
     dfsph_state: dfsph::DfsphState,
-    dfsph_rate: Vec<f32>,
-    dfsph_scratch: Vec<Vec3A>,
     /// A plugin's pressure solver (`None`: a built-in).
     plugin_pressure: Option<Box<dyn crate::pressure::PressureSolver>>,
     plugin_scratch: plugin_pressure::PluginPressureScratch,
@@ -121,8 +119,6 @@ impl CpuSolver {
             primed: false,
             dfsph,
             dfsph_state: Default::default(),
-            dfsph_rate: Vec::new(),
-            dfsph_scratch: Vec::new(),
             plugin_pressure,
             plugin_scratch: Default::default(),
             implicit,
@@ -226,7 +222,6 @@ impl CpuSolver {
         e.forces(p);
         let t = Instant::now();
         crate::integrators::for_dynamic(p, |_, _, v, a| *v += a * dt);
-        let (rate, scratch) = (&mut self.dfsph_rate, &mut self.dfsph_scratch);
         let (density, _) = dfsph::solve(
             &e.nbrs,
             p,
@@ -235,8 +230,6 @@ impl CpuSolver {
             params,
             dt,
             dfsph::Solve::Density,
-            rate,
-            scratch,
         );
         crate::integrators::for_dynamic(p, |_, x, v, _| *x += *v * dt);
         e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
@@ -252,8 +245,6 @@ impl CpuSolver {
                 params,
                 dt,
                 dfsph::Solve::Divergence,
-                rate,
-                scratch,
             )
             .0
         } else {
