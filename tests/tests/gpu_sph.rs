@@ -178,12 +178,13 @@ fn the_gpu_needs_fewer_dfsph_iterations_with_warm_start() {
     }
     let reg = registry();
     let mut per_step = Vec::new();
-    for warm in [true, false] {
+    for (warm, divergence) in [(true, true), (false, true), (true, false)] {
         let mut p: Pipeline = parse_pipeline(SCENE, Path::new("warm.ron")).unwrap();
         p.sph.pressure_solver = spherode_core::pipeline::StageSpec {
             kind: "dfsph".into(),
             params: ron::from_str(&format!(
-                "(max_density_error: 0.00005, min_iterations: 1, warm_start: {warm})"
+                "(max_density_error: 0.00005, min_iterations: 1, warm_start: {warm}, \
+                 divergence_solver: {divergence})"
             ))
             .unwrap(),
         };
@@ -192,12 +193,21 @@ fn the_gpu_needs_fewer_dfsph_iterations_with_warm_start() {
         let mut world = build_world(&setup, &[]).unwrap();
         let mut gpu = WgpuSolver::new(setup, &world).unwrap();
         let s = run(&mut gpu, &mut world, 40);
+        eprintln!(
+            "warm start {warm}, divergence solve {divergence}: {:.2} constant-density and {:.2} \
+             divergence iterations per step, {} of 40 steps run again",
+            s.iterations[0],
+            s.iterations[1],
+            gpu.redone_steps()
+        );
+        // The rounds a step encodes follow the last step's count: running out is rare.
+        assert!(
+            gpu.redone_steps() <= 4,
+            "{} steps redone",
+            gpu.redone_steps()
+        );
         per_step.push(s.iterations[0]);
     }
-    eprintln!(
-        "constant-density iterations per step on the GPU: {:.2} with warm start, {:.2} without",
-        per_step[0], per_step[1]
-    );
     assert!(per_step[0] < per_step[1], "{per_step:?}");
 }
 

@@ -52,6 +52,10 @@ pub struct WgpuSolver {
     /// and the most it may (`max_iterations`).
     rounds: u32,
     max_rounds: u32,
+    /// Whether DFSPH runs its divergence solve (else that solve's state stays unset).
+    divergence_solve: bool,
+    /// Steps undone and run again because a solve ran out of rounds.
+    redone: u64,
 }
 
 impl WgpuSolver {
@@ -172,12 +176,20 @@ impl WgpuSolver {
             warned: false,
             rounds: dfsph.map_or(0, |d| d.max_iterations.min(dfsph::MIN_ROUNDS)),
             max_rounds: dfsph.map_or(0, |d| d.max_iterations),
+            divergence_solve: dfsph.is_some_and(|d| d.divergence_solver),
+            redone: 0,
         })
     }
 
     /// The time-step rule this solver follows (the set-up's, as the CPU solver's is).
     pub fn time_step_rule(&self) -> &TimeStepRule {
         &self.time_step
+    }
+
+    /// How many DFSPH steps ran out of the iteration rounds they encoded and were run again
+    /// with all of them (see the `dfsph` module): a figure for tests and benchmarks.
+    pub fn redone_steps(&self) -> u64 {
+        self.redone
     }
 
     /// The adapter the solver runs on.
@@ -320,8 +332,9 @@ impl Solver for WgpuSolver {
         let dt = self.dt;
         let mut result = self.passes.step(self.ctx, &self.buffers, self.rounds)?;
         if let Some(s) = result.solves {
-            if s.done.contains(&false) {
+            if !s.done[0] || (self.divergence_solve && !s.done[1]) {
                 // A solve ran out of the rounds encoded: the step again, with all of them.
+                self.redone += 1;
                 self.passes.undo_dfsph_step(self.ctx, &self.buffers)?;
                 result = self.passes.step(self.ctx, &self.buffers, self.max_rounds)?;
             }

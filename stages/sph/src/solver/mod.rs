@@ -222,31 +222,14 @@ impl CpuSolver {
         e.forces(p);
         let t = Instant::now();
         crate::integrators::for_dynamic(p, |_, _, v, a| *v += a * dt);
-        let (density, _) = dfsph::solve(
-            &e.nbrs,
-            p,
-            &e.cfg,
-            st,
-            params,
-            dt,
-            dfsph::Solve::Density,
-        );
+        let (density, _) = dfsph::solve(&e.nbrs, p, &e.cfg, st, params, dt, dfsph::Solve::Density);
         crate::integrators::for_dynamic(p, |_, x, v, _| *x += *v * dt);
         e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
         e.lists_and_density(p);
         let t = Instant::now();
         dfsph_factors(e, p, st);
         let divergence = if params.divergence_solver {
-            dfsph::solve(
-                &e.nbrs,
-                p,
-                &e.cfg,
-                st,
-                params,
-                dt,
-                dfsph::Solve::Divergence,
-            )
-            .0
+            dfsph::solve(&e.nbrs, p, &e.cfg, st, params, dt, dfsph::Solve::Divergence).0
         } else {
             0
         };
