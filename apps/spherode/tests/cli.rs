@@ -302,7 +302,7 @@ fn validate_refuses_what_the_solver_would_refuse() {
     ]);
     let err = common::refused(&o);
     assert!(err.contains("nope") && err.contains("dfsph"), "{err}");
-    // The dam break runs on the GPU as it is; an implicit pressure solver does not.
+    // The dam break runs on the GPU as it is, DFSPH included; erosion does not.
     let o = spherode(&["validate", dam, "--set", "sph.backend=\"wgpu\""]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let o = spherode(&[
@@ -313,8 +313,15 @@ fn validate_refuses_what_the_solver_would_refuse() {
         "--set",
         "sph.pressure_solver.kind=\"dfsph\"",
     ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = spherode(&[
+        "validate",
+        "pipelines/spot_erosion.ron",
+        "--set",
+        "sph.backend=\"wgpu\"",
+    ]);
     let err = common::refused(&o);
-    assert!(err.contains("sph.pressure_solver"), "{err}");
+    assert!(err.contains("erosion") && err.contains("cpu"), "{err}");
 }
 
 /// `--plugin NAME` without a slash is the file NAME in the current folder, the one that was

@@ -31,7 +31,9 @@ pub struct Buffers {
     pub cell_of: wgpu::Buffer,
     /// Each particle's rank within its cell.
     pub rank: wgpu::Buffer,
-    /// Particle indices sorted by cell.
+    /// Particle indices by cell, in the order the count pass's atomics ranked them.
+    pub scattered: wgpu::Buffer,
+    /// Particle indices sorted by cell, each cell's in index order.
     pub sorted: wgpu::Buffer,
     /// Per-block totals of the cell-count scan.
     pub block_sums: wgpu::Buffer,
@@ -114,6 +116,7 @@ impl Buffers {
                 cell_start: zeroed("cell_start", cells * 4),
                 cell_of: zeroed("cell_of", n * 4),
                 rank: zeroed("rank", n * 4),
+                scattered: zeroed("scattered", n * 4),
                 sorted: zeroed("sorted", n * 4),
                 block_sums: zeroed("block_sums", blocks * 4),
                 eos_table: init("eos_table", bytemuck::cast_slice(eos_table)),

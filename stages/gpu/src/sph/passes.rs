@@ -187,13 +187,19 @@ impl Passes {
             )?,
             scatter: make(
                 "scatter",
-                &[&b.cell_of, &b.rank, &b.cell_start, &b.sorted],
+                &[&b.cell_of, &b.rank, &b.cell_start, &b.scattered],
                 per(n, 256),
             )?,
             sort_cells: make(
                 "sort_cells",
-                &[&b.cell_start, &b.cell_count, &b.sorted],
-                per(cells, 256),
+                &[
+                    &b.cell_of,
+                    &b.cell_start,
+                    &b.cell_count,
+                    &b.scattered,
+                    &b.sorted,
+                ],
+                per(n, 256),
             )?,
             clamp: make("clamp", &[&b.pos, &b.vel, &b.phase], per(n, 256))?,
             reduce: make(

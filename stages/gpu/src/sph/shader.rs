@@ -83,15 +83,12 @@ impl KernelSources {
             "dfsph_finish" => include_str!("shaders/dfsph_finish.wgsl"),
             other => panic!("no SPH pass called {other}"),
         };
-        let neighbours = matches!(base, "dfsph_factor" | "dfsph_rate" | "dfsph_kick");
+        let neighbours = include_str!("shaders/neighbours.wgsl");
         let kernels = if matches!(base, "density" | "forces" | "xsph") {
-            self.wgsl.clone()
-        } else if neighbours {
-            format!(
-                "{}\n{}",
-                self.wgsl,
-                include_str!("shaders/dfsph_common.wgsl")
-            )
+            format!("{}\n{neighbours}", self.wgsl)
+        } else if matches!(base, "dfsph_factor" | "dfsph_rate" | "dfsph_kick") {
+            let common = include_str!("shaders/dfsph_common.wgsl");
+            format!("{}\n{neighbours}\n{common}", self.wgsl)
         } else if matches!(base, "reduce" | "reduce_final") {
             include_str!("shaders/reduce_common.wgsl").to_string()
         } else {

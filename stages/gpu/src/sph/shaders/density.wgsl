@@ -35,29 +35,19 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     // number density, so a lightened particle does not change its neighbours' density.
     var fluid = 0.0;
     var wall = 0.0;
-    for (var dz = -1; dz <= 1; dz = dz + 1) {
-        for (var dy = -1; dy <= 1; dy = dy + 1) {
-            for (var dx = -1; dx <= 1; dx = dx + 1) {
-                let c = ci + vec3<i32>(dx, dy, dz);
-                if (!in_grid(c)) {
-                    continue;
-                }
-                let id = cell_id(c);
-                let s = cell_start[id];
-                let e = s + cell_count[id];
-                for (var k = s; k < e; k = k + 1u) {
-                    let j = sorted[k];
-                    let pj = pos[j];
-                    let d = xi - pj.xyz;
-                    let r2 = dot(d, d);
-                    if (r2 < h2) {
-                        let w = density_w(sqrt(r2), h);
-                        if (is_dynamic(phase[j])) {
-                            fluid = fluid + w;
-                        } else {
-                            wall = wall + pj.w * w;
-                        }
-                    }
+    for (var c = 0u; c < 27u; c = c + 1u) {
+        let slots = cell_slots(ci, c);
+        for (var k = slots.x; k < slots.y; k = k + 1u) {
+            let j = sorted[k];
+            let pj = pos[j];
+            let d = xi - pj.xyz;
+            let r2 = dot(d, d);
+            if (r2 < h2) {
+                let w = density_w(sqrt(r2), h);
+                if (is_dynamic(phase[j])) {
+                    fluid = fluid + w;
+                } else {
+                    wall = wall + pj.w * w;
                 }
             }
         }

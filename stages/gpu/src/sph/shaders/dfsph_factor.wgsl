@@ -16,24 +16,14 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let ci = cell_coord(xi);
     var sum = vec3<f32>(0.0);
     var sq = 0.0;
-    for (var dz = -1; dz <= 1; dz = dz + 1) {
-        for (var dy = -1; dy <= 1; dy = dy + 1) {
-            for (var dx = -1; dx <= 1; dx = dx + 1) {
-                let c = ci + vec3<i32>(dx, dy, dz);
-                if (!in_grid(c)) {
-                    continue;
-                }
-                let id = cell_id(c);
-                let s = cell_start[id];
-                let e = s + cell_count[id];
-                for (var k = s; k < e; k = k + 1u) {
-                    let j = sorted[k];
-                    let g = vol_grad(xi - pos[j].xyz, j);
-                    sum = sum + g;
-                    if (is_dynamic(phase[j])) {
-                        sq = sq + dot(g, g);
-                    }
-                }
+    for (var c = 0u; c < 27u; c = c + 1u) {
+        let slots = cell_slots(ci, c);
+        for (var k = slots.x; k < slots.y; k = k + 1u) {
+            let j = sorted[k];
+            let g = vol_grad(xi - pos[j].xyz, j);
+            sum = sum + g;
+            if (is_dynamic(phase[j])) {
+                sq = sq + dot(g, g);
             }
         }
     }

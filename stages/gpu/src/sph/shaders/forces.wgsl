@@ -42,61 +42,51 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     // the particle itself adds only to the Laplacian (the gradient of W at 0 is 0).
     var n = vec3<f32>(0.0);
     var lap_c = tension_laplacian_w(0.0, h) * (pos[i].w / rpi.x);
-    for (var dz = -1; dz <= 1; dz = dz + 1) {
-        for (var dy = -1; dy <= 1; dy = dy + 1) {
-            for (var dx = -1; dx <= 1; dx = dx + 1) {
-                let c = ci + vec3<i32>(dx, dy, dz);
-                if (!in_grid(c)) {
-                    continue;
+    for (var c = 0u; c < 27u; c = c + 1u) {
+        let slots = cell_slots(ci, c);
+        for (var k = slots.x; k < slots.y; k = k + 1u) {
+            let j = sorted[k];
+            if (j == i) {
+                continue;
+            }
+            let pj = pos[j];
+            let d = xi - pj.xyz;
+            let r2 = dot(d, d);
+            if (r2 >= h2 || r2 < 1e-18) {
+                continue;
+            }
+            let r = sqrt(r2);
+            let grad = pressure_grad_w(d, h);
+            let lap = viscosity_laplacian_w(r, h);
+            let vj = vel[j].xyz;
+            if (is_dynamic(phase[j])) {
+                let rpj = rho_p[j];
+                if (explicit_pressure && momentum) {
+                    a = a - pj.w * (pi_term + rpj.y / (rpj.x * rpj.x)) * grad;
+                } else if (explicit_pressure) {
+                    a = a - pj.w * (rpi.y + rpj.y) / (2.0 * rpj.x * rpi.x) * grad;
                 }
-                let id = cell_id(c);
-                let s = cell_start[id];
-                let e = s + cell_count[id];
-                for (var k = s; k < e; k = k + 1u) {
-                    let j = sorted[k];
-                    if (j == i) {
-                        continue;
-                    }
-                    let pj = pos[j];
-                    let d = xi - pj.xyz;
-                    let r2 = dot(d, d);
-                    if (r2 >= h2 || r2 < 1e-18) {
-                        continue;
-                    }
-                    let r = sqrt(r2);
-                    let grad = pressure_grad_w(d, h);
-                    let lap = viscosity_laplacian_w(r, h);
-                    let vj = vel[j].xyz;
-                    if (is_dynamic(phase[j])) {
-                        let rpj = rho_p[j];
-                        if (explicit_pressure && momentum) {
-                            a = a - pj.w * (pi_term + rpj.y / (rpj.x * rpj.x)) * grad;
-                        } else if (explicit_pressure) {
-                            a = a - pj.w * (rpi.y + rpj.y) / (2.0 * rpj.x * rpi.x) * grad;
-                        }
-                        a = a + mu * pj.w * (vj - vi) / (rpj.x * rpi.x) * lap;
-                        let vol_j = pj.w / rpj.x;
-                        n = n + tension_grad_w(d, h) * vol_j;
-                        lap_c = lap_c + tension_laplacian_w(r, h) * vol_j;
-                        if (alpha > 0.0) {
-                            // Monaghan 1992, on approaching pairs only (as on the CPU).
-                            let vr = dot(vi - vj, d);
-                            if (vr < 0.0) {
-                                let mu_ij = ls * vr / (r2 + 0.01 * ls * ls);
-                                let pi_ij = -alpha * c_sound * mu_ij / (0.5 * (rpi.x + rpj.x));
-                                a = a - grad * (pj.w * pi_ij);
-                            }
-                        }
-                    } else {
-                        // Static particle of (calibrated) mass ψ: Akinci 2012's boundary
-                        // pressure, the gradient of the wall's share of the density, and
-                        // wall friction.
-                        if (explicit_pressure) {
-                            a = a - pj.w * pi_term * grad;
-                        }
-                        a = a + friction * mu * pj.w * (vj - vi) / (rest * rpi.x) * lap;
+                a = a + mu * pj.w * (vj - vi) / (rpj.x * rpi.x) * lap;
+                let vol_j = pj.w / rpj.x;
+                n = n + tension_grad_w(d, h) * vol_j;
+                lap_c = lap_c + tension_laplacian_w(r, h) * vol_j;
+                if (alpha > 0.0) {
+                    // Monaghan 1992, on approaching pairs only (as on the CPU).
+                    let vr = dot(vi - vj, d);
+                    if (vr < 0.0) {
+                        let mu_ij = ls * vr / (r2 + 0.01 * ls * ls);
+                        let pi_ij = -alpha * c_sound * mu_ij / (0.5 * (rpi.x + rpj.x));
+                        a = a - grad * (pj.w * pi_ij);
                     }
                 }
+            } else {
+                // Static particle of (calibrated) mass ψ: Akinci 2012's boundary
+                // pressure, the gradient of the wall's share of the density, and
+                // wall friction.
+                if (explicit_pressure) {
+                    a = a - pj.w * pi_term * grad;
+                }
+                a = a + friction * mu * pj.w * (vj - vi) / (rest * rpi.x) * lap;
             }
         }
     }

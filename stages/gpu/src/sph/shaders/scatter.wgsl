@@ -1,8 +1,9 @@
-// Pass 5: particle indices sorted by cell (counting sort, part 2).
+// Pass 5: particle indices by cell, in the order the count pass ranked them (counting sort,
+// part 2; `sort_cells` then orders each cell by index).
 @group(0) @binding(1) var<storage, read> cell_of: array<u32>;
 @group(0) @binding(2) var<storage, read> rank: array<u32>;
 @group(0) @binding(3) var<storage, read> cell_start: array<u32>;
-@group(0) @binding(4) var<storage, read_write> sorted: array<u32>;
+@group(0) @binding(4) var<storage, read_write> scattered: array<u32>;
 
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -10,5 +11,5 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= P.counts.x) {
         return;
     }
-    sorted[cell_start[cell_of[i]] + rank[i]] = i;
+    scattered[cell_start[cell_of[i]] + rank[i]] = i;
 }

@@ -27,31 +27,21 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let ri = rho_p[i].x;
     let ci = cell_coord(xi);
     var s = vec3<f32>(0.0);
-    for (var dz = -1; dz <= 1; dz = dz + 1) {
-        for (var dy = -1; dy <= 1; dy = dy + 1) {
-            for (var dx = -1; dx <= 1; dx = dx + 1) {
-                let c = ci + vec3<i32>(dx, dy, dz);
-                if (!in_grid(c)) {
-                    continue;
-                }
-                let id = cell_id(c);
-                let start = cell_start[id];
-                let end = start + cell_count[id];
-                for (var k = start; k < end; k = k + 1u) {
-                    let j = sorted[k];
-                    if (j == i || phase[j] != 0u) {
-                        continue;
-                    }
-                    let pj = pos[j];
-                    let d = xi - pj.xyz;
-                    let r2 = dot(d, d);
-                    if (r2 >= h2) {
-                        continue;
-                    }
-                    let w = density_w(sqrt(r2), h);
-                    s = s + (vel[j].xyz - vi) * (pj.w / (0.5 * (ri + rho_p[j].x)) * w);
-                }
+    for (var c = 0u; c < 27u; c = c + 1u) {
+        let slots = cell_slots(ci, c);
+        for (var k = slots.x; k < slots.y; k = k + 1u) {
+            let j = sorted[k];
+            if (j == i || phase[j] != 0u) {
+                continue;
             }
+            let pj = pos[j];
+            let d = xi - pj.xyz;
+            let r2 = dot(d, d);
+            if (r2 >= h2) {
+                continue;
+            }
+            let w = density_w(sqrt(r2), h);
+            s = s + (vel[j].xyz - vi) * (pj.w / (0.5 * (ri + rho_p[j].x)) * w);
         }
     }
     shift[i] = vec4<f32>(s * P.extra.z, 0.0);
