@@ -17,7 +17,7 @@
 //! the step is undone from the copies of its start it made on the device and run again with
 //! every round up to `max_iterations`, so the result is always the one the CPU's loop gives.
 
-use super::buffers::STORAGE;
+use super::buffers::{Buffers, STORAGE};
 use super::passes::{build, Pass};
 use super::shader::KernelSources;
 use crate::{checked, GpuContext};
@@ -174,29 +174,31 @@ pub struct DfsphPasses {
     pub params: DfsphParams,
 }
 
-/// The particle and grid buffers DFSPH's passes bind (besides its own).
-pub struct Bound<'a> {
-    /// Positions (xyz) and masses or ψ (w).
-    pub pos: &'a wgpu::Buffer,
-    /// Velocities.
-    pub vel: &'a wgpu::Buffer,
-    /// Phase codes.
-    pub phase: &'a wgpu::Buffer,
-    /// Densities and pressures.
-    pub rho_p: &'a wgpu::Buffer,
-    /// Accelerations.
-    pub acc: &'a wgpu::Buffer,
-    /// The grid: first slot and count per cell, particle indices by cell.
-    pub grid: [&'a wgpu::Buffer; 3],
-}
+/// The pass names of each solve's variants: warm start, rate, check, kick (the constant-density
+/// solve, then the divergence one; `shader.rs` compiles each with its `SOLVE`).
+const SOLVE_PASSES: [[&str; 4]; 2] = [
+    [
+        "dfsph_warm_density",
+        "dfsph_rate_density",
+        "dfsph_check_density",
+        "dfsph_kick_density",
+    ],
+    [
+        "dfsph_warm_divergence",
+        "dfsph_rate_divergence",
+        "dfsph_check_divergence",
+        "dfsph_kick_divergence",
+    ],
+];
 
 impl DfsphPasses {
-    /// Compiles DFSPH's passes for `params`, bound to `b` and `d`.
+    /// Compiles DFSPH's passes for `params`, bound to the solver's buffers `b` and DFSPH's
+    /// own `d`.
     pub fn new(
         ctx: &GpuContext,
         k: &KernelSources,
         uniform: &wgpu::Buffer,
-        b: &Bound,
+        b: &Buffers,
         d: &DfsphBuffers,
         params: DfsphParams,
         n: u32,
@@ -205,58 +207,47 @@ impl DfsphPasses {
         let make = |name: &'static str, buffers: &[&wgpu::Buffer], workgroups: u32| {
             build(ctx, k, name, uniform, buffers, workgroups)
         };
-        let near = [b.pos, b.phase, b.grid[0], b.grid[1], b.grid[2]];
-        let solve = |which: &'static str,
-                     kappa: &wgpu::Buffer,
-                     args: &wgpu::Buffer|
-         -> Result<SolvePasses> {
-            let name = |pass: &str| -> &'static str {
-                match (pass, which) {
-                    ("warm", "density") => "dfsph_warm_density",
-                    ("warm", _) => "dfsph_warm_divergence",
-                    ("rate", "density") => "dfsph_rate_density",
-                    ("rate", _) => "dfsph_rate_divergence",
-                    ("check", "density") => "dfsph_check_density",
-                    ("check", _) => "dfsph_check_divergence",
-                    ("kick", "density") => "dfsph_kick_density",
-                    _ => "dfsph_kick_divergence",
-                }
-            };
-            let mut warm = make(name("warm"), &[kappa, &d.delta, args], groups)?;
-            if which == "density" {
+        let near = [&b.pos, &b.phase, &b.cell_start, &b.cell_count, &b.sorted];
+        // Solve 0 (constant density) or 1 (divergence), on its stiffness and dispatch args.
+        let solve = |which: usize, kappa: &wgpu::Buffer| -> Result<SolvePasses> {
+            let [warm, rate, check, kick] = SOLVE_PASSES[which];
+            let args = &d.args[which];
+            let mut warm = make(warm, &[kappa, &d.delta, args], groups)?;
+            if which == 0 {
+                // The step's first solve starts both solves' state.
                 warm.clear = Some(d.state.clone());
             }
             let mut rate_bufs = near.to_vec();
-            rate_bufs.extend([b.vel, b.rho_p, &d.factor, &d.delta, &d.partials, &d.state]);
+            rate_bufs.extend([&b.vel, &b.rho_p, &d.factor, &d.delta, &d.partials, &d.state]);
             let mut kick_bufs = near.to_vec();
-            kick_bufs.extend([b.vel, &d.delta, kappa, &d.state]);
+            kick_bufs.extend([&b.vel, &d.delta, kappa, &d.state]);
             let indirect = |mut pass: Pass, at: u64| {
                 pass.indirect = Some((args.clone(), at));
                 pass
             };
             Ok(SolvePasses {
                 warm,
-                rate: indirect(make(name("rate"), &rate_bufs, groups)?, 0),
+                rate: indirect(make(rate, &rate_bufs, groups)?, 0),
                 // One workgroup, dispatched directly: it writes the arguments it would read.
-                check: make(name("check"), &[&d.partials, &d.state, args], 1)?,
-                kick: indirect(make(name("kick"), &kick_bufs, groups)?, 24),
+                check: make(check, &[&d.partials, &d.state, args], 1)?,
+                kick: indirect(make(kick, &kick_bufs, groups)?, 24),
             })
         };
         let mut factor_bufs = near.to_vec();
         factor_bufs.push(&d.factor);
         Ok(DfsphPasses {
             factor: make("dfsph_factor", &factor_bufs, groups)?,
-            predict: make("dfsph_predict", &[b.vel, b.phase, b.acc], groups)?,
-            drift: make("dfsph_drift", &[b.pos, b.vel, b.phase], groups)?,
-            density: solve("density", &d.kappa, &d.args[0])?,
+            predict: make("dfsph_predict", &[&b.vel, &b.phase, &b.acc], groups)?,
+            drift: make("dfsph_drift", &[&b.pos, &b.vel, &b.phase], groups)?,
+            density: solve(0, &d.kappa)?,
             divergence: if params.divergence_solver {
-                Some(solve("divergence", &d.kappa_v, &d.args[1])?)
+                Some(solve(1, &d.kappa_v)?)
             } else {
                 None
             },
             finish: make(
                 "dfsph_finish",
-                &[b.phase, b.rho_p, &d.kappa, &d.kappa_v],
+                &[&b.phase, &b.rho_p, &d.kappa, &d.kappa_v],
                 groups,
             )?,
             params,

@@ -1,7 +1,7 @@
 //! The compute pipelines of one SPH step, their bind groups and dispatches.
 
 use super::buffers::{read_mapped, Buffers, StepFigures};
-use super::dfsph::{Bound, DfsphPasses, SolveFigures};
+use super::dfsph::{DfsphPasses, SolveFigures};
 use super::params::Params;
 use super::shader::KernelSources;
 use super::timing::{self, Timing};
@@ -159,17 +159,7 @@ impl Passes {
         )?;
         count.clear = Some(b.cell_count.clone());
         let dfsph = match (dfsph, &b.dfsph) {
-            (Some(params), Some(d)) => {
-                let bound = Bound {
-                    pos: &b.pos,
-                    vel: &b.vel,
-                    phase: &b.phase,
-                    rho_p: &b.rho_p,
-                    acc: &b.acc,
-                    grid,
-                };
-                Some(DfsphPasses::new(ctx, k, &uniform, &bound, d, params, n)?)
-            }
+            (Some(params), Some(d)) => Some(DfsphPasses::new(ctx, k, &uniform, b, d, params, n)?),
             _ => None,
         };
         Ok(Passes {
