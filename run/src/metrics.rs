@@ -7,7 +7,7 @@ use spherode_core::{Particles, Phase, World};
 use std::fmt::Write as _;
 
 /// The header of `metrics.csv`; new columns go at the end so older scripts keep their indices.
-pub const HEADER: &str = "frame,time,steps,dt,n_fluid,n_solid,n_sediment,kinetic_energy,max_speed,density_error,ms_per_step,eroded_mass_fraction,deposited_mass,total_mass,potential_energy,total_energy,compression_mean,compression_max";
+pub const HEADER: &str = "frame,time,steps,dt,n_fluid,n_solid,n_sediment,kinetic_energy,max_speed,density_error,ms_per_step,eroded_mass_fraction,deposited_mass,total_mass,potential_energy,total_energy,compression_mean,compression_max,pressure_iterations,divergence_iterations,divergence_error";
 
 /// Everything in one metrics row.
 ///
@@ -52,6 +52,14 @@ pub struct Row {
     pub compression_mean: f32,
     /// Largest max(ρ/ρ0 − 1, 0) over the fluid.
     pub compression_max: f32,
+    /// An implicit pressure solver's density-solve iterations per step since the previous
+    /// frame (0 for WCSPH).
+    pub pressure_iterations: f32,
+    /// Its divergence-solve iterations per step since the previous frame.
+    pub divergence_iterations: f32,
+    /// The largest divergence error a step left since the previous frame (see
+    /// `StepStats::divergence_error`).
+    pub divergence_error: f32,
 }
 
 impl Row {
@@ -86,7 +94,7 @@ impl Row {
         let mut s = String::new();
         let _ = write!(
             s,
-            "{},{:.6},{},{:.3e},{},{},{},{:.6e},{:.5},{:.5},{:.4},{:.6},{:.6e},{:.9e},{:.6e},{:.6e},{:.6},{:.6}",
+            "{},{:.6},{},{:.3e},{},{},{},{:.6e},{:.5},{:.5},{:.4},{:.6},{:.6e},{:.9e},{:.6e},{:.6e},{:.6},{:.6},{:.2},{:.2},{:.3e}",
             self.frame,
             self.time,
             self.steps,
@@ -105,6 +113,9 @@ impl Row {
             self.total_energy,
             self.compression_mean,
             self.compression_max,
+            self.pressure_iterations,
+            self.divergence_iterations,
+            self.divergence_error,
         );
         s
     }

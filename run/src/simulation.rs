@@ -46,6 +46,9 @@ pub struct Simulation {
     /// One metrics row per frame so far (kept in memory with or without outputs).
     pub rows: Vec<Row>,
     since_frame: (u64, f64),
+    /// Since the last frame: pressure-solver iterations (density, divergence) and the
+    /// largest divergence error a step left.
+    solves_since_frame: (u64, u64, f32),
     /// Time per phase summed over every step of this process (ms).
     pub times: PhaseTimes,
     /// Wall-clock seconds spent in solver steps, frames excluded.
@@ -150,6 +153,7 @@ impl Simulation {
             initial_solid_mass: c.initial_solid_mass,
             rows: c.rows,
             since_frame: (0, 0.0),
+            solves_since_frame: (0, 0, 0.0),
             times: PhaseTimes::default(),
             step_seconds: 0.0,
             surface_meshes: 0,
@@ -192,6 +196,10 @@ impl Simulation {
         self.deposited_mass += stats.deposited_mass;
         self.since_frame.0 += 1;
         self.since_frame.1 += secs;
+        let solves = &mut self.solves_since_frame;
+        solves.0 += u64::from(stats.pressure_iterations);
+        solves.1 += u64::from(stats.divergence_iterations);
+        solves.2 = solves.2.max(stats.divergence_error);
         if self.world.time + 1e-9 >= self.frame_time(self.next_frame) {
             self.frame()?;
         }
@@ -278,13 +286,20 @@ impl Simulation {
         self.sync()?;
         let k = self.next_frame;
         let mut row = self.measure();
-        row.ms_per_step = if self.since_frame.0 > 0 {
-            1e3 * self.since_frame.1 / self.since_frame.0 as f64
+        let steps = self.since_frame.0;
+        row.ms_per_step = if steps > 0 {
+            1e3 * self.since_frame.1 / steps as f64
         } else {
             0.0
         };
+        let (density, divergence, error) = self.solves_since_frame;
+        let per_step = |k: u64| k as f32 / steps.max(1) as f32;
+        row.pressure_iterations = per_step(density);
+        row.divergence_iterations = per_step(divergence);
+        row.divergence_error = error;
         self.rows.push(row);
         self.since_frame = (0, 0.0);
+        self.solves_since_frame = (0, 0, 0.0);
         if let Some(out) = &mut self.outputs {
             let p = &self.pipeline;
             let frame = Frame {

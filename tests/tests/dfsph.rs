@@ -75,3 +75,42 @@ fn warm_starting_saves_iterations() {
     println!("density iterations per step: cold {cold:.1}, warm {warm:.1}");
     assert!(warm < cold, "warm {warm} vs cold {cold}");
 }
+
+/// A DFSPH dam break through the run loop reports its pressure solve per frame in
+/// `metrics.csv`'s rows: iterations of both solves per step, and the divergence error the
+/// steps left, within the solver's bound (it converges here, so no step stops at
+/// `max_iterations`).
+#[test]
+fn a_dfsph_run_reports_its_iterations_and_a_bounded_divergence_error_per_frame() {
+    let mut p =
+        spherode_core::pipeline::parse_pipeline(spherode_tests::SMALL_DAM, "dam.ron".as_ref())
+            .unwrap();
+    p.sph.pressure_solver = StageSpec::named("dfsph");
+    p.sph.time_step.dt = 0.001;
+    p.run.duration = 0.05;
+    p.run.fps = 100.0;
+    let reg = spherode_run::builtin_registry();
+    let mut sim = spherode_run::Simulation::without_outputs(p, &reg).unwrap();
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    sim.run(&stop, |_, _| Ok(())).unwrap();
+    let bound = spherode_sph::pressure::DfsphParams::default().max_divergence_error;
+    let rows = &sim.rows[1..];
+    assert!(rows.len() >= 4, "{} frames", rows.len());
+    for r in rows {
+        eprintln!(
+            "t = {:.3} s: {:.2} density and {:.2} divergence iterations per step, divergence error {:.2e} (bound {bound:.0e})",
+            r.time, r.pressure_iterations, r.divergence_iterations, r.divergence_error
+        );
+        assert!(
+            r.pressure_iterations >= 2.0 && r.divergence_iterations >= 2.0,
+            "{r:?}"
+        );
+        assert!(
+            r.divergence_error > 0.0 && r.divergence_error <= bound,
+            "divergence error {} against {bound}",
+            r.divergence_error
+        );
+    }
+    let header = spherode_run::metrics::HEADER;
+    assert!(header.ends_with("pressure_iterations,divergence_iterations,divergence_error"));
+}

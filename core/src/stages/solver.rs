@@ -51,6 +51,9 @@ pub struct StepStats {
     pub pressure_iterations: u32,
     /// Iterations of its divergence solve this step (0 for WCSPH).
     pub divergence_iterations: u32,
+    /// The divergence solve's final mean error (the compressing rate of the dense fluid
+    /// times dt, 0 for WCSPH): what the step left of the velocity field's divergence.
+    pub divergence_error: f32,
 }
 
 /// Runs the simulation loop on some backend (`cpu` with rayon, `wgpu` compute).

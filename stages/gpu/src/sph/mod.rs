@@ -392,6 +392,7 @@ impl Solver for WgpuSolver {
             density_error: figures.density_error,
             pressure_iterations: solves.map_or(0, |s| s.iterations[0]),
             divergence_iterations: solves.map_or(0, |s| s.iterations[1]),
+            divergence_error: solves.map_or(0.0, |s| s.errors[1]),
             times,
             ..StepStats::default()
         })

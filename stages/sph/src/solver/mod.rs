@@ -200,13 +200,14 @@ impl CpuSolver {
         self.engine.times.neighbors += t.elapsed().as_secs_f64() * 1e3;
     }
 
-    /// One DFSPH step (see [`dfsph`]); returns the iterations of the two solves.
+    /// One DFSPH step (see [`dfsph`]); returns the iterations of the two solves and the
+    /// divergence solve's final error.
     fn dfsph_step(
         &mut self,
         world: &mut World,
         dt: f32,
         params: &crate::pressure::DfsphParams,
-    ) -> (u32, u32) {
+    ) -> (u32, u32, f32) {
         let p = &mut world.particles;
         let e = &mut self.engine;
         let st = &mut self.dfsph_state;
@@ -228,10 +229,10 @@ impl CpuSolver {
         e.lists_and_density(p);
         let t = Instant::now();
         dfsph_factors(e, p, st);
-        let divergence = if params.divergence_solver {
-            dfsph::solve(&e.nbrs, p, &e.cfg, st, params, dt, dfsph::Solve::Divergence).0
+        let (divergence, divergence_error) = if params.divergence_solver {
+            dfsph::solve(&e.nbrs, p, &e.cfg, st, params, dt, dfsph::Solve::Divergence)
         } else {
-            0
+            (0, 0.0)
         };
         // The pressure this step's density solve applied (the density pass put the EOS's
         // there): p_i = κ_i ρ_i² / ρ0, κ kept as dt²κ.
@@ -244,7 +245,7 @@ impl CpuSolver {
         e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
         st.fresh = true;
         st.warm = true;
-        (density, divergence)
+        (density, divergence, divergence_error)
     }
 
     /// Monaghan's XSPH as he wrote it: the position update moves with the smoothed velocity
@@ -337,9 +338,10 @@ impl Solver for CpuSolver {
                 stats.pressure_iterations = solved?.iterations;
             }
             (Some(params), None) => {
-                let (density, divergence) = self.dfsph_step(world, dt, &params);
+                let (density, divergence, error) = self.dfsph_step(world, dt, &params);
                 stats.pressure_iterations = density;
                 stats.divergence_iterations = divergence;
+                stats.divergence_error = error;
             }
             (None, None) => {
                 let engine = &mut self.engine;
