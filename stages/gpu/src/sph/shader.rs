@@ -88,7 +88,10 @@ impl KernelSources {
             format!("{}\n{neighbours}", self.wgsl)
         } else if matches!(base, "dfsph_factor" | "dfsph_rate" | "dfsph_kick") {
             let common = include_str!("shaders/dfsph_common.wgsl");
-            format!("{}\n{neighbours}\n{common}", self.wgsl)
+            let words = include_str!("shaders/dfsph_solve.wgsl");
+            format!("{}\n{neighbours}\n{common}\n{words}", self.wgsl)
+        } else if base == "dfsph_check" {
+            include_str!("shaders/dfsph_solve.wgsl").to_string()
         } else if matches!(base, "reduce" | "reduce_final") {
             include_str!("shaders/reduce_common.wgsl").to_string()
         } else {

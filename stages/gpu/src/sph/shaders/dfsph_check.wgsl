@@ -9,14 +9,6 @@
 @group(0) @binding(2) var<storage, read_write> state: array<u32>;
 @group(0) @binding(3) var<storage, read_write> args: array<u32>;
 
-const DONE: u32 = 0u;
-const ITERATIONS: u32 = 1u;
-const ERROR: u32 = 2u;
-const HIT_MAX: u32 = 3u;
-
-var<workgroup> errs: array<f32, 256>;
-var<workgroup> counts: array<f32, 256>;
-
 @compute @workgroup_size(256)
 fn main(@builtin(local_invocation_index) lid: u32) {
     let base = SOLVE * 8u;
@@ -30,20 +22,11 @@ fn main(@builtin(local_invocation_index) lid: u32) {
         err = err + partials[k].x;
         count = count + partials[k].y;
     }
-    errs[lid] = err;
-    counts[lid] = count;
-    workgroupBarrier();
-    for (var stride = 128u; stride > 0u; stride = stride / 2u) {
-        if (lid < stride) {
-            errs[lid] = errs[lid] + errs[lid + stride];
-            counts[lid] = counts[lid] + counts[lid + stride];
-        }
-        workgroupBarrier();
-    }
+    let total = fold_errors(lid, err, count);
     if (lid != 0u) {
         return;
     }
-    let mean = errs[0] / max(counts[0], 1.0);
+    let mean = total.x / max(total.y, 1.0);
     let bound = select(P.dfsph.x, P.dfsph.y, SOLVE == 1u);
     let iterations = state[base + ITERATIONS];
     let max_iterations = u32(P.dfsph.w);

@@ -8,12 +8,6 @@
 @group(0) @binding(4) var<storage, read> cell_count: array<u32>;
 @group(0) @binding(5) var<storage, read> sorted: array<u32>;
 
-// Words of one solve's state in `dfsph_state` (eight per solve: density, then divergence).
-const DONE: u32 = 0u;
-const ITERATIONS: u32 = 1u;
-const ERROR: u32 = 2u;
-const HIT_MAX: u32 = 3u;
-
 // V_j ∇W_ij of neighbour j at offset d = x_i − x_j from a fluid particle i; grains
 // (sediment) are outside the fluid's sums, as on the CPU.
 fn vol_grad(d: vec3<f32>, j: u32) -> vec3<f32> {

@@ -11,9 +11,6 @@
 @group(0) @binding(10) var<storage, read_write> partials: array<vec2<f32>>;
 @group(0) @binding(11) var<storage, read> state: array<u32>;
 
-var<workgroup> errs: array<f32, 256>;
-var<workgroup> counts: array<f32, 256>;
-
 @compute @workgroup_size(256)
 fn main(
     @builtin(global_invocation_id) gid: vec3<u32>,
@@ -58,17 +55,8 @@ fn main(
     } else if (i < P.counts.x) {
         delta[i] = 0.0;
     }
-    errs[lid] = err;
-    counts[lid] = count;
-    workgroupBarrier();
-    for (var stride = 128u; stride > 0u; stride = stride / 2u) {
-        if (lid < stride) {
-            errs[lid] = errs[lid] + errs[lid + stride];
-            counts[lid] = counts[lid] + counts[lid + stride];
-        }
-        workgroupBarrier();
-    }
+    let folded = fold_errors(lid, err, count);
     if (lid == 0u) {
-        partials[wid.x] = vec2<f32>(errs[0], counts[0]);
+        partials[wid.x] = folded;
     }
 }
