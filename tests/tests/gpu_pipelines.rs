@@ -2,13 +2,12 @@
 //! `pipelines/` (so a new pipeline joins by being there), coarsened to a few thousand fluid
 //! particles so a software adapter runs it in seconds, both backends stepped 50 times from
 //! the same world. They must agree: mean density within 0.5 %, the fluid's centre of mass
-//! within 0.1 h, the total mass exactly. A pipeline the GPU refuses must be refused by key,
-//! and only for what the device lacks (erosion).
+//! within 0.1 h, the total mass exactly. The GPU must run every one of them.
 
 use spherode_core::pipeline::{load_pipeline, Backend};
 use spherode_core::{Phase, Pipeline, Solver, World};
 use spherode_gpu::sph::WgpuSolver;
-use spherode_sph::{build_world, CpuSolver, SphSetup};
+use spherode_sph::{CpuSolver, SphSetup};
 use std::path::PathBuf;
 
 /// Fluid particles each pipeline is coarsened to, at most.
@@ -96,16 +95,10 @@ fn every_shipped_pipeline_runs_on_wgpu_as_on_the_cpu() {
         p.sph.backend = Backend::Wgpu;
         let setup = SphSetup::resolve(&p, &reg).unwrap_or_else(|e| panic!("{name}: {e}"));
         if let Err(e) = spherode_sph::check_backend(&setup, &reg) {
-            let e = e.to_string();
-            assert!(
-                p.erosion.is_some() && e.contains("erosion") && !e.contains("pressure_solver"),
-                "{name}: refused for more than erosion: {e}"
-            );
-            eprintln!("{name}: refused on the GPU: {e}");
-            continue;
+            panic!("{name}: refused on the GPU: {e}");
         }
         let h = setup.h;
-        let start = build_world(&setup, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let start = spherode_run::initial_world(&setup).unwrap_or_else(|e| panic!("{name}: {e}"));
         let mut gpu_world = start.clone();
         let mut gpu = WgpuSolver::new(setup, &gpu_world).unwrap_or_else(|e| panic!("{name}: {e}"));
         let mut cpu_world = start.clone();
@@ -141,5 +134,5 @@ fn every_shipped_pipeline_runs_on_wgpu_as_on_the_cpu() {
         assert_eq!(c.mass, g.mass, "{name}: total mass");
         ran += 1;
     }
-    assert!(ran >= 5, "only {ran} pipelines ran on the GPU");
+    assert!(ran >= 6, "only {ran} pipelines ran on the GPU");
 }

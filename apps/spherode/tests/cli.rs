@@ -302,7 +302,7 @@ fn validate_refuses_what_the_solver_would_refuse() {
     ]);
     let err = common::refused(&o);
     assert!(err.contains("nope") && err.contains("dfsph"), "{err}");
-    // The dam break runs on the GPU as it is, DFSPH included; erosion does not.
+    // The dam break runs on the GPU as it is, DFSPH included, and so does the eroding demo.
     let o = spherode(&["validate", dam, "--set", "sph.backend=\"wgpu\""]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let o = spherode(&[
@@ -320,8 +320,17 @@ fn validate_refuses_what_the_solver_would_refuse() {
         "--set",
         "sph.backend=\"wgpu\"",
     ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = spherode(&[
+        "validate",
+        "pipelines/spot_erosion.ron",
+        "--set",
+        "sph.backend=\"wgpu\"",
+        "--set",
+        "sph.integrator.kind=\"nope\"",
+    ]);
     let err = common::refused(&o);
-    assert!(err.contains("erosion") && err.contains("cpu"), "{err}");
+    assert!(err.contains("nope"), "{err}");
 }
 
 /// `--plugin NAME` without a slash is the file NAME in the current folder, the one that was

@@ -46,6 +46,12 @@ pub trait ErosionModel: Send + Sync {
     fn set_law(&mut self, _law: std::sync::Arc<dyn ErosionLaw>) -> bool {
         false
     }
+    /// The model as `Any`, for a backend that runs it on its own device (the wgpu solver
+    /// recognises the built-in models and reads their parameters); `None` for a model that
+    /// only runs on the host, which such a backend then refuses by name.
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        None
+    }
 }
 
 /// How fast a bed under shear stress wears: the law a hydraulic engineer would name
@@ -61,4 +67,10 @@ pub trait ErosionLaw: Send + Sync {
     /// Fills `rate[i]` with the erosion rate E (kg/(m²·s)) under shear stress `shear[i]`
     /// (Pa); 0 at or below τ_c, never negative. Both slices have the same length.
     fn rates(&self, shear: &[f32], rate: &mut [f32]);
+    /// The law as a WGSL function `fn erosion_rate(tau: f32) -> f32` with its constants
+    /// written in, so a GPU backend erodes by the same law without reading it back to the
+    /// host; `None` (the default) for a law that exists only on the host.
+    fn wgsl(&self) -> Option<String> {
+        None
+    }
 }

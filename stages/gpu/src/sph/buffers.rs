@@ -1,6 +1,7 @@
 //! The particle and grid buffers on the device, and copying them back.
 
 use super::dfsph::DfsphBuffers;
+use super::erosion::ErosionBuffers;
 use crate::{checked, wait_idle, GpuContext};
 use spherode_core::{Error, Result, World};
 use wgpu::util::DeviceExt;
@@ -47,6 +48,8 @@ pub struct Buffers {
     pub figures_staging: wgpu::Buffer,
     /// DFSPH's arrays, when the pipeline's pressure solver is `dfsph`.
     pub dfsph: Option<DfsphBuffers>,
+    /// Erosion's arrays, when the pipeline erodes.
+    pub erosion: Option<ErosionBuffers>,
 }
 
 /// Usage of every storage buffer: bound to passes, cleared, uploaded to and read back.
@@ -56,14 +59,14 @@ pub(super) const STORAGE: wgpu::BufferUsages = wgpu::BufferUsages::STORAGE
 
 impl Buffers {
     /// Uploads the world; static particles carry their Akinci mass ψ = ρ0·V_b in `pos.w`.
-    /// `verlet`, `xsph` and `dfsph` say whether the start-of-step accelerations, the XSPH
-    /// corrections and DFSPH's arrays need room for every particle.
+    /// `verlet`, `xsph`, `dfsph` and `erosion` say whether the start-of-step accelerations,
+    /// the XSPH corrections, DFSPH's and erosion's arrays need room for every particle.
     pub fn upload(
         ctx: &GpuContext,
         world: &World,
         cells: usize,
         eos_table: &[f32],
-        (verlet, xsph, dfsph): (bool, bool, bool),
+        (verlet, xsph, dfsph, erosion): (bool, bool, bool, bool),
     ) -> Result<Buffers> {
         let p = &world.particles;
         let n = p.len();
@@ -84,6 +87,11 @@ impl Buffers {
         let blocks = cells.div_ceil(256).max(1);
         let dfsph = if dfsph {
             Some(DfsphBuffers::new(ctx, n)?)
+        } else {
+            None
+        };
+        let erosion = if erosion {
+            Some(ErosionBuffers::upload(ctx, world)?)
         } else {
             None
         };
@@ -129,6 +137,7 @@ impl Buffers {
                     mapped_at_creation: false,
                 }),
                 dfsph,
+                erosion,
             }
         })
     }

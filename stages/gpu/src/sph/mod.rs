@@ -12,6 +12,7 @@
 mod backend;
 mod buffers;
 mod dfsph;
+mod erosion;
 mod params;
 mod passes;
 mod shader;
@@ -22,6 +23,7 @@ pub use backend::{register, WgpuBackend};
 pub use shared::DeviceParticles;
 
 use buffers::Buffers;
+use erosion::DeviceErosion;
 use params::Params;
 use passes::{Passes, Scheme};
 use shader::KernelSources;
@@ -56,13 +58,15 @@ pub struct WgpuSolver {
     divergence_solve: bool,
     /// Steps undone and run again because a solve ran out of rounds.
     redone: u64,
+    /// Whether the pipeline erodes on the device.
+    erodes: bool,
 }
 
 impl WgpuSolver {
     /// Uploads `world` and builds the pipelines from `setup`; refuses settings the GPU loop
     /// lacks, naming their keys.
     pub fn new(setup: SphSetup, world: &World) -> Result<WgpuSolver> {
-        unsupported(&setup)?;
+        let erosion = unsupported(&setup)?;
         let ctx = crate::context()?;
         let p = &setup.pipeline;
         let sph = &p.sph;
@@ -150,17 +154,52 @@ impl WgpuSolver {
                 0,
                 0,
             ],
+            walls: [
+                spherode_sph::setup::wall_viscosity(p, h, setup.speed_of_sound),
+                setup.walls.weight,
+                setup.floor_pressure(),
+                setup.grains.contact,
+            ],
+            grains: [
+                setup.grain_fill_norm(),
+                setup.grains.buoyancy,
+                setup.grains.relaxation_time,
+                setup.grains.friction,
+            ],
+            erosion: erosion.as_ref().map_or([0.0; 4], |e| e.erosion),
+            transport: erosion.as_ref().map_or([0.0; 4], |e| e.transport),
+            erosion_flags: erosion.as_ref().map_or([0; 4], |e| e.flags),
         };
 
         fits(&ctx.device.limits(), n, cells)?;
-        let kernels = KernelSources::new(&setup.kernels)?;
+        let mut kernels = KernelSources::new(&setup.kernels)?;
+        if let Some(e) = &erosion {
+            kernels = kernels.with_law(&e.law);
+        }
         let needs = (
             scheme == Scheme::VelocityVerlet,
             sph.xsph > 0.0,
             dfsph.is_some(),
+            erosion.is_some(),
         );
         let buffers = Buffers::upload(ctx, world, cells, &table, needs)?;
-        let passes = Passes::new(ctx, &kernels, &buffers, &params, scheme, dfsph)?;
+        let passes = Passes::new(
+            ctx,
+            &kernels,
+            &buffers,
+            &params,
+            scheme,
+            dfsph,
+            erosion.as_ref(),
+        )?;
+        // A step that erodes cannot be undone (its phase changes are not kept), so with
+        // erosion DFSPH encodes every round up to max_iterations and is never run again.
+        let max_rounds = dfsph.map_or(0, |d| d.max_iterations);
+        let rounds = if erosion.is_some() {
+            max_rounds
+        } else {
+            max_rounds.min(dfsph::MIN_ROUNDS)
+        };
         // Every step ends with an evaluation; the first starts from one at the upload.
         passes.prime(ctx)?;
         Ok(WgpuSolver {
@@ -174,10 +213,11 @@ impl WgpuSolver {
             guard: setup.guard,
             rest_density: rest,
             warned: false,
-            rounds: dfsph.map_or(0, |d| d.max_iterations.min(dfsph::MIN_ROUNDS)),
-            max_rounds: dfsph.map_or(0, |d| d.max_iterations),
+            rounds,
+            max_rounds,
             divergence_solve: dfsph.is_some_and(|d| d.divergence_solver),
             redone: 0,
+            erodes: erosion.is_some(),
         })
     }
 
@@ -229,6 +269,7 @@ impl WgpuSolver {
             phase: b.phase.clone(),
             rho_p: b.rho_p.clone(),
             normal: b.normal.clone(),
+            erosion_state: b.erosion.as_ref().map(|e| e.state.clone()),
             count: self.n as u32,
             rest_density: self.rest_density,
         }
@@ -290,13 +331,10 @@ fn fits(limits: &wgpu::Limits, n: usize, cells: usize) -> Result<()> {
 }
 
 /// The GPU loop covers the core of the method; settings it would ignore are refused, each
-/// by its pipeline key.
-fn unsupported(setup: &SphSetup) -> Result<()> {
-    let p = &setup.pipeline;
+/// by its pipeline key. Returns the erosion model as the device runs it.
+fn unsupported(setup: &SphSetup) -> Result<Option<DeviceErosion>> {
+    let erosion = DeviceErosion::resolve(setup)?;
     let mut missing = Vec::new();
-    if p.erosion.is_some() {
-        missing.push("erosion");
-    }
     if Scheme::from_name(setup.integrator.name()).is_none() {
         missing.push(
             "sph.integrator (the GPU integrates with \"symplectic_euler\", \"leapfrog\" or \"velocity_verlet\")",
@@ -311,7 +349,7 @@ fn unsupported(setup: &SphSetup) -> Result<()> {
         );
     }
     if missing.is_empty() {
-        Ok(())
+        Ok(erosion)
     } else {
         Err(Error::Invalid(format!(
             "the wgpu backend does not support {}; use sph.backend \"cpu\" or change them",
@@ -339,7 +377,7 @@ impl Solver for WgpuSolver {
                 result = self.passes.step(self.ctx, &self.buffers, self.max_rounds)?;
             }
         }
-        if let Some(s) = result.solves {
+        if let Some(s) = result.solves.filter(|_| !self.erodes) {
             // Room for half as many again as this step needed (and two more), so the next
             // rarely runs out; rounds after convergence dispatch no workgroups, but each
             // still costs a dispatch.
@@ -393,8 +431,9 @@ impl Solver for WgpuSolver {
             pressure_iterations: solves.map_or(0, |s| s.iterations[0]),
             divergence_iterations: solves.map_or(0, |s| s.iterations[1]),
             divergence_error: solves.map_or(0.0, |s| s.errors[1]),
+            eroded_mass: result.erosion.map_or(0.0, |e| e.eroded_mass as f64),
+            deposited_mass: result.erosion.map_or(0.0, |e| e.deposited_mass as f64),
             times,
-            ..StepStats::default()
         })
     }
 

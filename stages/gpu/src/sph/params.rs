@@ -36,4 +36,20 @@ pub struct Params {
     /// 1 when an implicit solver owns pressure (the forces pass leaves it out), 1 when DFSPH
     /// starts from last step's stiffness, unused, unused.
     pub flags: [u32; 4],
+    /// The walls as the CPU's `wall_accel` has them: wall-friction viscosity, the calibrated
+    /// wall weight κ, the floor's hydrostatic increment ρ0|g|s/2, the grains' contact
+    /// distance with static particles.
+    pub walls: [f32; 4],
+    /// Sediment grains' drag (`shaders/grains.wgsl`): the Shepard fill norm, buoyancy ρ/ρs,
+    /// relaxation time τp, bed friction.
+    pub grains: [f32; 4],
+    /// Erosion: spacing, ρ0·C_f of the quadratic friction law, the suspended fraction, the
+    /// rest time a grain needs to deposit.
+    pub erosion: [f32; 4],
+    /// Sediment transport: capacity K_c, settling speed w_s, deposition speed, contact
+    /// distance (m).
+    pub transport: [f32; 4],
+    /// The erosion model (0 none, 1 `shear_threshold`, 2 `sediment_transport`), the stress
+    /// measure (0 velocity, 1 traction), 1 when grains deposit on walls, unused.
+    pub erosion_flags: [u32; 4],
 }

@@ -2,6 +2,7 @@
 
 use super::buffers::{read_mapped, Buffers, StepFigures};
 use super::dfsph::{DfsphPasses, SolveFigures};
+use super::erosion::{DeviceErosion, ErosionFigures, ErosionPasses};
 use super::params::Params;
 use super::shader::KernelSources;
 use super::timing::{self, Timing};
@@ -80,6 +81,8 @@ pub struct Passes {
     reduce_final: Pass,
     /// DFSPH's passes, when it solves pressure (the forces pass then leaves it out).
     dfsph: Option<DfsphPasses>,
+    /// Erosion's passes and the grains' drag, when the pipeline erodes.
+    erosion: Option<ErosionPasses>,
     /// Timestamp queries, where the device has them.
     timing: Option<Timing>,
     params: wgpu::Buffer,
@@ -91,6 +94,8 @@ pub struct StepResult {
     pub figures: StepFigures,
     /// DFSPH's iterations and errors, when it solved pressure.
     pub solves: Option<SolveFigures>,
+    /// What erosion did, when the pipeline erodes.
+    pub erosion: Option<ErosionFigures>,
     /// Phase times from timestamp queries, where the device has them.
     pub times: Option<PhaseTimes>,
 }
@@ -110,6 +115,7 @@ impl Passes {
         params: &Params,
         scheme: Scheme,
         dfsph: Option<spherode_sph::pressure::DfsphParams>,
+        erosion: Option<&DeviceErosion>,
     ) -> Result<Passes> {
         let n = params.counts[0];
         let cells = params.dims[3];
@@ -162,6 +168,10 @@ impl Passes {
             (Some(params), Some(d)) => Some(DfsphPasses::new(ctx, k, &uniform, b, d, params, n)?),
             _ => None,
         };
+        let erosion = match (erosion, &b.erosion) {
+            (Some(model), Some(e)) => Some(ErosionPasses::new(ctx, k, &uniform, b, e, model, n)?),
+            _ => None,
+        };
         Ok(Passes {
             count,
             scan_blocks: make(
@@ -209,6 +219,7 @@ impl Passes {
                     &b.sorted,
                     &b.rho_p,
                     &b.eos_table,
+                    &b.normal,
                 ],
                 per(n, 256),
             )?,
@@ -230,6 +241,7 @@ impl Passes {
             end,
             xsph,
             dfsph,
+            erosion,
             params: uniform,
         })
     }
@@ -254,9 +266,21 @@ impl Passes {
         passes.push(&self.density);
         match &self.dfsph {
             Some(d) => passes.push(&d.factor),
-            None => passes.push(&self.forces),
+            None => passes.extend(self.forces()),
         }
         passes
+    }
+
+    /// The accelerations: the fluid's, then the grains' where the pipeline erodes.
+    fn forces(&self) -> Vec<&Pass> {
+        let mut passes = vec![&self.forces];
+        passes.extend(self.erosion.as_ref().map(|e| &e.grains));
+        passes
+    }
+
+    /// The step's erosion, after the integrator (none when the pipeline does not erode).
+    fn erosion(&self) -> impl Iterator<Item = &Pass> {
+        self.erosion.iter().flat_map(|e| e.step.iter())
     }
 
     /// The first evaluation, at the uploaded positions, so the first step starts from its
@@ -311,6 +335,11 @@ impl Passes {
             copies.push((&d.state, &d.state_staging));
             staging.push(&d.state_staging);
         }
+        let erosion_at = staging.len();
+        if let Some(e) = &b.erosion {
+            copies.push((&e.figures, &e.figures_staging));
+            staging.push(&e.figures_staging);
+        }
         run(
             ctx,
             &keep,
@@ -327,6 +356,10 @@ impl Passes {
             Some(_) => Some(SolveFigures::from_bytes(&bytes[1])?),
             None => None,
         };
+        let erosion = match &b.erosion {
+            Some(_) => Some(ErosionFigures::from_bytes(&bytes[erosion_at])?),
+            None => None,
+        };
         let times = match &self.timing {
             Some(t) => t.phases(&bytes[marks_at], self.dfsph.is_some())?,
             None => None,
@@ -334,14 +367,15 @@ impl Passes {
         Ok(StepResult {
             figures,
             solves,
+            erosion,
             times,
         })
     }
 
     /// A WCSPH step: the XSPH correction (with the last evaluation's grid and densities),
-    /// the integrator's first part, the evaluation, the integrator's last part. Returns the
-    /// passes and where the timestamp marks go: the ends of the integrator's first part,
-    /// the grid, density and forces.
+    /// the integrator's first part, the evaluation, the integrator's last part, erosion.
+    /// Returns the passes and where the timestamp marks go: the ends of the integrator's
+    /// first part, the grid, density and forces.
     fn wcsph(&self) -> (Vec<&Pass>, [usize; 4]) {
         let mut passes: Vec<&Pass> = Vec::with_capacity(20);
         if let Some((shift, apply)) = &self.xsph {
@@ -349,24 +383,26 @@ impl Passes {
         }
         passes.push(&self.start);
         let integrated = passes.len() - 1;
+        let grid = integrated + self.grid().len();
         passes.extend(self.evaluation());
         let forces = passes.len() - 1;
         passes.extend(&self.end);
-        (passes, [integrated, forces - 2, forces - 1, forces])
+        passes.extend(self.erosion());
+        (passes, [integrated, grid, grid + 1, forces])
     }
 
     /// A DFSPH step (see the `dfsph` module): the XSPH correction (then the grid, densities
     /// and factors again), non-pressure forces, v*, the constant-density solve, the drift,
-    /// the grid, densities and factors, the divergence solve, the output pressure. Returns
-    /// the passes and the timestamp marks: the ends of the forces, the drift, the grid and
-    /// the factors.
+    /// the grid, densities and factors, the divergence solve, the output pressure, erosion.
+    /// Returns the passes and the timestamp marks: the ends of the forces, the drift, the
+    /// grid and the factors.
     fn dfsph<'a>(&'a self, d: &'a DfsphPasses, rounds: u32) -> (Vec<&'a Pass>, [usize; 4]) {
         let mut passes: Vec<&Pass> = Vec::with_capacity(40 + 6 * rounds as usize);
         if let Some((shift, apply)) = &self.xsph {
             passes.extend([shift, apply]);
             passes.extend(self.evaluation());
         }
-        passes.push(&self.forces);
+        passes.extend(self.forces());
         let forces = passes.len() - 1;
         passes.push(&d.predict);
         d.density.push(&mut passes, &d.params, rounds);
@@ -378,6 +414,7 @@ impl Passes {
             div.push(&mut passes, &d.params, rounds);
         }
         passes.push(&d.finish);
+        passes.extend(self.erosion());
         (passes, [forces, drifted, factors - 2, factors])
     }
 }

@@ -1,11 +1,15 @@
 //! Assembling each pass's WGSL: the shared header, the kernels the pipeline chose, the pass.
 
 use spherode_core::{Error, Result};
+use spherode_sph::erosion::laws::wgsl_f32;
 use spherode_sph::setup::{KernelSet, ResolvedKernel};
 
 /// The kernel functions each pass may call, by role.
 pub struct KernelSources {
     wgsl: String,
+    /// The erosion law's `erosion_rate` (a law that always gives 0 when the pipeline does
+    /// not erode, so the pass still builds).
+    law: String,
 }
 
 impl KernelSources {
@@ -45,7 +49,17 @@ impl KernelSources {
              fn tension_grad_w(r: vec3<f32>, h: f32) -> vec3<f32> {{ return {t}grad_w(r, h); }}\n\
              fn tension_laplacian_w(r: f32, h: f32) -> f32 {{ return {t}laplacian_w(r, h); }}\n"
         ));
-        Ok(KernelSources { wgsl })
+        Ok(KernelSources {
+            wgsl,
+            law: NO_LAW.to_string(),
+        })
+    }
+
+    /// These sources with the erosion law `law_wgsl` (its `fn erosion_rate`) for the erosion
+    /// passes.
+    pub fn with_law(mut self, law_wgsl: &str) -> Self {
+        self.law = law_wgsl.to_string();
+        self
     }
 
     /// Full source of one pass. DFSPH's solve passes come in two variants, `_density` and
@@ -81,11 +95,35 @@ impl KernelSources {
             "dfsph_predict" => include_str!("shaders/dfsph_predict.wgsl"),
             "dfsph_drift" => include_str!("shaders/dfsph_drift.wgsl"),
             "dfsph_finish" => include_str!("shaders/dfsph_finish.wgsl"),
+            "grains" => include_str!("shaders/grains.wgsl"),
+            "erosion_load" => include_str!("shaders/erosion_load.wgsl"),
+            "erosion_give" => include_str!("shaders/erosion_give.wgsl"),
+            "erosion_gather" => include_str!("shaders/erosion_gather.wgsl"),
+            "erosion_apply" => include_str!("shaders/erosion_apply.wgsl"),
+            "erosion_fold" => include_str!("shaders/erosion_fold.wgsl"),
+            "psi_target" => include_str!("shaders/psi_target.wgsl"),
+            "psi_relax" => include_str!("shaders/psi_relax.wgsl"),
             other => panic!("no SPH pass called {other}"),
         };
         let neighbours = include_str!("shaders/neighbours.wgsl");
-        let kernels = if matches!(base, "density" | "forces" | "xsph") {
+        let erosion = include_str!("shaders/erosion_common.wgsl");
+        let figures = include_str!("shaders/erosion_figures.wgsl");
+        let kernels = if matches!(
+            base,
+            "density" | "forces" | "xsph" | "grains" | "psi_target"
+        ) {
             format!("{}\n{neighbours}", self.wgsl)
+        } else if base == "erosion_load" {
+            format!("{}\n{neighbours}\n{erosion}\n{}", self.wgsl, self.law)
+        } else if matches!(base, "erosion_give" | "erosion_gather") {
+            format!("{neighbours}\n{erosion}")
+        } else if matches!(base, "erosion_apply" | "erosion_fold") {
+            figures.to_string()
+        } else if base == "psi_relax" {
+            format!(
+                "const PSI_RELAX_TIME: f32 = {};",
+                wgsl_f32(spherode_sph::PSI_RELAX_TIME)
+            )
         } else if matches!(base, "dfsph_factor" | "dfsph_rate" | "dfsph_kick") {
             let common = include_str!("shaders/dfsph_common.wgsl");
             let words = include_str!("shaders/dfsph_solve.wgsl");
@@ -105,9 +143,12 @@ impl KernelSources {
     }
 }
 
+/// The erosion law of a pipeline that does not erode.
+const NO_LAW: &str = "fn erosion_rate(tau: f32) -> f32 { return 0.0; }\n";
+
 /// Every pass [`KernelSources::pass_source`] builds, for the tests that validate them all.
 #[cfg(test)]
-pub const PASSES: [&str; 27] = [
+pub const PASSES: [&str; 35] = [
     "count",
     "scan_blocks",
     "scan_sums",
@@ -135,6 +176,14 @@ pub const PASSES: [&str; 27] = [
     "dfsph_predict",
     "dfsph_drift",
     "dfsph_finish",
+    "grains",
+    "erosion_load",
+    "erosion_give",
+    "erosion_gather",
+    "erosion_apply",
+    "erosion_fold",
+    "psi_target",
+    "psi_relax",
 ];
 
 #[cfg(test)]
@@ -169,6 +218,26 @@ mod tests {
             for pass in PASSES {
                 validate(&format!("{pass} with {kernel}"), &sources.pass_source(pass));
             }
+        }
+    }
+
+    /// Each built-in erosion law brings WGSL that the erosion pass compiles with (the GPU
+    /// erosion tests hold its rates to the CPU's).
+    #[test]
+    fn the_erosion_pass_validates_with_every_builtin_law() {
+        use spherode_core::registry::ErosionLawKind;
+        let mut reg = Registry::new();
+        spherode_sph::register_builtin(&mut reg);
+        let p = spherode_core::Pipeline::default();
+        let set = KernelSet::resolve(&p.sph.kernels, 0.02, &reg).unwrap();
+        for law in ["partheniades", "meyer_peter_mueller"] {
+            let law = reg
+                .create::<ErosionLawKind>(law, &ron::Value::Unit)
+                .unwrap();
+            let wgsl = law.wgsl().expect("a built-in law has WGSL");
+            assert!(wgsl.contains("fn erosion_rate"), "{wgsl}");
+            let sources = KernelSources::new(&set).unwrap().with_law(&wgsl);
+            validate(law.name(), &sources.pass_source("erosion_load"));
         }
     }
 }

@@ -59,6 +59,11 @@ impl SedimentTransport {
         &self.params
     }
 
+    /// The erosion law the model erodes by (a device backend runs its WGSL).
+    pub fn law(&self) -> &Arc<dyn ErosionLaw> {
+        &self.law
+    }
+
     fn setup(&self, ctx: &ErosionContext, dt: f32) -> TransportSetup {
         let q = &self.params;
         let g = Vec3A::from(ctx.gravity);
@@ -118,6 +123,10 @@ impl ErosionModel for SedimentTransport {
     fn set_law(&mut self, law: Arc<dyn ErosionLaw>) -> bool {
         self.law = law;
         true
+    }
+
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
     }
 }
 

@@ -42,6 +42,11 @@ impl ShearThreshold {
     pub fn params(&self) -> &ShearThresholdParams {
         &self.params
     }
+
+    /// The erosion law the model erodes by (a device backend runs its WGSL).
+    pub fn law(&self) -> &Arc<dyn ErosionLaw> {
+        &self.law
+    }
 }
 
 impl ErosionModel for ShearThreshold {
@@ -82,5 +87,9 @@ impl ErosionModel for ShearThreshold {
     fn set_law(&mut self, law: Arc<dyn ErosionLaw>) -> bool {
         self.law = law;
         true
+    }
+
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
     }
 }

@@ -144,6 +144,23 @@ impl SphSetup {
     pub fn radius(&self) -> f32 {
         self.kernels.radius().max(self.h)
     }
+
+    /// 1/(1 − W(0) V0): the Shepard sum Σ V_j W_ij of water around a grain deep in it lacks
+    /// only the self term a fluid particle would have, so this scales it to an immersion of
+    /// 1 (every backend's grain drag reads it).
+    pub fn grain_fill_norm(&self) -> f32 {
+        use crate::kernels::SphKernel;
+        let w0 = self.kernels.density.kernel.w(0.0, 0.0);
+        1.0 / (1.0 - w0 * self.particle_volume).max(0.1)
+    }
+
+    /// The floor's hydrostatic increment ρ0 |g| s/2 (Pa): the half layer of water a floor
+    /// particle stands in for, which it adds to the pressure it pushes the first layer with
+    /// (see `solver::forces::wall_accel`).
+    pub fn floor_pressure(&self) -> f32 {
+        let sph = &self.pipeline.sph;
+        0.5 * sph.rest_density * sph.gravity.length() * self.spacing
+    }
 }
 
 /// The wall-friction viscosity (Pa·s): `friction` times the fluid's whole effective viscosity,

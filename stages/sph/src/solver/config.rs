@@ -1,6 +1,5 @@
 //! The solver's numbers, resolved once from the pipeline at set-up.
 
-use crate::kernels::SphKernel;
 use crate::setup::{wall_viscosity, SphSetup};
 use glam::Vec3A;
 use spherode_core::pipeline::{BoundaryKind, PressureForm};
@@ -81,15 +80,11 @@ impl Config {
             restitution: b.restitution,
             wall_weight: setup.walls.weight,
             traction: setup.erosion.is_some(),
-            floor_pressure: 0.5 * sph.rest_density * sph.gravity.length() * setup.spacing,
+            floor_pressure: setup.floor_pressure(),
             up: (-Vec3A::from(sph.gravity)).normalize_or_zero(),
             grains: super::grains::GrainConfig {
                 law: setup.grains,
-                fill_norm: {
-                    let w0: f32 =
-                        crate::with_kernel!(&setup.kernels.density.kernel, |k| k.w(0.0, 0.0));
-                    1.0 / (1.0 - w0 * setup.particle_volume).max(0.1)
-                },
+                fill_norm: setup.grain_fill_norm(),
             },
         }
     }

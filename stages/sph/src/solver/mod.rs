@@ -19,6 +19,7 @@ mod timestep;
 mod wall_relax;
 
 pub(crate) use engine::compute_psi;
+pub use wall_relax::PSI_RELAX_TIME;
 
 use crate::setup::{BlowUpGuard, SphSetup, TimeStepRule};
 use crate::with_kernel;

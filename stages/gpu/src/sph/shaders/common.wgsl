@@ -13,6 +13,11 @@ struct Params {
     scheme: vec4<f32>,   // the integrator's q, k (integrate.wgsl), c, w (integrate_end.wgsl)
     dfsph: vec4<f32>,    // DFSPH: density and divergence error bounds, min and max iterations
     flags: vec4<u32>,    // 1 when pressure is implicit (forces leave it out), DFSPH warm start, 0, 0
+    walls: vec4<f32>,    // wall-friction viscosity, wall weight κ, floor increment ρ0|g|s/2, grain contact
+    grains: vec4<f32>,   // grains: Shepard fill norm, buoyancy ρ/ρs, relaxation time τp, bed friction
+    erosion: vec4<f32>,  // spacing, ρ0·C_f, suspended fraction, rest time to deposit
+    transport: vec4<f32>, // capacity K_c, settling speed w_s, deposition speed, contact distance
+    erosion_flags: vec4<u32>, // model (0 none, 1 shear_threshold, 2 sediment_transport), stress (0 velocity, 1 traction), deposit on walls, 0
 }
 
 @group(0) @binding(0) var<uniform> P: Params;
@@ -33,4 +38,9 @@ fn in_grid(c: vec3<i32>) -> bool {
 // Phases as stored: 0 fluid, 1 solid, 2 sediment, 3 boundary.
 fn is_dynamic(phase: u32) -> bool {
     return phase == 0u || phase == 2u;
+}
+
+// Walls and solids: they do not move and hold the fluid back.
+fn is_static(phase: u32) -> bool {
+    return phase == 1u || phase == 3u;
 }

@@ -1,7 +1,9 @@
-// Accelerations of moving particles: pressure (symmetric Müller eq. 10 or the
+// Accelerations of fluid particles: pressure (symmetric Müller eq. 10 or the
 // momentum-conserving form), viscosity (eq. 14), Monaghan's artificial viscosity, Müller's
-// colour-field surface tension (eqs. 15–19), Akinci boundary pressure and friction from
-// static particles, gravity.
+// colour-field surface tension (eqs. 15–19), Akinci boundary pressure (with a floor's
+// hydrostatic increment, kept as its pressure) and friction from static particles, gravity
+// (`solver/forces.rs` on the CPU). Sediment grains are outside these sums and get their
+// accelerations from `grains.wgsl`.
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> phase: array<u32>;
@@ -17,7 +19,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= P.counts.x) {
         return;
     }
-    if (!is_dynamic(phase[i])) {
+    if (phase[i] != 0u) {
         acc[i] = vec4<f32>(0.0);
         return;
     }
@@ -25,7 +27,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let h2 = h * h;
     let rest = P.fluid.y;
     let mu = P.fluid.z;
-    let friction = P.fluid.w;
+    let wall_mu = P.walls.x;
     let momentum = P.counts.z == 1u;
     // An implicit solver (DFSPH) applies pressure itself: here only the other forces.
     let explicit_pressure = P.flags.x == 0u;
@@ -59,7 +61,11 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             let grad = pressure_grad_w(d, h);
             let lap = viscosity_laplacian_w(r, h);
             let vj = vel[j].xyz;
-            if (is_dynamic(phase[j])) {
+            let phase_j = phase[j];
+            if (phase_j == 2u) {
+                continue;
+            }
+            if (phase_j == 0u) {
                 let rpj = rho_p[j];
                 if (explicit_pressure && momentum) {
                     a = a - pj.w * (pi_term + rpj.y / (rpj.x * rpj.x)) * grad;
@@ -81,12 +87,17 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                 }
             } else {
                 // Static particle of (calibrated) mass ψ: Akinci 2012's boundary
-                // pressure, the gradient of the wall's share of the density, and
-                // wall friction.
+                // pressure, the gradient of the wall's share of the density (a floor adds
+                // its hydrostatic increment, its rho_p.y), and wall friction through the
+                // wall's own volume (the calibrated weight κ is a pressure correction).
                 if (explicit_pressure) {
-                    a = a - pj.w * pi_term * grad;
+                    a = a - pj.w * ((rpi.y + rho_p[j].y) / (rpi.x * rpi.x)) * grad;
                 }
-                a = a + friction * mu * pj.w * (vj - vi) / (rest * rpi.x) * lap;
+                var volume_j = pj.w;
+                if (phase_j == 3u) {
+                    volume_j = pj.w / P.walls.y;
+                }
+                a = a + wall_mu * volume_j * (vj - vi) / (rest * rpi.x) * lap;
             }
         }
     }

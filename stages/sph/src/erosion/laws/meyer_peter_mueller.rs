@@ -154,6 +154,20 @@ impl spherode_core::ErosionLaw for MeyerPeterMueller {
     fn rates(&self, shear: &[f32], rate: &mut [f32]) {
         super::fill_rates(shear, rate, |tau| self.rate(tau));
     }
+
+    fn wgsl(&self) -> Option<String> {
+        let f = super::wgsl_f32;
+        Some(format!(
+            "fn erosion_rate(tau: f32) -> f32 {{\n    \
+                 let excess = tau / {} - {};\n    \
+                 if (excess > 0.0) {{ return {} * pow(excess, {}); }}\n    \
+                 return 0.0;\n}}\n",
+            f(self.stress_scale),
+            f(self.theta_c),
+            f(self.rate_scale),
+            f(self.params.exponent),
+        ))
+    }
 }
 
 #[cfg(test)]

@@ -115,6 +115,13 @@ pub(crate) fn fill_rates(shear: &[f32], rate: &mut [f32], law: impl Fn(f32) -> f
         .for_each(|(e, &tau)| *e = law(tau));
 }
 
+/// `x` as a WGSL f32 literal that parses back to exactly `x` (the shortest decimal that
+/// round-trips, with the `f` suffix so it is read as an f32, never rounded twice), so a law's
+/// device copy computes with the very constants its host copy does.
+pub fn wgsl_f32(x: f32) -> String {
+    format!("{x:?}f")
+}
+
 /// Refuses a number that is not finite and positive, naming the law and key.
 pub(crate) fn positive(law: &str, key: &str, v: f32) -> Result<()> {
     if v.is_finite() && v > 0.0 {

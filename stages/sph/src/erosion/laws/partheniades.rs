@@ -71,6 +71,16 @@ impl ErosionLaw for Partheniades {
     fn rates(&self, shear: &[f32], rate: &mut [f32]) {
         super::fill_rates(shear, rate, |tau| self.rate(tau));
     }
+
+    fn wgsl(&self) -> Option<String> {
+        let (f, q) = (super::wgsl_f32, &self.params);
+        Some(format!(
+            "fn erosion_rate(tau: f32) -> f32 {{\n    \
+                 return max({} * (tau / {} - 1.0), 0.0);\n}}\n",
+            f(q.erosion_rate),
+            f(q.critical_stress),
+        ))
+    }
 }
 
 #[cfg(test)]
