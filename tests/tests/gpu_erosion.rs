@@ -54,6 +54,22 @@ fn channel(kind: &str, params: &str) -> Pipeline {
     p
 }
 
+/// The channel with the main demo's solver settings (`pipelines/spot_erosion.ron`):
+/// Müller's kernels, Tait, leapfrog, wall friction.
+fn demo_channel(kind: &str, params: &str) -> Pipeline {
+    let mut p = channel(kind, params);
+    let k = &mut p.sph.kernels;
+    k.density = "poly6".into();
+    k.pressure = "spiky".into();
+    k.viscosity = "viscosity".into();
+    k.surface_tension = "poly6".into();
+    p.sph.eos = StageSpec::named("tait");
+    p.sph.integrator = StageSpec::named("leapfrog");
+    p.sph.boundary.friction = 0.1;
+    p.sph.xsph = 0.3;
+    p
+}
+
 /// The channel's bed: 20 × 2 × 4 particles on the floor lattice.
 fn bed() -> PointCloud {
     let mut positions = Vec::new();
@@ -183,9 +199,14 @@ fn sediment_transport_carries_eroded_mass_on_the_gpu_as_on_the_cpu() {
     if !gpu_or_skip("sediment_transport on wgpu") {
         return;
     }
-    for solver in ["wcsph", "dfsph"] {
-        let mut p = channel("sediment_transport", "(suspended_fraction: 0.5)");
-        p.sph.pressure_solver = StageSpec::named(solver);
+    for solver in ["wcsph", "dfsph", "the demo's"] {
+        let mut p = match solver {
+            "the demo's" => demo_channel("sediment_transport", "()"),
+            _ => channel("sediment_transport", "(suspended_fraction: 0.5)"),
+        };
+        if solver == "dfsph" {
+            p.sph.pressure_solver = StageSpec::named(solver);
+        }
         let (c, g, _) = both(&p, &[bed()], 0.1);
         assert!(c.carried > 0.0, "{solver}: the CPU's water carries nothing");
         close(
