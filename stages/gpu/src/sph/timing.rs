@@ -15,7 +15,8 @@ pub const GRID: u32 = 2;
 pub const DENSITY: u32 = 3;
 /// End of the forces.
 pub const FORCES: u32 = 4;
-/// End of the step (the integrator's last part and the reductions).
+/// End of the step (the integrator's last part, erosion and the reductions: on the GPU
+/// erosion counts as integration).
 pub const END: u32 = 5;
 const MARKS: u32 = 6;
 
