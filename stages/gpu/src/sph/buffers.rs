@@ -103,14 +103,7 @@ impl Buffers {
                     usage: STORAGE,
                 })
             };
-            let zeroed = |label: &str, size: usize| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size: size.max(16) as u64,
-                    usage: STORAGE,
-                    mapped_at_creation: false,
-                })
-            };
+            let zeroed = |label: &str, size: usize| zeroed(d, label, size);
             Buffers {
                 pos: init("pos", bytemuck::cast_slice(&pos)),
                 vel: init("vel", bytemuck::cast_slice(&vel)),
@@ -130,17 +123,32 @@ impl Buffers {
                 eos_table: init("eos_table", bytemuck::cast_slice(eos_table)),
                 partials: zeroed("step partials", n.div_ceil(256).max(1) * 16),
                 figures: zeroed("step figures", 16),
-                figures_staging: d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("step figures (read back)"),
-                    size: 16,
-                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                    mapped_at_creation: false,
-                }),
+                figures_staging: readable(d, "step figures (read back)", 16),
                 dfsph,
                 erosion,
             }
         })
     }
+}
+
+/// A zeroed storage buffer of `size` bytes (at least 16, so an unused array still binds).
+pub(super) fn zeroed(d: &wgpu::Device, label: &str, size: usize) -> wgpu::Buffer {
+    d.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: size.max(16) as u64,
+        usage: STORAGE,
+        mapped_at_creation: false,
+    })
+}
+
+/// A host-readable buffer of `size` bytes that a step's figures are copied into.
+pub(super) fn readable(d: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    d.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    })
 }
 
 /// Copies `buffers` back to the host in one submission and one wait.

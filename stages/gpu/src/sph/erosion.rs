@@ -18,7 +18,7 @@
 //! particle and given to others in the same step, so total mass changes only by f32
 //! round-off, as on the CPU.
 
-use super::buffers::STORAGE;
+use super::buffers::{readable, zeroed, STORAGE};
 use super::passes::{build, Pass};
 use super::shader::KernelSources;
 use crate::{checked, GpuContext};
@@ -144,14 +144,7 @@ impl ErosionBuffers {
             })
             .collect();
         checked(ctx, "erosion buffers", |d| {
-            let zeroed = |label: &str, size: usize| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size: size.max(16) as u64,
-                    usage: STORAGE,
-                    mapped_at_creation: false,
-                })
-            };
+            let zeroed = |label: &str, size: usize| zeroed(d, label, size);
             ErosionBuffers {
                 state: d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some("erosion state"),
@@ -162,12 +155,7 @@ impl ErosionBuffers {
                 gain: zeroed("erosion gain", n * 4),
                 partials: zeroed("erosion partials", n.div_ceil(256).max(1) * 16),
                 figures: zeroed("erosion figures", 16),
-                figures_staging: d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("erosion figures (read back)"),
-                    size: 16,
-                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                    mapped_at_creation: false,
-                }),
+                figures_staging: readable(d, "erosion figures (read back)", 16),
             }
         })
     }
