@@ -7,13 +7,16 @@
 #      particles, DFSPH on the GPU: wall seconds per simulated second, the figure the
 #      issue's target is in;
 #   3. one GPU step at 10M fluid particles (or, on a device too small, the limit that stops
-#      it and how many particles fit).
-# Every line is `spherode bench sph`'s own output. It runs in well under 10 minutes on an
-# H100 machine (16 cores): the build takes most of it.
+#      it and how many particles fit);
+#   4. the main demo (pipelines/spot_erosion.ron, erosion on the device) at its full
+#      resolution (~100k water, ~17k solid), 0.5 s simulated, on the GPU: its summary.
+# Every line is spherode's own output (`bench sph`, then the run's JSON summary). It runs
+# in well under 10 minutes on an H100 machine (16 cores): the build takes most of it.
 #
 #   scripts/gpu_bench.sh            # everything
 #   GPU_BENCH_STEPS=10 scripts/gpu_bench.sh
-#   GPU_BENCH_SIZES=8192 GPU_BENCH_LARGE=32768 GPU_BENCH_HUGE=65536 scripts/gpu_bench.sh
+#   GPU_BENCH_SIZES=8192 GPU_BENCH_LARGE=32768 GPU_BENCH_HUGE=65536 GPU_BENCH_DEMO_SPACING=0.02 \
+#     scripts/gpu_bench.sh
 #                                   # the same runs, small enough for a software adapter
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -44,3 +47,10 @@ echo "== 3. one step at $huge fluid particles on the GPU"
 if ! "$bin" bench sph --backend wgpu --pressure-solver wcsph --particles "$huge" --steps 1 --warmup 1; then
   echo "(refused by this device: see the line above)"
 fi
+
+echo "== 4. the erosion demo at full resolution, 0.5 s simulated, on the GPU"
+demo="${GPU_BENCH_DEMO_SPACING:-0.00625}"
+out="$(mktemp -d)"
+"$bin" run pipelines/spot_erosion.ron --out "$out" --force -q --json \
+  --set "scene.spacing=$demo" --set run.duration=0.5 --set 'sph.backend="wgpu"' \
+  --set render=None --set export.ply=false
