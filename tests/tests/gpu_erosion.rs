@@ -103,6 +103,8 @@ struct Outcome {
     carried: f64,
     /// Total mass at the start and at the end (kg, `Particles::total_mass`).
     mass: (f64, f64),
+    /// Milliseconds the steps reported for erosion.
+    erosion_ms: f64,
 }
 
 fn erodible(w: &World) -> f64 {
@@ -116,11 +118,12 @@ fn erodible(w: &World) -> f64 {
 /// Runs `p` from `start` on `solver` for `t` simulated seconds.
 fn run(solver: &mut dyn Solver, start: &World, t: f64) -> (Outcome, World) {
     let mut w = start.clone();
-    let (mut eroded, mut deposited) = (0.0, 0.0);
+    let (mut eroded, mut deposited, mut erosion_ms) = (0.0, 0.0, 0.0);
     while w.time < t {
         let s = solver.step(&mut w).unwrap_or_else(|e| panic!("{e}"));
         eroded += s.eroded_mass;
         deposited += s.deposited_mass;
+        erosion_ms += s.times.erosion;
     }
     solver.sync(&mut w).unwrap();
     let p = &w.particles;
@@ -136,6 +139,7 @@ fn run(solver: &mut dyn Solver, start: &World, t: f64) -> (Outcome, World) {
         solids: p.count(Phase::Solid),
         carried,
         mass: (start.particles.total_mass(), p.total_mass()),
+        erosion_ms,
     };
     (outcome, w)
 }
@@ -191,6 +195,11 @@ fn shear_threshold_wears_the_bed_on_the_gpu_as_on_the_cpu() {
         // Detaching moves no mass: the device's masses are the start's, bit for bit.
         assert_eq!(g.mass.0, g.mass.1, "{stress}: total mass on the GPU");
         close(&format!("{stress}: eroded"), c.eroded, g.eroded, 0.15);
+        // Erosion is timed apart on the device too, where it has timestamp queries.
+        assert!(c.erosion_ms > 0.0, "{stress}: no erosion time on the CPU");
+        if spherode_gpu::context().is_ok_and(|ctx| ctx.has_timestamps()) {
+            assert!(g.erosion_ms > 0.0, "{stress}: no erosion time on the GPU");
+        }
     }
 }
 

@@ -314,6 +314,9 @@ impl Passes {
             Some(d) => d.keep(&b.pos, &b.vel).into(),
             None => Vec::new(),
         };
+        // Erosion's passes end the step's own; the reductions follow.
+        let reduce_at = passes.len();
+        let eroding_at = reduce_at - self.erosion.as_ref().map_or(0, |e| e.step.len());
         passes.extend([&self.reduce, &self.reduce_final]);
         let mut stamps: Vec<Stamps> = vec![(None, None); passes.len()];
         stamps[0].0 = Some(timing::START);
@@ -329,6 +332,12 @@ impl Passes {
             stamps[at].1 = Some(mark);
         }
         stamps[passes.len() - 1].1 = Some(timing::END);
+        // Erosion runs from the end of the pass before it (a mark of its own, or the one that
+        // pass already ends with) to the start of the reductions.
+        let eroding = self.erosion.as_ref().map(|_| {
+            stamps[reduce_at].0 = Some(timing::ERODED);
+            *stamps[eroding_at - 1].1.get_or_insert(timing::ERODING)
+        });
         let mut copies = vec![(&b.figures, &b.figures_staging)];
         let mut staging = vec![&b.figures_staging];
         if let Some(d) = &b.dfsph {
@@ -361,7 +370,7 @@ impl Passes {
             None => None,
         };
         let times = match &self.timing {
-            Some(t) => t.phases(&bytes[marks_at], self.dfsph.is_some())?,
+            Some(t) => t.phases(&bytes[marks_at], self.dfsph.is_some(), eroding)?,
             None => None,
         };
         Ok(StepResult {

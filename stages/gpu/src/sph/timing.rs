@@ -1,6 +1,7 @@
 //! Phase times of a GPU step from timestamp queries, where the adapter has them: the step's
 //! passes write six marks (its start, and the ends of the integrator's first part, the grid,
-//! density, forces and the step), resolved and read back with the step's figures.
+//! density, forces and the step), and two more around erosion where the pipeline erodes,
+//! resolved and read back with the step's figures.
 
 use crate::{checked, GpuContext};
 use spherode_core::{Error, PhaseTimes, Result};
@@ -15,10 +16,20 @@ pub const GRID: u32 = 2;
 pub const DENSITY: u32 = 3;
 /// End of the forces.
 pub const FORCES: u32 = 4;
-/// End of the step (the integrator's last part, erosion and the reductions: on the GPU
-/// erosion counts as integration).
-pub const END: u32 = 5;
-const MARKS: u32 = 6;
+/// Where the pipeline erodes: the end of the pass before the step's erosion (unless that
+/// pass already ends with a mark of its own) and the start of the reductions after it, so
+/// erosion is timed apart as on the CPU.
+pub const ERODING: u32 = 5;
+/// See [`ERODING`].
+pub const ERODED: u32 = 6;
+/// End of the step (the integrator's last part, erosion and the reductions).
+pub const END: u32 = 7;
+/// Marks are numbered in the order a step writes them: a pass with a begin and an end
+/// mark may reset the queries numbered between them when it starts (wgpu on Vulkan does),
+/// which would erase a mark an earlier pass wrote there.
+const MARKS: u32 = 8;
+/// The marks every step writes.
+const EVERY_STEP: [u32; 6] = [START, INTEGRATED, GRID, DENSITY, FORCES, END];
 
 /// The query set and the buffers its marks go through.
 pub struct Timing {
@@ -88,33 +99,45 @@ impl Timing {
     /// `None` when they do not run forward (a clock that wrapped or an adapter that writes
     /// zeros). An `implicit` (DFSPH) step sets its marks in its own order: the ends of the
     /// forces, the solves and drift, the grid and the densities with their factors; the
-    /// solves count as integration, as on the CPU.
+    /// solves count as integration, as on the CPU. A step that erodes has its erosion timed
+    /// apart: from the mark `eroding` names (the end of the pass before it) to [`ERODED`].
     ///
     /// [`staging`]: Self::staging
-    pub fn phases(&self, bytes: &[u8], implicit: bool) -> Result<Option<PhaseTimes>> {
+    pub fn phases(
+        &self,
+        bytes: &[u8],
+        implicit: bool,
+        eroding: Option<u32>,
+    ) -> Result<Option<PhaseTimes>> {
         let marks: [u64; MARKS as usize] =
             bytemuck::try_pod_read_unaligned(bytes.get(..MARKS as usize * 8).unwrap_or(&[]))
                 .map_err(|e| Error::Gpu(format!("SPH timestamps: {e}")))?;
-        if marks.windows(2).any(|w| w[1] < w[0]) || marks[END as usize] == marks[0] {
+        let m = |k: u32| marks[k as usize];
+        let backwards = EVERY_STEP.windows(2).any(|w| m(w[1]) < m(w[0]));
+        let erosion_out_of_order = eroding.is_some_and(|from| {
+            !(m(FORCES) <= m(from) && m(from) <= m(ERODED) && m(ERODED) <= m(END))
+        });
+        if backwards || erosion_out_of_order || m(END) == m(START) {
             return Ok(None);
         }
-        let ms =
-            |a: u32, b: u32| (marks[b as usize] - marks[a as usize]) as f64 * self.period_ns * 1e-6;
+        let ms = |a: u32, b: u32| (m(b) - m(a)) as f64 * self.period_ns * 1e-6;
+        // Erosion runs inside the step's last stretch, which otherwise counts as integration.
+        let erosion = eroding.map_or(0.0, |from| ms(from, ERODED));
         if implicit {
             return Ok(Some(PhaseTimes {
                 forces: ms(START, INTEGRATED),
                 neighbors: ms(GRID, DENSITY),
                 density: ms(DENSITY, FORCES),
-                integrate: ms(INTEGRATED, GRID) + ms(FORCES, END),
-                ..PhaseTimes::default()
+                integrate: ms(INTEGRATED, GRID) + ms(FORCES, END) - erosion,
+                erosion,
             }));
         }
         Ok(Some(PhaseTimes {
             neighbors: ms(INTEGRATED, GRID),
             density: ms(GRID, DENSITY),
             forces: ms(DENSITY, FORCES),
-            integrate: ms(START, INTEGRATED) + ms(FORCES, END),
-            ..PhaseTimes::default()
+            integrate: ms(START, INTEGRATED) + ms(FORCES, END) - erosion,
+            erosion,
         }))
     }
 }
