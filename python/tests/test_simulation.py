@@ -130,3 +130,30 @@ def test_gil_is_released_while_stepping(dam_break):
     stop.set()
     t.join()
     assert len(ticks) > 5
+
+
+def test_an_eroding_run_on_the_gpu_from_python():
+    """The demo's erosion on the wgpu backend, driven from Python: water thrown at Spot
+    wears her at once, and the mass she loses stays in the tank."""
+    from conftest import REPO
+
+    p = spherode.Pipeline.load(REPO / "pipelines" / "spot_erosion.ron").with_set([
+        "scene.spacing=0.03",
+        "scene.fluid[0].min=(0.4, 0.0, 0.0)",
+        "scene.fluid[0].max=(0.55, 0.2, 0.3)",
+        "scene.fluid[0].velocity=(3.0, 0.0, 0.0)",
+        'sph.backend="wgpu"',
+    ])
+    try:
+        sim = spherode.Simulation(p)
+    except spherode.SpherodeError as e:
+        if "adapter" in str(e) and not os.environ.get("SPHERODE_REQUIRE_GPU"):
+            pytest.skip(f"no GPU adapter: {e}")
+        raise
+    m0 = sim.metrics["total_mass"]
+    sim.step(40)
+    m = sim.metrics
+    assert m["eroded_mass_fraction"] > 0.0, m
+    assert m["total_mass"] == pytest.approx(m0, rel=1e-5)
+    parts = sim.particles
+    assert int((parts["phase"] == 1).sum()) == sim.counts["solid"] > 0
