@@ -232,8 +232,8 @@ fn wgpu_and_cpu_agree_with_artificial_viscosity_xsph_every_integrator_clamp_wall
 }
 
 /// The CPU's clamp-box test (`stages/sph/tests/integrator_walls.rs`) on the GPU: water held
-/// by clamp walls alone, settled first, under each integrator: no scheme pumps energy at the
-/// walls (every one stays below 0.5 m/s and within 1.5× the leapfrog's speed over 0.5 s).
+/// by clamp walls alone (mirrors, as on the CPU), a jittered block settled for a second
+/// first, under each integrator: it stays at rest (below 0.1 m/s over 0.5 s).
 #[test]
 fn a_clamp_box_stays_at_rest_on_the_gpu_under_every_integrator() {
     let adapter = spherode_gpu::context().err().map(|e| e.to_string());
@@ -250,10 +250,11 @@ fn a_clamp_box_stays_at_rest_on_the_gpu_under_every_integrator() {
         p.scene.fluid = vec![spherode_core::pipeline::FluidBlock {
             min: glam::Vec3::ZERO,
             max: glam::Vec3::new(0.05, 0.1, 0.04),
+            jitter: 0.1,
             ..Default::default()
         }];
         p.sph.boundary.kind = spherode_core::pipeline::BoundaryKind::Clamp;
-        p.scene.settle = 0.3;
+        p.scene.settle = 1.0;
         p.sph.integrator = spherode_core::pipeline::StageSpec::named(integrator);
         let setup = SphSetup::resolve(&p, &reg).unwrap();
         let mut world = build_world(&setup, &[]).unwrap();
@@ -262,21 +263,13 @@ fn a_clamp_box_stays_at_rest_on_the_gpu_under_every_integrator() {
         let mut gpu = WgpuSolver::new(setup, &world).expect("wgpu solver");
         let mut vmax = 0.0f32;
         while world.time < 0.5 {
-            for _ in 0..50 {
-                gpu.step(&mut world).expect("step");
-            }
-            gpu.sync(&mut world).expect("sync");
-            vmax = vmax.max(world.particles.max_speed());
+            vmax = vmax.max(gpu.step(&mut world).expect("step").max_speed);
         }
         eprintln!("clamp box on the GPU, {integrator}: max speed {vmax:.4} m/s");
         speeds.push((integrator, vmax));
     }
-    let leapfrog = speeds[1].1;
     for (integrator, vmax) in speeds {
-        assert!(
-            vmax < 0.5 && vmax < 1.5 * leapfrog,
-            "{integrator}: {vmax} m/s"
-        );
+        assert!(vmax < 0.1, "{integrator}: {vmax} m/s");
     }
 }
 

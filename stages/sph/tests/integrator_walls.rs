@@ -1,6 +1,6 @@
-//! Every integrator honours the clamp walls: water in a clamp box stays near rest
-//! (velocity Verlet once overwrote the velocities the walls had reflected, and a clamp box of
-//! 200 particles reached 32 m/s).
+//! Every integrator honours the clamp walls: water in a clamp box stays at rest (velocity
+//! Verlet once overwrote the velocities the walls had reflected, and a clamp box of 200
+//! particles reached 32 m/s).
 
 mod common;
 
@@ -12,15 +12,18 @@ fn clamp_box(integrator: &str) -> Pipeline {
     let mut p = Pipeline::default();
     p.scene.spacing = 0.01;
     p.scene.domain = Aabb::new(Vec3::ZERO, Vec3::new(0.05, 0.12, 0.04));
+    // A jittered block settled for a second: a cubic lattice is an equilibrium of SPH but an
+    // unstable one (at rest, its undamped motion grows from 1e-4 to 0.1 m/s within 0.4 s
+    // as the particles leave it), while the disordered packing the damped settle finds is a
+    // stable one.
     p.scene.fluid = vec![FluidBlock {
         min: Vec3::ZERO,
         max: Vec3::new(0.05, 0.1, 0.04),
+        jitter: 0.1,
         ..Default::default()
     }];
     p.sph.boundary.kind = BoundaryKind::Clamp;
-    // Clamp walls add no density: the column first sinks onto the floor. Settle that away,
-    // so what is left to see is whether each integrator keeps the reflections.
-    p.scene.settle = 0.3;
+    p.scene.settle = 1.0;
     p.sph.integrator = StageSpec::named(integrator);
     p
 }
@@ -40,14 +43,9 @@ fn every_integrator_keeps_a_clamp_box_at_rest() {
         println!("{integrator}: max speed {vmax:.4} m/s");
         speeds.push((integrator, vmax));
     }
-    // Clamp walls add no density, so fluid against them never quite rests (measured
-    // 0.34–0.39 m/s for all three); what must hold is that no scheme pumps energy at the
-    // walls: every scheme stays in the leapfrog's range.
-    let leapfrog = speeds[1].1;
+    // The clamp faces are mirrors (`solver/mirror.rs`), so the water beside them has its
+    // full density and rests there.
     for (integrator, vmax) in speeds {
-        assert!(
-            vmax < 0.5 && vmax < 1.5 * leapfrog,
-            "{integrator}: {vmax} m/s"
-        );
+        assert!(vmax < 0.1, "{integrator}: {vmax} m/s");
     }
 }

@@ -151,7 +151,11 @@ impl WgpuSolver {
             flags: [
                 u32::from(dfsph.is_some()),
                 u32::from(dfsph.is_some_and(|d| d.warm_start)),
-                0,
+                // Clamp faces as mirrors, as the CPU has them (`solver/mirror.rs`).
+                u32::from(
+                    sph.boundary.kind == spherode_core::pipeline::BoundaryKind::Clamp
+                        && !setup.pressure_solver.implicit(),
+                ),
                 0,
             ],
             walls: [

@@ -34,7 +34,8 @@ pub struct Params {
     /// mean-error bounds, and the least and most iterations of each.
     pub dfsph: [f32; 4],
     /// 1 when an implicit solver owns pressure (the forces pass leaves it out), 1 when DFSPH
-    /// starts from last step's stiffness, unused, unused.
+    /// starts from last step's stiffness, 1 when the clamp faces are mirrors
+    /// (`shaders/mirror.wgsl`), unused.
     pub flags: [u32; 4],
     /// The walls as the CPU's `wall_accel` has them: wall-friction viscosity, the calibrated
     /// wall weight κ, the floor's hydrostatic increment ρ0|g|s/2, the grains' contact

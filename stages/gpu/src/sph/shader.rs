@@ -108,10 +108,10 @@ impl KernelSources {
         let neighbours = include_str!("shaders/neighbours.wgsl");
         let erosion = include_str!("shaders/erosion_common.wgsl");
         let figures = include_str!("shaders/erosion_figures.wgsl");
-        let kernels = if matches!(
-            base,
-            "density" | "forces" | "xsph" | "grains" | "psi_target"
-        ) {
+        let kernels = if matches!(base, "density" | "forces") {
+            let mirror = include_str!("shaders/mirror.wgsl");
+            format!("{}\n{neighbours}\n{mirror}", self.wgsl)
+        } else if matches!(base, "xsph" | "grains" | "psi_target") {
             format!("{}\n{neighbours}", self.wgsl)
         } else if base == "erosion_load" {
             format!("{}\n{neighbours}\n{erosion}\n{}", self.wgsl, self.law)

@@ -52,6 +52,9 @@ pub(crate) struct Config {
     pub traction: bool,
     /// How sediment grains move through the water.
     pub grains: super::grains::GrainConfig,
+    /// Clamp walls as mirrors (see [`super::mirror`]): the clamp wall model under an explicit
+    /// pressure solver, whose forces the images enter; `None` otherwise.
+    pub mirrors: Option<super::mirror::Mirrors>,
 }
 
 impl Config {
@@ -86,6 +89,8 @@ impl Config {
                 law: setup.grains,
                 fill_norm: setup.grain_fill_norm(),
             },
+            mirrors: (b.kind == BoundaryKind::Clamp && !setup.pressure_solver.implicit())
+                .then(|| super::mirror::Mirrors::new(&p.scene.domain, b.open_top, setup.h)),
         }
     }
 }

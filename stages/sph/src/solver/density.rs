@@ -6,6 +6,7 @@
 //! these sums (see `grains`): they get ρ0 and no pressure.
 
 use super::config::Config;
+use super::mirror::for_each_image;
 use crate::kernels::SphKernel;
 use rayon::prelude::*;
 use spherode_core::{EquationOfState, Neighborhoods, Particles};
@@ -67,6 +68,18 @@ pub(crate) fn density_pass<D: SphKernel>(
                     spherode_core::Phase::Fluid => fluid += w,
                     spherode_core::Phase::Sediment => {}
                     _ => wall += psi[j] * w,
+                }
+            }
+            // Clamp faces as mirrors: the images of the fluid neighbours.
+            if let Some(near) = cfg.mirrors.and_then(|m| m.near(xi)) {
+                for &j in nb.of(i) {
+                    let j = j as usize;
+                    if phase[j] == spherode_core::Phase::Fluid {
+                        for_each_image(&near, pos[j], glam::Vec3A::ZERO, |xm, _| {
+                            let r2 = (xi - xm).length_squared();
+                            fluid += k.w(r2.sqrt(), r2);
+                        });
+                    }
                 }
             }
             *rho = mass[i] * fluid + wall;

@@ -7,6 +7,7 @@
 
 use super::config::Config;
 use super::density::Aux;
+use super::mirror::for_each_image;
 use crate::kernels::SphKernel;
 use glam::Vec3A;
 use rayon::prelude::*;
@@ -94,6 +95,28 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
             let mut n = Vec3A::ZERO;
             let mut lap_c = 0.0f32;
             let mut wall = false;
+            // One fluid neighbour j (or its image) at offset d = x_i − x_j moving at vj.
+            let mut fluid_pair = |d: Vec3A, r: f32, vj: Vec3A, j: usize| {
+                let (mj, aj) = (mass[j], aux[j]);
+                let g = kp.grad(d, r);
+                match cfg.form {
+                    PressureForm::Momentum => a_p -= g * ((vi2p + aj.vol2p) * inv_mi),
+                    PressureForm::Symmetric => a_p -= g * (aj.vol * (pi + pres[j]) / (2.0 * ri)),
+                }
+                let vol_j = aj.vol;
+                let dv = vj - vi;
+                a_v += dv * (vol_j * kv.lap(r));
+                if cfg.alpha > 0.0 {
+                    let vr = -dv.dot(d);
+                    if vr < 0.0 {
+                        let mu_ij = ls * vr / (r * r + 0.01 * ls * ls);
+                        let pi_ij = -cfg.alpha * cfg.c * mu_ij / (0.5 * (ri + rho[j]));
+                        a_art -= g * (mj * pi_ij);
+                    }
+                }
+                n += ks.grad(d, r) * vol_j;
+                lap_c += ks.lap(r) * vol_j;
+            };
             for &j in nb.of(i) {
                 let j = j as usize;
                 let d = xi - pos[j];
@@ -107,25 +130,23 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                     a_w += wall_accel(kp, kv, cfg, d, r, psi[j], wall_j, pres[j], pi, ri, vi);
                     continue;
                 }
-                let (mj, aj) = (mass[j], aux[j]);
-                let g = kp.grad(d, r);
-                match cfg.form {
-                    PressureForm::Momentum => a_p -= g * ((vi2p + aj.vol2p) * inv_mi),
-                    PressureForm::Symmetric => a_p -= g * (aj.vol * (pi + pres[j]) / (2.0 * ri)),
-                }
-                let vol_j = aj.vol;
-                let dv = vel[j] - vi;
-                a_v += dv * (vol_j * kv.lap(r));
-                if cfg.alpha > 0.0 {
-                    let vr = -dv.dot(d);
-                    if vr < 0.0 {
-                        let mu_ij = ls * vr / (r * r + 0.01 * ls * ls);
-                        let pi_ij = -cfg.alpha * cfg.c * mu_ij / (0.5 * (ri + rho[j]));
-                        a_art -= g * (mj * pi_ij);
+                fluid_pair(d, r, vel[j], j);
+            }
+            // Clamp faces as mirrors: the images of the fluid neighbours push and drag as
+            // the neighbours do.
+            if let Some(near) = cfg.mirrors.and_then(|m| m.near(xi)) {
+                for &j in nb.of(i) {
+                    let j = j as usize;
+                    if phase[j] == Phase::Fluid {
+                        for_each_image(&near, pos[j], vel[j], |xm, vm| {
+                            let d = xi - xm;
+                            let r = d.length();
+                            if r > 0.0 && r < cfg.h {
+                                fluid_pair(d, r, vm, j);
+                            }
+                        });
                     }
                 }
-                n += ks.grad(d, r) * vol_j;
-                lap_c += ks.lap(r) * vol_j;
             }
             let mut a = a_p + a_v * (cfg.mu / ri) + a_art + a_w + cfg.gravity;
             let nl = n.length();

@@ -13,6 +13,7 @@ mod dfsph;
 mod engine;
 mod forces;
 mod grains;
+mod mirror;
 mod plugin_pressure;
 mod settle;
 mod timestep;

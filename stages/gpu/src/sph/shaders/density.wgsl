@@ -61,6 +61,28 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             }
         }
     }
+    // Clamp faces as mirrors: the images of the fluid neighbours.
+    let near = near_faces(xi);
+    if (near.mask != 0u) {
+        for (var c = 0u; c < 27u; c = c + 1u) {
+            let slots = cell_slots(ci, c);
+            for (var k = slots.x; k < slots.y; k = k + 1u) {
+                let j = sorted[k];
+                if (phase[j] != 0u) {
+                    continue;
+                }
+                for (var sub = 1u; sub < 8u; sub = sub + 1u) {
+                    if (is_image(near, sub)) {
+                        let d = xi - image_of(pos[j].xyz, near, sub);
+                        let r2 = dot(d, d);
+                        if (r2 < h2) {
+                            fluid = fluid + density_w(sqrt(r2), h);
+                        }
+                    }
+                }
+            }
+        }
+    }
     let rho = pos[i].w * fluid + wall;
     rho_p[i] = vec2<f32>(rho, eos_pressure(rho));
 }

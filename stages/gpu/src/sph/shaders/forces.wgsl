@@ -13,6 +13,43 @@
 @group(0) @binding(7) var<storage, read> rho_p: array<vec2<f32>>;
 @group(0) @binding(8) var<storage, read_write> acc: array<vec4<f32>>;
 
+// What fluid neighbour j (or its image) at offset d = x_i − x_j, distance r, moving at vj,
+// adds to fluid particle i's acceleration and colour field.
+struct Pair {
+    a: vec3<f32>,
+    n: vec3<f32>,
+    lap_c: f32,
+}
+
+fn fluid_pair(d: vec3<f32>, r: f32, vi: vec3<f32>, vj: vec3<f32>, j: u32, rpi: vec2<f32>) -> Pair {
+    let h = P.fluid.x;
+    let grad = pressure_grad_w(d, h);
+    let lap = viscosity_laplacian_w(r, h);
+    let pj = pos[j];
+    let rpj = rho_p[j];
+    var a = vec3<f32>(0.0);
+    // An implicit solver (DFSPH) applies pressure itself: here only the other forces.
+    if (P.flags.x == 0u && P.counts.z == 1u) {
+        a = a - pj.w * (rpi.y / (rpi.x * rpi.x) + rpj.y / (rpj.x * rpj.x)) * grad;
+    } else if (P.flags.x == 0u) {
+        a = a - pj.w * (rpi.y + rpj.y) / (2.0 * rpj.x * rpi.x) * grad;
+    }
+    a = a + P.fluid.z * pj.w * (vj - vi) / (rpj.x * rpi.x) * lap;
+    let alpha = P.extra.x;
+    if (alpha > 0.0) {
+        // Monaghan 1992, on approaching pairs only (as on the CPU).
+        let vr = dot(vi - vj, d);
+        if (vr < 0.0) {
+            let ls = 0.5 * h;
+            let mu_ij = ls * vr / (r * r + 0.01 * ls * ls);
+            let pi_ij = -alpha * P.extra.y * mu_ij / (0.5 * (rpi.x + rpj.x));
+            a = a - grad * (pj.w * pi_ij);
+        }
+    }
+    let vol_j = pj.w / rpj.x;
+    return Pair(a, tension_grad_w(d, h) * vol_j, tension_laplacian_w(r, h) * vol_j);
+}
+
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
@@ -26,18 +63,12 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let h = P.fluid.x;
     let h2 = h * h;
     let rest = P.fluid.y;
-    let mu = P.fluid.z;
     let wall_mu = P.walls.x;
-    let momentum = P.counts.z == 1u;
     // An implicit solver (DFSPH) applies pressure itself: here only the other forces.
     let explicit_pressure = P.flags.x == 0u;
-    let alpha = P.extra.x;
-    let c_sound = P.extra.y;
-    let ls = 0.5 * h;
     let xi = pos[i].xyz;
     let vi = vel[i].xyz;
     let rpi = rho_p[i];
-    let pi_term = rpi.y / (rpi.x * rpi.x);
     let ci = cell_coord(xi);
     var a = P.gravity.xyz;
     // The colour field's gradient (the surface normal) and Laplacian, over fluid neighbours;
@@ -58,38 +89,23 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                 continue;
             }
             let r = sqrt(r2);
-            let grad = pressure_grad_w(d, h);
-            let lap = viscosity_laplacian_w(r, h);
             let vj = vel[j].xyz;
             let phase_j = phase[j];
             if (phase_j == 2u) {
                 continue;
             }
             if (phase_j == 0u) {
-                let rpj = rho_p[j];
-                if (explicit_pressure && momentum) {
-                    a = a - pj.w * (pi_term + rpj.y / (rpj.x * rpj.x)) * grad;
-                } else if (explicit_pressure) {
-                    a = a - pj.w * (rpi.y + rpj.y) / (2.0 * rpj.x * rpi.x) * grad;
-                }
-                a = a + mu * pj.w * (vj - vi) / (rpj.x * rpi.x) * lap;
-                let vol_j = pj.w / rpj.x;
-                n = n + tension_grad_w(d, h) * vol_j;
-                lap_c = lap_c + tension_laplacian_w(r, h) * vol_j;
-                if (alpha > 0.0) {
-                    // Monaghan 1992, on approaching pairs only (as on the CPU).
-                    let vr = dot(vi - vj, d);
-                    if (vr < 0.0) {
-                        let mu_ij = ls * vr / (r2 + 0.01 * ls * ls);
-                        let pi_ij = -alpha * c_sound * mu_ij / (0.5 * (rpi.x + rpj.x));
-                        a = a - grad * (pj.w * pi_ij);
-                    }
-                }
+                let pair = fluid_pair(d, r, vi, vj, j, rpi);
+                a = a + pair.a;
+                n = n + pair.n;
+                lap_c = lap_c + pair.lap_c;
             } else {
                 // Static particle of (calibrated) mass ψ: Akinci 2012's boundary
                 // pressure, the gradient of the wall's share of the density (a floor adds
                 // its hydrostatic increment, its rho_p.y), and wall friction through the
                 // wall's own volume (the calibrated weight κ is a pressure correction).
+                let grad = pressure_grad_w(d, h);
+                let lap = viscosity_laplacian_w(r, h);
                 if (explicit_pressure) {
                     a = a - pj.w * ((rpi.y + rho_p[j].y) / (rpi.x * rpi.x)) * grad;
                 }
@@ -98,6 +114,33 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                     volume_j = pj.w / P.walls.y;
                 }
                 a = a + wall_mu * volume_j * (vj - vi) / (rest * rpi.x) * lap;
+            }
+        }
+    }
+    // Clamp faces as mirrors: the images of the fluid neighbours push and drag as the
+    // neighbours do.
+    let near = near_faces(xi);
+    if (near.mask != 0u) {
+        for (var c = 0u; c < 27u; c = c + 1u) {
+            let slots = cell_slots(ci, c);
+            for (var k = slots.x; k < slots.y; k = k + 1u) {
+                let j = sorted[k];
+                if (phase[j] != 0u) {
+                    continue;
+                }
+                for (var sub = 1u; sub < 8u; sub = sub + 1u) {
+                    if (is_image(near, sub)) {
+                        let d = xi - image_of(pos[j].xyz, near, sub);
+                        let r = length(d);
+                        if (r > 0.0 && r < h) {
+                            let vj = image_velocity(vel[j].xyz, sub);
+                            let pair = fluid_pair(d, r, vi, vj, j, rpi);
+                            a = a + pair.a;
+                            n = n + pair.n;
+                            lap_c = lap_c + pair.lap_c;
+                        }
+                    }
+                }
             }
         }
     }
