@@ -161,29 +161,26 @@ impl ErosionBuffers {
     }
 }
 
-/// What one step's erosion did, read back with the step's figures.
+/// What one step's erosion did to the mass, read back with the step's figures (the counts
+/// of detached and deposited particles beside them stay on the device, where
+/// `psi_target.wgsl` reads them).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ErosionFigures {
     /// Mass taken off solids (kg).
     pub eroded_mass: f32,
     /// Mass put back onto the bed (kg).
     pub deposited_mass: f32,
-    /// Solids that detached.
-    pub detached: u32,
-    /// Grains that deposited.
-    pub settled: u32,
 }
 
 impl ErosionFigures {
-    /// The figures from the 16 bytes `erosion_fold.wgsl` wrote.
+    /// The figures from the 16 bytes `erosion_fold.wgsl` wrote (mass eroded and deposited
+    /// as f32 bits, then the two counts).
     pub fn from_bytes(bytes: &[u8]) -> Result<ErosionFigures> {
         let w: [u32; 4] = bytemuck::try_pod_read_unaligned(bytes.get(..16).unwrap_or(&[]))
             .map_err(|e| Error::Gpu(format!("erosion figures: {e}")))?;
         Ok(ErosionFigures {
             eroded_mass: f32::from_bits(w[0]),
             deposited_mass: f32::from_bits(w[1]),
-            detached: w[2],
-            settled: w[3],
         })
     }
 }
