@@ -160,8 +160,10 @@ impl Particles {
 
     /// Reorders every array so that new index `i` holds old particle `order[i]`; used to keep
     /// spatial neighbors close in memory. `scratch` avoids allocating on every call.
+    /// A tail that the order maps to itself (the walls, once sorted last) is not touched.
     pub fn permute(&mut self, order: &[u32], scratch: &mut PermuteScratch) {
         assert_eq!(order.len(), self.len(), "permutation length");
+        let order = moved_prefix(order);
         permute_vec(&mut self.position, order, &mut scratch.v3);
         permute_vec(&mut self.velocity, order, &mut scratch.v3);
         permute_vec(&mut self.acceleration, order, &mut scratch.v3);
@@ -243,10 +245,34 @@ pub struct PermuteScratch {
     id: Vec<u32>,
 }
 
-fn permute_vec<T: Copy>(data: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {
+/// `order` without the tail it maps to itself: a permutation of the prefix it leaves.
+fn moved_prefix(order: &[u32]) -> &[u32] {
+    let n = order.len();
+    let fixed = order
+        .iter()
+        .rev()
+        .enumerate()
+        .take_while(|&(k, &o)| o as usize == n - 1 - k)
+        .count();
+    &order[..n - fixed]
+}
+
+/// Reorders `data[..order.len()]` so that slot `i` holds old `data[order[i]]`.
+fn permute_vec<T: Copy>(data: &mut [T], order: &[u32], scratch: &mut Vec<T>) {
     scratch.clear();
     scratch.extend(order.iter().map(|&o| data[o as usize]));
-    std::mem::swap(data, scratch);
+    data[..order.len()].copy_from_slice(scratch);
+}
+
+/// Reorders a per-particle array the way [`Particles::permute`] reorders the particles, so a
+/// solver's own per-particle state (a warm start) follows them; an array of another length
+/// is left alone and `false` returned.
+pub fn permute_values(data: &mut [f32], order: &[u32], scratch: &mut PermuteScratch) -> bool {
+    if data.len() != order.len() {
+        return false;
+    }
+    permute_vec(data, moved_prefix(order), &mut scratch.f);
+    true
 }
 
 #[cfg(test)]

@@ -9,6 +9,13 @@ use spherode_core::Neighborhoods;
 pub(crate) trait Scan: Sync {
     /// Calls `emit(j)` for every j within the radius of point `i` (i itself included).
     fn scan<F: FnMut(u32)>(&self, i: usize, emit: F);
+
+    /// Appends the neighbors of point `i` to `list` (a search may do it without a branch
+    /// per candidate).
+    #[inline]
+    fn scan_into(&self, i: usize, list: &mut Vec<u32>) {
+        self.scan(i, |j| list.push(j));
+    }
 }
 
 /// Points per rayon task: large enough to amortize scheduling, small enough to balance.
@@ -65,7 +72,7 @@ pub(crate) fn fill<S: Scan>(
                 let i = b * GRAIN + k;
                 let start = list.len();
                 if query(i) {
-                    scanner.scan(i, |j| list.push(j));
+                    scanner.scan_into(i, list);
                     insertion_sort(&mut list[start..]);
                 }
                 *c = (list.len() - start) as u32;

@@ -8,11 +8,13 @@
 //! permutation the solver reorders particles by.
 
 mod brute_force;
+mod cell_table;
 mod csr;
 mod hash_grid;
 mod radix;
 mod search_impl;
 mod sorted_grid;
+mod static_cells;
 
 pub use brute_force::BruteForce;
 pub use hash_grid::HashGrid;

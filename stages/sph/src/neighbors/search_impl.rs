@@ -13,8 +13,8 @@ pub enum SearchImpl {
     BruteForce(BruteForce),
     /// `hash_grid`.
     HashGrid(HashGrid),
-    /// `sorted_grid`.
-    SortedGrid(SortedGrid),
+    /// `sorted_grid` (boxed: its two cell tables make it the largest by far).
+    SortedGrid(Box<SortedGrid>),
     /// Anything else the registry knows (a plugin).
     Other(Box<dyn NeighborSearch>),
 }
@@ -32,7 +32,7 @@ impl SearchImpl {
     pub fn from_boxed(mut boxed: Box<dyn NeighborSearch>) -> SearchImpl {
         if let Some(any) = boxed.as_any_mut() {
             if let Some(s) = any.downcast_mut::<SortedGrid>() {
-                return SearchImpl::SortedGrid(std::mem::take(s));
+                return SearchImpl::SortedGrid(Box::new(std::mem::take(s)));
             }
             if let Some(s) = any.downcast_mut::<HashGrid>() {
                 return SearchImpl::HashGrid(std::mem::take(s));
@@ -68,6 +68,30 @@ impl SearchImpl {
             SearchImpl::HashGrid(s) => s.find_where(positions, radius, query, out),
             SearchImpl::SortedGrid(s) => s.find_where(positions, radius, query, out),
             SearchImpl::Other(s) => s.find(positions, radius, out),
+        }
+    }
+
+    /// [`Self::find_where`] for particles of which those where `is_static` holds stay put:
+    /// `sorted_grid` keeps them in a table of its own, sorted once (see
+    /// [`SortedGrid::find_split`]); the other searches search everything as usual.
+    pub fn find_split(
+        &mut self,
+        positions: &[Vec3A],
+        radius: f32,
+        is_static: &(impl Fn(usize) -> bool + Sync),
+        query: &(impl Fn(usize) -> bool + Sync),
+        out: &mut Neighborhoods,
+    ) {
+        match self {
+            SearchImpl::SortedGrid(s) => s.find_split(positions, radius, is_static, query, out),
+            _ => self.find_where(positions, radius, query, out),
+        }
+    }
+
+    /// Tells the search the particles were reordered by its last hint.
+    pub fn hint_applied(&mut self) {
+        if let SearchImpl::SortedGrid(s) = self {
+            s.hint_applied();
         }
     }
 

@@ -132,9 +132,10 @@ impl Engine {
     /// Solid particles keep theirs (erosion reads them).
     pub fn rebuild_lists(&mut self, p: &Particles) {
         let phase = &p.phase;
-        self.search.find_where(
+        self.search.find_split(
             &p.position,
             self.cfg.radius,
+            &|i| !phase[i].is_dynamic(),
             &|i| phase[i] != Phase::Boundary,
             &mut self.nbrs,
         );

@@ -23,6 +23,7 @@ mod wall_relax;
 pub(crate) use engine::compute_psi;
 pub use wall_relax::PSI_RELAX_TIME;
 
+use crate::neighbors::SearchImpl;
 use crate::setup::{BlowUpGuard, SphSetup, TimeStepRule};
 use crate::with_kernel;
 use config::Config;
@@ -185,36 +186,37 @@ impl CpuSolver {
         Ok(())
     }
 
+    /// Reorders the particles along the last search's spatial sort (its cells, walls last),
+    /// so neighbours sit close in memory. The last search's lists belong to the old order.
     fn reorder(&mut self, world: &mut World) {
         let t = Instant::now();
-        let p = &mut world.particles;
-        // Only the sort is wanted: ask for no lists.
-        self.engine.search.find_where(
-            &p.position,
-            self.engine.cfg.radius,
-            &|_| false,
-            &mut self.engine.nbrs,
+        reorder_by_hint(
+            &mut self.engine.search,
+            &mut world.particles,
+            &mut self.permute,
+            &mut [],
         );
-        if let Some(hint) = self.engine.search.reorder_hint() {
-            if hint.len() == p.len() {
-                p.permute(hint, &mut self.permute);
-            }
-        }
         self.engine.times.neighbors += t.elapsed().as_secs_f64() * 1e3;
     }
 
     /// One DFSPH step (see [`dfsph`]); returns the iterations of the two solves and the
     /// divergence solve's final error.
+    ///
+    /// With `reorder`, the particles (and the solve's warm start) are reordered along the
+    /// spatial sort just before the search that follows the position update, which has to run
+    /// anyway: reordering costs no search of its own and keeps the warm start.
     fn dfsph_step(
         &mut self,
         world: &mut World,
         dt: f32,
         params: &crate::pressure::DfsphParams,
+        reorder: bool,
     ) -> (u32, u32, f32) {
         let p = &mut world.particles;
         let e = &mut self.engine;
         let st = &mut self.dfsph_state;
-        if !st.fresh {
+        // Particles added from outside (a caller's push) leave the lists short too.
+        if !st.fresh || e.nbrs.len() != p.len() {
             e.lists_and_density(p);
             let t = Instant::now();
             dfsph_factors(e, p, st);
@@ -227,6 +229,19 @@ impl CpuSolver {
         let (density, _) = dfsph::solve(&e.nbrs, p, &e.cfg, st, params, dt, dfsph::Solve::Density);
         crate::integrators::for_dynamic(p, |_, x, v, _| *x += *v * dt);
         e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
+        if reorder {
+            let t = Instant::now();
+            let warm = [&mut st.kappa, &mut st.kappa_v];
+            if !reorder_by_hint(
+                &mut e.search,
+                p,
+                &mut self.permute,
+                &mut warm.map(|v| &mut v[..]),
+            ) {
+                st.warm = false;
+            }
+            e.times.neighbors += t.elapsed().as_secs_f64() * 1e3;
+        }
         e.lists_and_density(p);
         let t = Instant::now();
         dfsph_factors(e, p, st);
@@ -311,10 +326,10 @@ impl Solver for CpuSolver {
         }
         self.engine.step_dt = dt;
         self.xsph_drift(world, dt);
-        if world.step.checked_rem(self.reorder_every as u64) == Some(0) {
+        let reorder = world.step.checked_rem(self.reorder_every as u64) == Some(0);
+        // DFSPH reorders inside its step, where a search follows anyway.
+        if reorder && self.dfsph.is_none() {
             self.reorder(world);
-            self.dfsph_state.fresh = false;
-            self.dfsph_state.warm = false;
         }
         let mut stats = StepStats {
             dt,
@@ -339,7 +354,7 @@ impl Solver for CpuSolver {
                 stats.pressure_iterations = solved?.iterations;
             }
             (Some(params), None) => {
-                let (density, divergence, error) = self.dfsph_step(world, dt, &params);
+                let (density, divergence, error) = self.dfsph_step(world, dt, &params, reorder);
                 stats.pressure_iterations = density;
                 stats.divergence_iterations = divergence;
                 stats.divergence_error = error;
@@ -395,6 +410,31 @@ impl Solver for CpuSolver {
         stats.times = times;
         Ok(stats)
     }
+}
+
+/// Applies the last search's spatial permutation to `p` and to each of `extra` (per-particle
+/// state of the solver's own). False when there is no hint for the particles as they are
+/// (nothing changed), or when an `extra` has another length (not sized yet: it is left as
+/// it was, and its meaning is the caller's to drop).
+fn reorder_by_hint(
+    search: &mut SearchImpl,
+    p: &mut spherode_core::Particles,
+    scratch: &mut PermuteScratch,
+    extra: &mut [&mut [f32]],
+) -> bool {
+    let Some(hint) = search.reorder_hint() else {
+        return false;
+    };
+    if hint.len() != p.len() {
+        return false;
+    }
+    p.permute(hint, scratch);
+    let mut all = true;
+    for values in extra.iter_mut() {
+        all &= spherode_core::particles::permute_values(values, hint, scratch);
+    }
+    search.hint_applied();
+    all
 }
 
 /// DFSPH's fluid pairs and wall sums, and its factors α, for the lists `e` holds.
