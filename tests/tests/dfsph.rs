@@ -1,7 +1,7 @@
 //! The `dfsph` pressure solver (Bender & Koschier's divergence-free SPH) on the tank at rest
 //! (`pipelines/hydrostatic.ron`): it keeps the fluid at rest density at a time step far above
 //! the weakly compressible one, gains no more than 0.2 % energy, and warm starting saves
-//! iterations.
+//! iterations without changing the flow.
 
 use spherode_core::pipeline::StageSpec;
 use spherode_core::{Pipeline, Solver};
@@ -102,7 +102,7 @@ fn a_dfsph_run_reports_its_iterations_and_a_bounded_divergence_error_per_frame()
             r.time, r.pressure_iterations, r.divergence_iterations, r.divergence_error
         );
         assert!(
-            r.pressure_iterations >= 2.0 && r.divergence_iterations >= 2.0,
+            r.pressure_iterations >= 2.0 && r.divergence_iterations >= 1.0,
             "{r:?}"
         );
         assert!(
@@ -113,4 +113,37 @@ fn a_dfsph_run_reports_its_iterations_and_a_bounded_divergence_error_per_frame()
     }
     let header = spherode_run::metrics::HEADER;
     assert!(header.ends_with("pressure_iterations,divergence_iterations,divergence_error"));
+}
+
+/// Runs SPlisHSPlasH's dam break as shipped (`pipelines/dam_break_splash.ron`: DFSPH at its
+/// own CFL step, up to 5 ms) for `seconds`; returns the front (largest x of the water).
+fn surge(warm_start: bool, seconds: f64) -> f32 {
+    let path = spherode_tests::root_file("pipelines/dam_break_splash.ron");
+    let mut p = spherode_core::pipeline::load_pipeline(&path).unwrap_or_else(|e| panic!("{e}"));
+    p.sph.pressure_solver.params = ron::from_str(&format!("(warm_start: {warm_start})")).unwrap();
+    let reg = spherode_run::builtin_registry();
+    let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
+    while world.time < seconds {
+        solver.step(&mut world).unwrap();
+    }
+    let w = &world.particles;
+    (0..w.len())
+        .filter(|&i| w.phase[i] == spherode_core::Phase::Fluid)
+        .map(|i| w.position[i].x)
+        .fold(0.0, f32::max)
+}
+
+/// The warm start only saves iterations: it must not change the flow. The Jacobi iterations
+/// only add stiffness, so a warm start that overshoots stays in the step: started from half
+/// the last step's stiffness everywhere, it ran this surge 6.7 % ahead of the cold solve at
+/// 0.25 s (1.532 against 1.436 m).
+#[test]
+fn the_warm_start_does_not_change_the_flow() {
+    let cold = surge(false, 0.25);
+    let warm = surge(true, 0.25);
+    println!("front at 0.25 s: {cold:.4} m cold, {warm:.4} m warm");
+    assert!(
+        (warm - cold).abs() <= 0.02 * cold,
+        "the warm start moved the front: {cold} → {warm}"
+    );
 }

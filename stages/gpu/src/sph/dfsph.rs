@@ -133,21 +133,25 @@ impl DfsphBuffers {
 
 /// The passes of one solve (constant density or divergence).
 pub struct SolvePasses {
-    /// Turns the kept stiffness into the warm start's increment (and clears the state at
-    /// the step's first solve).
+    /// Starts the solve (and clears the state at the step's first solve).
     warm: Pass,
+    /// Turns the kept stiffness into the warm start's increment, where the error at the
+    /// start asks for pressure (the constant-density solve only: the divergence solve starts
+    /// cold, as on the CPU).
+    cap: Option<Pass>,
     rate: Pass,
     check: Pass,
     kick: Pass,
 }
 
 impl SolvePasses {
-    /// The solve in order: the warm start (its kick only when warm start is on), then
-    /// `rounds` rounds of rate, check and kick, and a last rate and check.
+    /// The solve in order: the start, the warm start when it is on (the error at the start,
+    /// the capped increment, its kick), then `rounds` rounds of rate, check and kick, and a
+    /// last rate and check.
     pub fn push<'a>(&'a self, out: &mut Vec<&'a Pass>, params: &DfsphParams, rounds: u32) {
         out.push(&self.warm);
-        if params.warm_start {
-            out.push(&self.kick);
+        if let (true, Some(cap)) = (params.warm_start, &self.cap) {
+            out.extend([&self.rate, cap, &self.kick]);
         }
         for _ in 0..rounds {
             out.extend([&self.rate, &self.check, &self.kick]);
@@ -174,17 +178,20 @@ pub struct DfsphPasses {
     pub params: DfsphParams,
 }
 
-/// The pass names of each solve's variants: warm start, rate, check, kick (the constant-density
-/// solve, then the divergence one; `shader.rs` compiles each with its `SOLVE`).
-const SOLVE_PASSES: [[&str; 4]; 2] = [
+/// The pass names of each solve's variants: start, warm start, rate, check, kick (the
+/// constant-density solve, then the divergence one; `shader.rs` compiles each with its
+/// `SOLVE`).
+const SOLVE_PASSES: [[&str; 5]; 2] = [
     [
         "dfsph_warm_density",
+        "dfsph_warm_cap_density",
         "dfsph_rate_density",
         "dfsph_check_density",
         "dfsph_kick_density",
     ],
     [
         "dfsph_warm_divergence",
+        "dfsph_warm_cap_divergence", // not built: the divergence solve starts cold
         "dfsph_rate_divergence",
         "dfsph_check_divergence",
         "dfsph_kick_divergence",
@@ -210,7 +217,7 @@ impl DfsphPasses {
         let near = [&b.pos, &b.phase, &b.cell_start, &b.cell_count, &b.sorted];
         // Solve 0 (constant density) or 1 (divergence), on its stiffness and dispatch args.
         let solve = |which: usize, kappa: &wgpu::Buffer| -> Result<SolvePasses> {
-            let [warm, rate, check, kick] = SOLVE_PASSES[which];
+            let [warm, cap, rate, check, kick] = SOLVE_PASSES[which];
             let args = &d.args[which];
             let mut warm = make(warm, &[kappa, &d.delta, args], groups)?;
             if which == 0 {
@@ -227,6 +234,9 @@ impl DfsphPasses {
             };
             Ok(SolvePasses {
                 warm,
+                cap: (which == 0)
+                    .then(|| make(cap, &[kappa, &d.delta], groups))
+                    .transpose()?,
                 rate: indirect(make(rate, &rate_bufs, groups)?, 0),
                 // One workgroup, dispatched directly: it writes the arguments it would read.
                 check: make(check, &[&d.partials, &d.state, args], 1)?,

@@ -156,7 +156,7 @@ impl WgpuSolver {
                     sph.boundary.kind == spherode_core::pipeline::BoundaryKind::Clamp
                         && !setup.pressure_solver.implicit(),
                 ),
-                0,
+                dfsph.map_or(0, |d| d.min_divergence_iterations),
             ],
             walls: [
                 spherode_sph::setup::wall_viscosity(p, h, setup.speed_of_sound),

@@ -35,7 +35,7 @@ pub struct Params {
     pub dfsph: [f32; 4],
     /// 1 when an implicit solver owns pressure (the forces pass leaves it out), 1 when DFSPH
     /// starts from last step's stiffness, 1 when the clamp faces are mirrors
-    /// (`shaders/mirror.wgsl`), unused.
+    /// (`shaders/mirror.wgsl`), and the least iterations of DFSPH's divergence solve.
     pub flags: [u32; 4],
     /// The walls as the CPU's `wall_accel` has them: wall-friction viscosity, the calibrated
     /// wall weight κ, the floor's hydrostatic increment ρ0|g|s/2, the grains' contact

@@ -92,6 +92,7 @@ impl KernelSources {
             "dfsph_check" => include_str!("shaders/dfsph_check.wgsl"),
             "dfsph_kick" => include_str!("shaders/dfsph_kick.wgsl"),
             "dfsph_warm" => include_str!("shaders/dfsph_warm.wgsl"),
+            "dfsph_warm_cap" => include_str!("shaders/dfsph_warm_cap.wgsl"),
             "dfsph_predict" => include_str!("shaders/dfsph_predict.wgsl"),
             "dfsph_drift" => include_str!("shaders/dfsph_drift.wgsl"),
             "dfsph_finish" => include_str!("shaders/dfsph_finish.wgsl"),
@@ -148,7 +149,7 @@ const NO_LAW: &str = "fn erosion_rate(tau: f32) -> f32 { return 0.0; }\n";
 
 /// Every pass [`KernelSources::pass_source`] builds, for the tests that validate them all.
 #[cfg(test)]
-pub const PASSES: [&str; 35] = [
+pub const PASSES: [&str; 36] = [
     "count",
     "scan_blocks",
     "scan_sums",
@@ -173,6 +174,7 @@ pub const PASSES: [&str; 35] = [
     "dfsph_kick_divergence",
     "dfsph_warm_density",
     "dfsph_warm_divergence",
+    "dfsph_warm_cap_density",
     "dfsph_predict",
     "dfsph_drift",
     "dfsph_finish",

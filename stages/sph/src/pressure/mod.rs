@@ -59,14 +59,19 @@ pub struct DfsphParams {
     pub max_density_error: f32,
     /// Stop the divergence solve when the mean compression rate times dt is below this.
     pub max_divergence_error: f32,
-    /// Iterations each solve takes at least.
+    /// Iterations the constant-density solve takes at least.
     pub min_iterations: u32,
+    /// Iterations the divergence solve takes at least (SPlisHSPlasH's 1: its error is a
+    /// rate, already small after the constant-density solve).
+    pub min_divergence_iterations: u32,
     /// Iterations each solve takes at most; reaching it prints one warning per run.
     pub max_iterations: u32,
     /// Run the divergence-free solve (Bender & Koschier 2015); off leaves only the
     /// constant-density solve.
     pub divergence_solver: bool,
-    /// Start each solve from half the last step's stiffness, which saves iterations.
+    /// Start the constant-density solve from half the last step's stiffness (where the step
+    /// compresses the fluid, capped), which saves iterations; the divergence solve, one
+    /// iteration or so a step either way, always starts cold.
     pub warm_start: bool,
 }
 
@@ -76,6 +81,7 @@ impl Default for DfsphParams {
             max_density_error: 0.0005,
             max_divergence_error: 0.001,
             min_iterations: 2,
+            min_divergence_iterations: 1,
             max_iterations: 100,
             divergence_solver: true,
             warm_start: true,
@@ -125,9 +131,11 @@ pub fn register(reg: &mut Registry) {
                     "pressure_solver dfsph: the error bounds must be positive".into(),
                 ));
             }
-            if params.max_iterations == 0 || params.min_iterations > params.max_iterations {
+            let most = params.max_iterations;
+            if most == 0 || params.min_iterations.max(params.min_divergence_iterations) > most {
                 return Err(Error::Invalid(
-                    "pressure_solver dfsph: need 1 ≤ max_iterations and min_iterations ≤ max_iterations"
+                    "pressure_solver dfsph: need 1 ≤ max_iterations, and min_iterations and \
+                     min_divergence_iterations ≤ max_iterations"
                         .into(),
                 ));
             }

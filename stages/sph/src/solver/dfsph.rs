@@ -42,6 +42,9 @@ pub(crate) struct DfsphState {
     pub warned: bool,
 }
 
+/// The most a warm start may give a particle, in Jacobi steps of its error at the start.
+const WARM_CAP: f32 = 2.0;
+
 /// Fraction of last step's stiffness each solve starts from.
 const WARM: f32 = 0.5;
 
@@ -164,14 +167,22 @@ pub(crate) fn solve(
 ) -> (u32, f32) {
     let n = p.len();
     st.delta.resize(n, 0.0);
-    let (kappa, bound) = match which {
+    let (kappa, bound, least) = match which {
         Solve::Density => {
             st.kappa.resize(n, 0.0);
-            (&mut st.kappa, params.max_density_error)
+            (
+                &mut st.kappa,
+                params.max_density_error,
+                params.min_iterations,
+            )
         }
         Solve::Divergence => {
             st.kappa_v.resize(n, 0.0);
-            (&mut st.kappa_v, params.max_divergence_error)
+            (
+                &mut st.kappa_v,
+                params.max_divergence_error,
+                params.min_divergence_iterations,
+            )
         }
     };
     // κ is kept as dt²κ (density) or dt κ (divergence) between steps, independent of dt.
@@ -179,9 +190,21 @@ pub(crate) fn solve(
         Solve::Density => 1.0 / (dt * dt),
         Solve::Divergence => 1.0 / dt,
     };
-    if params.warm_start && st.warm {
-        for x in kappa.iter_mut() {
-            *x *= WARM * scale;
+    // Only the constant-density solve starts warm: the divergence solve's one iteration or so
+    // a step is the same warm or cold (1.1 a step on the splash scene), and a warm start
+    // would cost it two passes more.
+    if params.warm_start && st.warm && which == Solve::Density {
+        // The iterations only ever add stiffness, so a warm start that overshoots stays in
+        // the step as energy the fluid never had (a dam break ran 13 % ahead). Like
+        // SPlisHSPlasH's, it starts only the particles the step compresses without pressure,
+        // from half last step's stiffness, at most WARM_CAP Jacobi steps of the error now.
+        error_pass(nb, p, &st.lists, cfg.rho0, dt, which, &mut st.delta);
+        for (x, &d) in kappa.iter_mut().zip(&st.delta) {
+            *x = if d > 0.0 {
+                (*x * WARM * scale).min(WARM_CAP * d)
+            } else {
+                0.0
+            };
         }
         kick_pass(nb, p, &st.lists, kappa, dt, None);
     } else {
@@ -193,9 +216,7 @@ pub(crate) fn solve(
     loop {
         let err_sum = error_pass(nb, p, &st.lists, cfg.rho0, dt, which, &mut st.delta);
         error = (err_sum / fluid) as f32;
-        if (iterations >= params.min_iterations && error <= bound)
-            || iterations >= params.max_iterations
-        {
+        if (iterations >= least && error <= bound) || iterations >= params.max_iterations {
             break;
         }
         kick_pass(nb, p, &st.lists, &st.delta, dt, Some(&mut kappa[..]));

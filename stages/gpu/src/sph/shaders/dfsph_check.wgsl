@@ -1,6 +1,7 @@
 // One Jacobi iteration of a DFSPH solve, part 2: one workgroup folds the partial errors in a
 // fixed order and decides, as the CPU does, whether the solve stops here (at least
-// P.dfsph.z iterations and a mean error within its bound, or P.dfsph.w iterations); else the
+// P.dfsph.z iterations, P.flags.w for the divergence solve, and a mean error within its
+// bound, or P.dfsph.w iterations); else the
 // iteration's kick follows and the count goes up. The state's words: DONE, ITERATIONS, the
 // final mean ERROR (f32 bits), HIT_MAX. A solve that stops zeroes the workgroup counts of
 // its remaining rate and kick dispatches (armed by `dfsph_warm`), so the rounds encoded
@@ -30,7 +31,8 @@ fn main(@builtin(local_invocation_index) lid: u32) {
     let bound = select(P.dfsph.x, P.dfsph.y, SOLVE == 1u);
     let iterations = state[base + ITERATIONS];
     let max_iterations = u32(P.dfsph.w);
-    if ((iterations >= u32(P.dfsph.z) && mean <= bound) || iterations >= max_iterations) {
+    let least = select(u32(P.dfsph.z), P.flags.w, SOLVE == 1u);
+    if ((iterations >= least && mean <= bound) || iterations >= max_iterations) {
         state[base + DONE] = 1u;
         state[base + ERROR] = bitcast<u32>(mean);
         state[base + HIT_MAX] = u32(iterations >= max_iterations);

@@ -1,0 +1,24 @@
+// The warm start's increment (the constant-density solve's, SOLVE 0), after a rate pass
+// has put each particle's plain Jacobi step at the start into δ: the Jacobi iterations only
+// ever add stiffness, so a warm start that overshoots would stay in the step as energy the
+// fluid never had. Only a particle the step compresses without pressure (δ > 0) starts warm,
+// from half the kept stiffness, at most WARM_CAP of its Jacobi steps; κ then starts from
+// zero, and the kick that follows applies δ and adds it to κ (as the CPU solver does).
+@group(0) @binding(1) var<storage, read_write> kappa: array<f32>;
+@group(0) @binding(2) var<storage, read_write> delta: array<f32>;
+
+const WARM: f32 = 0.5;
+const WARM_CAP: f32 = 2.0;
+
+@compute @workgroup_size(256)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= P.counts.x) {
+        return;
+    }
+    let dt = P.gravity.w;
+    let scale = select(1.0 / dt, 1.0 / (dt * dt), SOLVE == 0u);
+    let d = delta[i];
+    delta[i] = select(0.0, min(WARM * kappa[i] * scale, WARM_CAP * d), d > 0.0);
+    kappa[i] = 0.0;
+}
