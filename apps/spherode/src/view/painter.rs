@@ -249,7 +249,13 @@ mod tests {
                 painted.image.rgba.chunks_exact(4).any(|px| px != first),
                 "the particles show"
             );
-            assert_eq!(wakes.load(Ordering::SeqCst), 1, "the window was woken");
+            // The painter wakes the window after handing the image over, so the wake may
+            // land a moment after the image is there.
+            let asked = std::time::Instant::now();
+            while wakes.load(Ordering::SeqCst) == 0 && asked.elapsed().as_secs() < 10 {
+                std::thread::yield_now();
+            }
+            assert_eq!(wakes.load(Ordering::SeqCst), 1, "the window was woken once");
             assert!(!painter.busy());
             let now = painter.paint_now(job(3)).expect("painted");
             assert_eq!(now.id, 3);
