@@ -187,9 +187,10 @@ impl CellTable {
         self.order.len()
     }
 
-    /// Calls `emit(j)` for every live point j of the table within the radius of `p`.
+    /// Calls `run(s, e)` for each of the (2k+1)² runs of slots `s..e` whose cells lie
+    /// around `p`'s (k the reach), in increasing cell order.
     #[inline]
-    pub fn scan<F: FnMut(u32)>(&self, p: Vec3A, emit: &mut F) {
+    fn for_each_run(&self, p: Vec3A, mut run: impl FnMut(usize, usize)) {
         if self.order.is_empty() {
             return;
         }
@@ -203,13 +204,21 @@ impl CellTable {
                 let row = dx * (yy + dy * zz);
                 let s = self.starts[(row + x0) as usize] as usize;
                 let e = self.starts[(row + x1 + 1) as usize] as usize;
-                for k in s..e {
-                    if within(p, self.sorted_pos[k], self.r2) {
-                        emit(self.order[k]);
-                    }
-                }
+                run(s, e);
             }
         }
+    }
+
+    /// Calls `emit(j)` for every live point j of the table within the radius of `p`.
+    #[inline]
+    pub fn scan<F: FnMut(u32)>(&self, p: Vec3A, emit: &mut F) {
+        self.for_each_run(p, |s, e| {
+            for k in s..e {
+                if within(p, self.sorted_pos[k], self.r2) {
+                    emit(self.order[k]);
+                }
+            }
+        });
     }
 
     /// Appends every live point of the table within the radius of `p` to `list`, without a
@@ -217,33 +226,20 @@ impl CellTable {
     /// the ones that pass (a hit rate of one in six mispredicts a branch too often).
     #[inline]
     pub fn scan_into(&self, p: Vec3A, list: &mut Vec<u32>) {
-        if self.order.is_empty() {
-            return;
-        }
-        let [dx, dy, dz] = self.grid.dims;
-        let [x, y, z] = self.grid.coords(p);
-        let k = self.reach;
-        let x0 = x.saturating_sub(k);
-        let x1 = (x + k).min(dx - 1);
-        for zz in z.saturating_sub(k)..=(z + k).min(dz - 1) {
-            for yy in y.saturating_sub(k)..=(y + k).min(dy - 1) {
-                let row = dx * (yy + dy * zz);
-                let s = self.starts[(row + x0) as usize] as usize;
-                let e = self.starts[(row + x1 + 1) as usize] as usize;
-                list.reserve(e - s);
-                let mut len = list.len();
-                let out = list.as_mut_ptr();
-                let (pos, order) = (&self.sorted_pos[s..e], &self.order[s..e]);
-                for (q, &j) in pos.iter().zip(order) {
-                    // SAFETY: `reserve` made room for e − s more, and at most one slot per
-                    // candidate is written past the length.
-                    unsafe { out.add(len).write(j) };
-                    len += usize::from(within(p, *q, self.r2));
-                }
-                // SAFETY: slots below `len` were all written above (or were there before).
-                unsafe { list.set_len(len) };
+        self.for_each_run(p, |s, e| {
+            list.reserve(e - s);
+            let mut len = list.len();
+            let out = list.as_mut_ptr();
+            let (pos, order) = (&self.sorted_pos[s..e], &self.order[s..e]);
+            for (q, &j) in pos.iter().zip(order) {
+                // SAFETY: `reserve` made room for e − s more, and at most one slot per
+                // candidate is written past the length.
+                unsafe { out.add(len).write(j) };
+                len += usize::from(within(p, *q, self.r2));
             }
-        }
+            // SAFETY: slots below `len` were all written above (or were there before).
+            unsafe { list.set_len(len) };
+        });
     }
 
     /// Fills `starts[c]` = first sorted slot with cell ≥ c, for c in 0..=cells.

@@ -35,7 +35,8 @@ impl StaticCells {
     }
 
     /// Checks the table against `positions` and `is_static` (rebuilding it when needed, with
-    /// at most `max(cells.0 × statics, cells.1)` cells) and writes into `moving` every particle not in a live slot, in index order.
+    /// at most `max(cells.0 × statics, cells.1)` cells) and writes into `moving` every
+    /// particle not in a live slot, in index order.
     pub fn update(
         &mut self,
         positions: &[Vec3A],
@@ -45,15 +46,11 @@ impl StaticCells {
         is_static: &(impl Fn(usize) -> bool + Sync),
         moving: &mut Vec<u32>,
     ) {
-        let n = positions.len();
-        let fresh = self.built && self.table.radius == radius && self.factor == factor;
-        let dead = if fresh {
-            self.check(positions, is_static)
-        } else {
-            self.in_table.clear();
-            self.in_table.resize(n, false);
-            usize::MAX
-        };
+        if !(self.built && self.table.radius == radius && self.factor == factor) {
+            self.rebuild(positions, radius, factor, cells, is_static, moving);
+            return;
+        }
+        let dead = self.check(positions, is_static);
         moving.clear();
         let mut outside = 0usize;
         for (i, &inside) in self.in_table.iter().enumerate() {
@@ -62,11 +59,7 @@ impl StaticCells {
                 outside += usize::from(is_static(i) && positions[i].is_finite());
             }
         }
-        if dead
-            .saturating_add(outside)
-            .saturating_mul(REBUILD_FRACTION)
-            > self.table.len()
-        {
+        if (dead + outside) * REBUILD_FRACTION > self.table.len() {
             self.rebuild(positions, radius, factor, cells, is_static, moving);
         }
     }
