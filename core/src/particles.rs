@@ -265,14 +265,10 @@ fn permute_vec<T: Copy>(data: &mut [T], order: &[u32], scratch: &mut Vec<T>) {
 }
 
 /// Reorders a per-particle array the way [`Particles::permute`] reorders the particles, so a
-/// solver's own per-particle state (a warm start) follows them; an array of another length
-/// is left alone and `false` returned.
-pub fn permute_values(data: &mut [f32], order: &[u32], scratch: &mut PermuteScratch) -> bool {
-    if data.len() != order.len() {
-        return false;
-    }
+/// solver's own per-particle state (a warm start) follows them.
+pub fn permute_values(data: &mut [f32], order: &[u32], scratch: &mut PermuteScratch) {
+    assert_eq!(order.len(), data.len(), "permutation length");
     permute_vec(data, moved_prefix(order), &mut scratch.f);
-    true
 }
 
 #[cfg(test)]

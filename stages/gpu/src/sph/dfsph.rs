@@ -7,7 +7,7 @@
 //!    `dfsph_check`, `dfsph_kick`), each checking the mean error on the device;
 //! 3. x ← x + dt v*; the clamp walls, grid, densities and factors α at the new positions;
 //! 4. the divergence-free solve, the same iterations on the density's rate of change;
-//! 5. pressure for output and the stiffnesses kept for the next warm start.
+//! 5. pressure for output and the constant-density stiffness kept for the next warm start.
 //!
 //! A solve's stopping test runs on the device, so the host never waits inside a step: the
 //! step encodes a number of iteration rounds (half as many again as the last step needed
@@ -39,7 +39,7 @@ pub struct DfsphBuffers {
     pub factor: wgpu::Buffer,
     /// Stiffness of the constant-density solve (dt²κ between steps).
     pub kappa: wgpu::Buffer,
-    /// Stiffness of the divergence solve (dt·κ between steps).
+    /// Stiffness of the divergence solve (this step's only: it starts cold).
     pub kappa_v: wgpu::Buffer,
     /// This iteration's increments.
     pub delta: wgpu::Buffer,
@@ -51,8 +51,8 @@ pub struct DfsphBuffers {
     pub state_staging: wgpu::Buffer,
     /// Each solve's indirect dispatch arguments: rate, (unused), kick, three words each.
     pub args: [wgpu::Buffer; 2],
-    /// Copies of what a step changes and starts from (positions, velocities and both
-    /// stiffnesses), made at its start so a step whose solve ran out of rounds can be run
+    /// Copies of what a step changes and starts from (positions, velocities and the kept
+    /// stiffness), made at its start so a step whose solve ran out of rounds can be run
     /// again: (copy, of the array `Buffers` or this struct holds).
     pub start_of_step: StartOfStep,
 }
@@ -63,10 +63,9 @@ pub struct StartOfStep {
     pub pos: wgpu::Buffer,
     /// Velocities.
     pub vel: wgpu::Buffer,
-    /// The constant-density solve's kept stiffness.
+    /// The constant-density solve's kept stiffness (the divergence solve keeps none: it
+    /// starts cold).
     pub kappa: wgpu::Buffer,
-    /// The divergence solve's kept stiffness.
-    pub kappa_v: wgpu::Buffer,
 }
 
 impl DfsphBuffers {
@@ -75,14 +74,9 @@ impl DfsphBuffers {
         &'a self,
         pos: &'a wgpu::Buffer,
         vel: &'a wgpu::Buffer,
-    ) -> [(&'a wgpu::Buffer, &'a wgpu::Buffer); 4] {
+    ) -> [(&'a wgpu::Buffer, &'a wgpu::Buffer); 3] {
         let s = &self.start_of_step;
-        [
-            (pos, &s.pos),
-            (vel, &s.vel),
-            (&self.kappa, &s.kappa),
-            (&self.kappa_v, &s.kappa_v),
-        ]
+        [(pos, &s.pos), (vel, &s.vel), (&self.kappa, &s.kappa)]
     }
 }
 
@@ -110,7 +104,6 @@ impl DfsphBuffers {
                     pos: zeroed("dfsph start pos", n * 16),
                     vel: zeroed("dfsph start vel", n * 16),
                     kappa: zeroed("dfsph start kappa", n * 4),
-                    kappa_v: zeroed("dfsph start kappa_v", n * 4),
                 },
                 args: ["density", "divergence"].map(|which| {
                     d.create_buffer(&wgpu::BufferDescriptor {
@@ -172,7 +165,7 @@ pub struct DfsphPasses {
     pub density: SolvePasses,
     /// The divergence-free solve, when the pipeline runs it.
     pub divergence: Option<SolvePasses>,
-    /// Output pressure, kept stiffnesses.
+    /// Output pressure, kept stiffness.
     pub finish: Pass,
     /// The solver's parameters (iteration bounds, warm start).
     pub params: DfsphParams,
@@ -255,11 +248,7 @@ impl DfsphPasses {
             } else {
                 None
             },
-            finish: make(
-                "dfsph_finish",
-                &[&b.phase, &b.rho_p, &d.kappa, &d.kappa_v],
-                groups,
-            )?,
+            finish: make("dfsph_finish", &[&b.phase, &b.rho_p, &d.kappa], groups)?,
             params,
         })
     }

@@ -18,11 +18,11 @@ struct Pairs<'a> {
 
 impl Scan for Pairs<'_> {
     #[inline]
-    fn scan<F: FnMut(u32)>(&self, i: usize, mut emit: F) {
+    fn scan_into(&self, i: usize, list: &mut Vec<u32>) {
         let p = self.pos[i];
         for (j, &q) in self.pos.iter().enumerate() {
             if within(p, q, self.r2) {
-                emit(j as u32);
+                list.push(j as u32);
             }
         }
     }

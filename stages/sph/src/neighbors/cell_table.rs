@@ -209,18 +209,6 @@ impl CellTable {
         }
     }
 
-    /// Calls `emit(j)` for every live point j of the table within the radius of `p`.
-    #[inline]
-    pub fn scan<F: FnMut(u32)>(&self, p: Vec3A, emit: &mut F) {
-        self.for_each_run(p, |s, e| {
-            for k in s..e {
-                if within(p, self.sorted_pos[k], self.r2) {
-                    emit(self.order[k]);
-                }
-            }
-        });
-    }
-
     /// Appends every live point of the table within the radius of `p` to `list`, without a
     /// branch per candidate: each candidate is written, and the length advances only past
     /// the ones that pass (a hit rate of one in six mispredicts a branch too often).

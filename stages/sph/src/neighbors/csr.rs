@@ -7,15 +7,8 @@ use spherode_core::Neighborhoods;
 
 /// Visits the candidate neighbors of one query point.
 pub(crate) trait Scan: Sync {
-    /// Calls `emit(j)` for every j within the radius of point `i` (i itself included).
-    fn scan<F: FnMut(u32)>(&self, i: usize, emit: F);
-
-    /// Appends the neighbors of point `i` to `list` (a search may do it without a branch
-    /// per candidate).
-    #[inline]
-    fn scan_into(&self, i: usize, list: &mut Vec<u32>) {
-        self.scan(i, |j| list.push(j));
-    }
+    /// Appends every j within the radius of point `i` (i itself included) to `list`.
+    fn scan_into(&self, i: usize, list: &mut Vec<u32>);
 }
 
 /// Points per rayon task: large enough to amortize scheduling, small enough to balance.

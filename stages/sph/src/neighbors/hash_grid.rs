@@ -51,7 +51,7 @@ struct Lookup<'a> {
 
 impl Scan for Lookup<'_> {
     #[inline]
-    fn scan<F: FnMut(u32)>(&self, i: usize, mut emit: F) {
+    fn scan_into(&self, i: usize, list: &mut Vec<u32>) {
         let p = self.pos[i];
         let c = self.cell[i];
         let mut seen = [u32::MAX; 27];
@@ -79,7 +79,7 @@ impl Scan for Lookup<'_> {
                     );
                     for k in s..e {
                         if within(p, self.entry_pos[k], self.r2) {
-                            emit(self.entries[k]);
+                            list.push(self.entries[k]);
                         }
                     }
                 }

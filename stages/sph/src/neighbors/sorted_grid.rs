@@ -54,15 +54,6 @@ struct Lookup<'a> {
 
 impl Scan for Lookup<'_> {
     #[inline]
-    fn scan<F: FnMut(u32)>(&self, i: usize, mut emit: F) {
-        let p = self.pos[i];
-        self.moving.scan(p, &mut emit);
-        if let Some(fixed) = self.fixed {
-            fixed.scan(p, &mut emit);
-        }
-    }
-
-    #[inline]
     fn scan_into(&self, i: usize, list: &mut Vec<u32>) {
         let p = self.pos[i];
         self.moving.scan_into(p, list);

@@ -27,7 +27,7 @@ pub(crate) struct DfsphState {
     /// Stiffness of the constant-density solve, summed over this step's iterations (and the
     /// warm start); dt²·κ is kept for the next step.
     pub kappa: Vec<f32>,
-    /// Stiffness of the divergence solve.
+    /// Stiffness of the divergence solve (this step's only: that solve starts cold).
     pub kappa_v: Vec<f32>,
     /// This iteration's increments.
     pub delta: Vec<f32>,
@@ -36,7 +36,8 @@ pub(crate) struct DfsphState {
     pub lists: FluidLists,
     /// Whether lists, densities and factors belong to the particles as they are now.
     pub fresh: bool,
-    /// Whether κ (and κ_v) may seed the next solve (false after a reorder or a resume).
+    /// Whether κ may seed the next constant-density solve (false after a resume, or a
+    /// reorder that could not carry it).
     pub warm: bool,
     /// A warning was printed for hitting `max_iterations`.
     pub warned: bool,
@@ -185,23 +186,19 @@ pub(crate) fn solve(
             )
         }
     };
-    // κ is kept as dt²κ (density) or dt κ (divergence) between steps, independent of dt.
-    let scale = match which {
-        Solve::Density => 1.0 / (dt * dt),
-        Solve::Divergence => 1.0 / dt,
-    };
     // Only the constant-density solve starts warm: the divergence solve's one iteration or so
     // a step is the same warm or cold (1.1 a step on the splash scene), and a warm start
     // would cost it two passes more.
     if params.warm_start && st.warm && which == Solve::Density {
         // The iterations only ever add stiffness, so a warm start that overshoots stays in
-        // the step as energy the fluid never had (a dam break ran 13 % ahead). Like
+        // the step (a dam break's front ran 13 % ahead). Like
         // SPlisHSPlasH's, it starts only the particles the step compresses without pressure,
         // from half last step's stiffness, at most WARM_CAP Jacobi steps of the error now.
         error_pass(nb, p, &st.lists, cfg.rho0, dt, which, &mut st.delta);
         for (x, &d) in kappa.iter_mut().zip(&st.delta) {
             *x = if d > 0.0 {
-                (*x * WARM * scale).min(WARM_CAP * d)
+                // κ is kept as dt²κ between steps, independent of dt.
+                (*x * WARM / (dt * dt)).min(WARM_CAP * d)
             } else {
                 0.0
             };
@@ -243,12 +240,8 @@ pub(crate) fn solve(
             }
         }
     }
-    let keep = match which {
-        Solve::Density => dt * dt,
-        Solve::Divergence => dt,
-    };
-    for x in kappa.iter_mut() {
-        *x *= keep;
+    if which == Solve::Density {
+        kappa.iter_mut().for_each(|x| *x *= dt * dt);
     }
     (iterations, error)
 }

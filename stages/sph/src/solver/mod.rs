@@ -231,15 +231,8 @@ impl CpuSolver {
         e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
         if reorder {
             let t = Instant::now();
-            let warm = [&mut st.kappa, &mut st.kappa_v];
-            if !reorder_by_hint(
-                &mut e.search,
-                p,
-                &mut self.permute,
-                &mut warm.map(|v| &mut v[..]),
-            ) {
-                st.warm = false;
-            }
+            // The density solve just sized κ to the particles.
+            reorder_by_hint(&mut e.search, p, &mut self.permute, &mut [&mut st.kappa]);
             e.times.neighbors += t.elapsed().as_secs_f64() * 1e3;
         }
         e.lists_and_density(p);
@@ -413,28 +406,25 @@ impl Solver for CpuSolver {
 }
 
 /// Applies the last search's spatial permutation to `p` and to each of `extra` (per-particle
-/// state of the solver's own). False when there is no hint for the particles as they are
-/// (nothing changed), or when an `extra` has another length (not sized yet: it is left as
-/// it was, and its meaning is the caller's to drop).
+/// state of the solver's own, as long as `p`); nothing happens when the search has no hint for
+/// the particles as they are.
 fn reorder_by_hint(
     search: &mut SearchImpl,
     p: &mut spherode_core::Particles,
     scratch: &mut PermuteScratch,
-    extra: &mut [&mut [f32]],
-) -> bool {
+    extra: &mut [&mut Vec<f32>],
+) {
     let Some(hint) = search.reorder_hint() else {
-        return false;
+        return;
     };
     if hint.len() != p.len() {
-        return false;
+        return;
     }
     p.permute(hint, scratch);
-    let mut all = true;
     for values in extra.iter_mut() {
-        all &= spherode_core::particles::permute_values(values, hint, scratch);
+        spherode_core::particles::permute_values(values, hint, scratch);
     }
     search.hint_applied();
-    all
 }
 
 /// DFSPH's fluid pairs and wall sums, and its factors α, for the lists `e` holds.

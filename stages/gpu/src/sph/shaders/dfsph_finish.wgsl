@@ -1,10 +1,9 @@
 // The end of a DFSPH step: each moving particle's pressure for output, from the density
-// solve's stiffness (the momentum form: p_i = κ_i ρ_i²/ρ0), and both stiffnesses kept for the
-// next step's warm start as dt²κ and dt·κ_v.
+// solve's stiffness (the momentum form: p_i = κ_i ρ_i²/ρ0), and that stiffness kept for the
+// next step's warm start as dt²κ (the divergence solve starts cold).
 @group(0) @binding(1) var<storage, read> phase: array<u32>;
 @group(0) @binding(2) var<storage, read_write> rho_p: array<vec2<f32>>;
 @group(0) @binding(3) var<storage, read_write> kappa: array<f32>;
-@group(0) @binding(4) var<storage, read_write> kappa_v: array<f32>;
 
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -19,5 +18,4 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         rho_p[i] = vec2<f32>(rho, k * rho * rho / P.fluid.y);
     }
     kappa[i] = k * dt * dt;
-    kappa_v[i] = kappa_v[i] * dt;
 }
