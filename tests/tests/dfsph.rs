@@ -1,7 +1,8 @@
-//! The `dfsph` pressure solver (Bender & Koschier's divergence-free SPH) on the tank at rest
-//! (`pipelines/hydrostatic.ron`): it keeps the fluid at rest density at a time step far above
-//! the weakly compressible one, gains no more than 0.2 % energy, and warm starting saves
-//! iterations without changing the flow.
+//! The implicit pressure solvers, `dfsph` (Bender & Koschier's divergence-free SPH) and
+//! `iisph` (Ihmsen et al.'s implicit incompressible SPH), on the tank at rest
+//! (`pipelines/hydrostatic.ron`): each keeps the fluid at rest density and at rest at a time
+//! step far above the weakly compressible one, gains no more than 0.2 % energy, and warm
+//! starting saves iterations without changing the flow.
 
 use spherode_core::pipeline::StageSpec;
 use spherode_core::{Pipeline, Solver};
@@ -20,60 +21,103 @@ fn tank(pressure_solver: &str, params: &str) -> Pipeline {
     p
 }
 
-/// Steps `p` for `seconds`; returns (mean dt, total density iterations, steps, worst mean
-/// compression, highest energy over the start's).
-fn run(p: &Pipeline, seconds: f64) -> (f64, u64, u64, f32, f64) {
+/// What a run of the tank measured.
+struct Tank {
+    /// Mean time step (s).
+    dt: f64,
+    /// Density iterations, summed over the steps.
+    iterations: u64,
+    steps: u64,
+    /// The worst mean compression of any step.
+    worst: f32,
+    /// The highest energy over the start's, relative.
+    rise: f64,
+    /// The fastest particle of any step (m/s).
+    max_speed: f32,
+}
+
+impl Tank {
+    fn iterations_per_step(&self) -> f64 {
+        self.iterations as f64 / self.steps as f64
+    }
+}
+
+/// Steps `p` (settled as it ships) for `seconds`.
+fn run(p: &Pipeline, seconds: f64) -> Tank {
     let reg = spherode_run::builtin_registry();
     let (mut world, mut solver) = spherode_sph::cpu_start(p, &reg, &[]).unwrap();
     let g = p.sph.gravity;
     let e0 = mechanical_energy(&world, g);
-    let (mut iterations, mut worst, mut e_max) = (0u64, 0.0f32, e0);
+    let (mut iterations, mut worst, mut e_max, mut max_speed) = (0u64, 0.0f32, e0, 0.0f32);
     let start = world.step;
     while world.time < seconds {
         let s = solver.step(&mut world).unwrap();
         iterations += s.pressure_iterations as u64;
+        max_speed = max_speed.max(s.max_speed);
         worst = worst.max(compression(&world.particles, p.sph.rest_density).mean);
         e_max = e_max.max(mechanical_energy(&world, g));
     }
     let steps = world.step - start;
-    (
-        world.time / steps as f64,
+    Tank {
+        dt: world.time / steps as f64,
         iterations,
         steps,
         worst,
-        (e_max - e0) / e0,
-    )
+        rise: (e_max - e0) / e0,
+        max_speed,
+    }
+}
+
+/// The tank under `solver` keeps rest density and stays at rest at ten times the WCSPH step.
+fn holds_the_tank_at_ten_times_the_wcsph_step(solver: &str) {
+    let t = run(&tank(solver, "()"), 0.3);
+    let dt_w = run(&tank("wcsph", "()"), 0.02).dt;
+    println!(
+        "{solver}: mean dt {:.2} ms ({:.1}× wcsph's {:.3} ms), {:.1} density iterations per step, worst mean compression {:.4} %, energy rise {:+.2e}, max speed {:.3} m/s",
+        t.dt * 1e3,
+        t.dt / dt_w,
+        dt_w * 1e3,
+        t.iterations_per_step(),
+        100.0 * t.worst,
+        t.rise,
+        t.max_speed
+    );
+    assert!(t.dt >= 10.0 * dt_w, "dt {} vs wcsph {dt_w}", t.dt);
+    assert!(t.worst <= 0.001, "mean compression {}", t.worst);
+    // Measured +0.9e-3 to +1.1e-3 over 0.3 s: the projections are not exactly energy
+    // neutral (the issue asks for non-increasing; this holds the drift to its measured size).
+    assert!(t.rise <= 2e-3, "energy rose {}", t.rise);
+    // Measured 0.07–0.09 m/s (the settled tank's residual motion). A warm start carried
+    // across the settle's 20× fall of the step threw IISPH's to 1.3 m/s.
+    assert!(t.max_speed < 0.15, "moving at {} m/s", t.max_speed);
 }
 
 #[test]
 fn dfsph_holds_a_tank_at_rest_density_at_ten_times_the_wcsph_step() {
-    let (dt_d, iters, steps, worst, rise) = run(&tank("dfsph", "()"), 0.3);
-    let (dt_w, _, _, _, _) = run(&tank("wcsph", "()"), 0.02);
-    println!(
-        "dfsph: mean dt {:.2} ms ({:.1}× wcsph's {:.3} ms), {:.1} density iterations per step, worst mean compression {:.4} %, energy rise {rise:+.2e}",
-        dt_d * 1e3,
-        dt_d / dt_w,
-        dt_w * 1e3,
-        iters as f64 / steps as f64,
-        100.0 * worst
-    );
-    assert!(dt_d >= 10.0 * dt_w, "dt {dt_d} vs wcsph {dt_w}");
-    assert!(worst <= 0.001, "mean compression {worst}");
-    // Measured +0.9e-3 to +1.1e-3 over 0.3 s: the projections are not exactly energy
-    // neutral (the issue asks for non-increasing; this holds the drift to its measured size).
-    assert!(rise <= 2e-3, "energy rose {rise}");
+    holds_the_tank_at_ten_times_the_wcsph_step("dfsph");
 }
 
 #[test]
-fn warm_starting_saves_iterations() {
-    let (_, cold, cold_steps, _, _) = run(&tank("dfsph", "(warm_start: false)"), 0.1);
-    let (_, warm, warm_steps, _, _) = run(&tank("dfsph", "(warm_start: true)"), 0.1);
-    let (cold, warm) = (
-        cold as f64 / cold_steps as f64,
-        warm as f64 / warm_steps as f64,
-    );
-    println!("density iterations per step: cold {cold:.1}, warm {warm:.1}");
+fn iisph_holds_a_tank_at_rest_density_at_ten_times_the_wcsph_step() {
+    holds_the_tank_at_ten_times_the_wcsph_step("iisph");
+}
+
+/// The same tank takes fewer density iterations per step under `solver` warm than cold.
+fn warm_starting_saves_iterations(solver: &str) {
+    let cold = run(&tank(solver, "(warm_start: false)"), 0.1).iterations_per_step();
+    let warm = run(&tank(solver, "(warm_start: true)"), 0.1).iterations_per_step();
+    println!("{solver}: density iterations per step: cold {cold:.1}, warm {warm:.1}");
     assert!(warm < cold, "warm {warm} vs cold {cold}");
+}
+
+#[test]
+fn dfsph_warm_starting_saves_iterations() {
+    warm_starting_saves_iterations("dfsph");
+}
+
+#[test]
+fn iisph_warm_starting_saves_iterations() {
+    warm_starting_saves_iterations("iisph");
 }
 
 /// A DFSPH dam break through the run loop reports its pressure solve per frame in
@@ -115,12 +159,15 @@ fn a_dfsph_run_reports_its_iterations_and_a_bounded_divergence_error_per_frame()
     assert!(header.ends_with("pressure_iterations,divergence_iterations,divergence_error"));
 }
 
-/// Runs SPlisHSPlasH's dam break as shipped (`pipelines/dam_break_splash.ron`: DFSPH at its
-/// own CFL step, up to 5 ms) for `seconds`; returns the front (largest x of the water).
-fn surge(warm_start: bool, seconds: f64) -> f32 {
+/// Runs SPlisHSPlasH's dam break (`pipelines/dam_break_splash.ron`, at its own CFL step, up
+/// to 5 ms) under `solver` for `seconds`; returns the front (largest x of the water).
+fn surge(solver: &str, warm_start: bool, seconds: f64) -> f32 {
     let path = spherode_tests::root_file("pipelines/dam_break_splash.ron");
     let mut p = spherode_core::pipeline::load_pipeline(&path).unwrap_or_else(|e| panic!("{e}"));
-    p.sph.pressure_solver.params = ron::from_str(&format!("(warm_start: {warm_start})")).unwrap();
+    p.sph.pressure_solver = StageSpec {
+        kind: solver.into(),
+        params: ron::from_str(&format!("(warm_start: {warm_start})")).unwrap(),
+    };
     let reg = spherode_run::builtin_registry();
     let (mut world, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
     while world.time < seconds {
@@ -137,13 +184,24 @@ fn surge(warm_start: bool, seconds: f64) -> f32 {
 /// only add stiffness, so a warm start that overshoots stays in the step: started from half
 /// the last step's stiffness everywhere, it ran this surge 6.7 % ahead of the cold solve at
 /// 0.25 s (1.532 against 1.436 m).
-#[test]
-fn the_warm_start_does_not_change_the_flow() {
-    let cold = surge(false, 0.25);
-    let warm = surge(true, 0.25);
-    println!("front at 0.25 s: {cold:.4} m cold, {warm:.4} m warm");
+fn the_warm_start_does_not_change_the_flow(solver: &str) {
+    let cold = surge(solver, false, 0.25);
+    let warm = surge(solver, true, 0.25);
+    println!("{solver}: front at 0.25 s: {cold:.4} m cold, {warm:.4} m warm");
     assert!(
         (warm - cold).abs() <= 0.02 * cold,
         "the warm start moved the front: {cold} → {warm}"
     );
+}
+
+#[test]
+fn the_dfsph_warm_start_does_not_change_the_flow() {
+    the_warm_start_does_not_change_the_flow("dfsph");
+}
+
+/// IISPH's update is projected on the signed residual, so its warm start (half the last
+/// pressure everywhere, Ihmsen et al.'s) may overshoot and is taken back.
+#[test]
+fn the_iisph_warm_start_does_not_change_the_flow() {
+    the_warm_start_does_not_change_the_flow("iisph");
 }

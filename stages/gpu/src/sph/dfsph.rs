@@ -37,7 +37,8 @@ pub const MIN_ROUNDS: u32 = 4;
 pub struct DfsphBuffers {
     /// α_i, at the current lists.
     pub factor: wgpu::Buffer,
-    /// Stiffness of the constant-density solve (dt²κ between steps).
+    /// Stiffness of the constant-density solve (kept as it is between steps: κ does not
+    /// depend on dt).
     pub kappa: wgpu::Buffer,
     /// Stiffness of the divergence solve (this step's only: it starts cold).
     pub kappa_v: wgpu::Buffer,

@@ -1,7 +1,8 @@
 //! How pressure is found: a registry stage kind (`pressure_solver`). `wcsph` takes it from
 //! the equation of state (weakly compressible, a time step bound by the speed of sound);
 //! `dfsph` solves for it (Bender & Koschier 2015, 2017: a constant-density and a
-//! divergence-free solve each step), so the step is bound by the flow speed only.
+//! divergence-free solve each step), and `iisph` too (Ihmsen et al. 2014: one
+//! constant-density solve by relaxed Jacobi), so their step is bound by the flow speed only.
 //!
 //! The stage object carries the solver's parameters; the CPU solver recognizes it by type
 //! and runs its own monomorphized loops, so nothing is dispatched per particle pair. A
@@ -105,11 +106,61 @@ impl PressureSolver for Dfsph {
     }
 }
 
+/// Parameters of `iisph`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct IisphParams {
+    /// Relaxation ω of the Jacobi update (Ihmsen et al.'s 0.5): the update steps ω of the
+    /// way to where the diagonal alone would put each pressure, which keeps the iteration
+    /// from overshooting where neighbours push together.
+    pub omega: f32,
+    /// Stop when the mean error the step would leave is below this (0.0005 = 0.05 %, as
+    /// `dfsph`'s): the compression max(ρ/ρ0 − 1, 0), and |ρ/ρ0 − 1| where the pressure is
+    /// positive, so a pressure that overshoots (the fluid then expands) is not mistaken for
+    /// convergence.
+    pub max_density_error: f32,
+    /// Iterations the solve takes at least (Ihmsen et al.'s 2).
+    pub min_iterations: u32,
+    /// Iterations the solve takes at most; reaching it prints one warning per run.
+    pub max_iterations: u32,
+    /// Start from half the last step's pressure (Ihmsen et al.). The update is projected
+    /// on the signed residual, so a start that overshoots is taken back, not kept.
+    pub warm_start: bool,
+}
+
+impl Default for IisphParams {
+    fn default() -> Self {
+        IisphParams {
+            omega: 0.5,
+            max_density_error: 0.0005,
+            min_iterations: 2,
+            max_iterations: 100,
+            warm_start: true,
+        }
+    }
+}
+
+/// `iisph`: implicit incompressible SPH.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Iisph(pub IisphParams);
+
+impl PressureSolver for Iisph {
+    fn name(&self) -> &str {
+        "iisph"
+    }
+    fn implicit(&self) -> bool {
+        true
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
+
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct NoParams {}
 
-/// Registers `wcsph` and `dfsph` (kind `pressure_solver`), and the hook that registers the
+/// Registers `wcsph`, `dfsph` and `iisph` (kind `pressure_solver`), and the hook that registers the
 /// pressure solvers of plugins loaded later.
 pub fn register(reg: &mut Registry) {
     plugin::register_hook(reg);
@@ -142,4 +193,57 @@ pub fn register(reg: &mut Registry) {
             Ok(Box::new(Dfsph(params)))
         },
     );
+    reg.builtin::<PressureSolverKind>(
+        "iisph",
+        "implicit incompressible SPH (Ihmsen et al. 2014), relaxed Jacobi: CFL on the flow speed",
+        |p| {
+            let params: IisphParams = parse_params("pressure_solver", "iisph", p)?;
+            if !(params.omega > 0.0 && params.omega <= 1.0) {
+                return Err(Error::Invalid(format!(
+                    "pressure_solver iisph: omega must be in (0, 1], got {}",
+                    params.omega
+                )));
+            }
+            // NaN fails as well as a bound at or below zero.
+            if params.max_density_error.is_nan() || params.max_density_error <= 0.0 {
+                return Err(Error::Invalid(
+                    "pressure_solver iisph: max_density_error must be positive".into(),
+                ));
+            }
+            if params.max_iterations == 0 || params.min_iterations > params.max_iterations {
+                return Err(Error::Invalid(
+                    "pressure_solver iisph: need 1 ≤ max_iterations and min_iterations ≤ \
+                     max_iterations"
+                        .into(),
+                ));
+            }
+            Ok(Box::new(Iisph(params)))
+        },
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn build(kind: &str, params: &str) -> Result<Box<dyn PressureSolver>, Error> {
+        let mut reg = Registry::new();
+        register(&mut reg);
+        reg.create::<PressureSolverKind>(kind, &ron::from_str(params).unwrap())
+    }
+
+    #[test]
+    fn iisph_is_implicit_and_refuses_a_relaxation_outside_0_to_1() {
+        let s = build("iisph", "()").unwrap();
+        assert!(s.implicit());
+        let p = s.as_any().downcast_ref::<Iisph>().unwrap().0;
+        assert_eq!(p, IisphParams::default());
+        let e = build("iisph", "(omega: 1.5)").err().unwrap().to_string();
+        assert!(e.contains("iisph") && e.contains("omega"), "{e}");
+        let e = build("iisph", "(min_iterations: 5, max_iterations: 3)")
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains("max_iterations"), "{e}");
+    }
 }

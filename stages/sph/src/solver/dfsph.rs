@@ -25,7 +25,10 @@ use spherode_core::{Neighborhoods, Particles};
 #[derive(Debug, Default)]
 pub(crate) struct DfsphState {
     /// Stiffness of the constant-density solve, summed over this step's iterations (and the
-    /// warm start); dt²·κ is kept for the next step.
+    /// warm start), kept for the next step's warm start. κ_i = ρ0 p_i/ρ_i² does not depend
+    /// on the step: a tank at rest needs the same κ at any dt (keeping dt²κ instead made the
+    /// warm start 400× too stiff when the step fell 20×, as it does from a settle's last step
+    /// to the run's first).
     pub kappa: Vec<f32>,
     /// Stiffness of the divergence solve (this step's only: that solve starts cold).
     pub kappa_v: Vec<f32>,
@@ -39,6 +42,8 @@ pub(crate) struct DfsphState {
     /// Whether κ may seed the next constant-density solve (false after a resume, or a
     /// reorder that could not carry it).
     pub warm: bool,
+    /// The step the kept κ was solved at (0: none yet).
+    pub kept_dt: f32,
     /// A warning was printed for hitting `max_iterations`.
     pub warned: bool,
 }
@@ -51,8 +56,8 @@ const WARM: f32 = 0.5;
 
 /// v_i −= dt (Σ_j V_j (s_i + s_j) ∇W_ij + s_i Σ_b V_b ∇W_ib) for the stiffnesses `s`, in
 /// place (the sum reads stiffnesses and the lists' gradients, never a velocity), and, with
-/// `into`, s_i added to the solve's κ_i in the same pass.
-fn kick_pass(
+/// `into`, s_i added to the solve's κ_i in the same pass. IISPH kicks with it too.
+pub(super) fn kick_pass(
     nb: &Neighborhoods,
     p: &mut Particles,
     lists: &FluidLists,
@@ -118,12 +123,7 @@ fn error_pass(
             if !phase[i].is_dynamic() {
                 return 0.0;
             }
-            let vi = vel[i];
-            let (index, grads) = lists.of(nb, i);
-            let mut r = vi.dot(lists.wall[i]);
-            for (&j, &g) in index.iter().zip(grads) {
-                r += (vi - vel[j as usize]).dot(g);
-            }
+            let r = density_rate(nb, lists, vel, i);
             match which {
                 // ρ̃ after the step: now plus dt times the rate; only compression counts.
                 Solve::Density => {
@@ -144,6 +144,20 @@ fn error_pass(
             }
         })
         .sum()
+}
+
+/// Particle i's normalized density rate r_i = Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b v_i·∇W_ib
+/// under the velocities `vel` (walls at rest): what a Jacobi iteration of either solver
+/// measures its error by.
+#[inline(always)]
+pub(super) fn density_rate(nb: &Neighborhoods, lists: &FluidLists, vel: &[Vec3A], i: usize) -> f32 {
+    let vi = vel[i];
+    let (index, grads) = lists.of(nb, i);
+    let mut r = vi.dot(lists.wall[i]);
+    for (&j, &g) in index.iter().zip(grads) {
+        r += (vi - vel[j as usize]).dot(g);
+    }
+    r
 }
 
 /// Which solve: the constant-density one (on the density the velocities lead to) or the
@@ -197,8 +211,7 @@ pub(crate) fn solve(
         error_pass(nb, p, &st.lists, cfg.rho0, dt, which, &mut st.delta);
         for (x, &d) in kappa.iter_mut().zip(&st.delta) {
             *x = if d > 0.0 {
-                // κ is kept as dt²κ between steps, independent of dt.
-                (*x * WARM / (dt * dt)).min(WARM_CAP * d)
+                (*x * WARM).min(WARM_CAP * d)
             } else {
                 0.0
             };
@@ -239,9 +252,6 @@ pub(crate) fn solve(
                 *pr = kappa[i] * dens[i] * dens[i] / cfg.rho0;
             }
         }
-    }
-    if which == Solve::Density {
-        kappa.iter_mut().for_each(|x| *x *= dt * dt);
     }
     (iterations, error)
 }

@@ -14,6 +14,7 @@ mod dfsph_lists;
 mod engine;
 mod forces;
 mod grains;
+mod iisph;
 mod mirror;
 mod plugin_pressure;
 mod settle;
@@ -52,8 +53,10 @@ pub struct CpuSolver {
     stats_buf: Vec<(f64, u32)>,
     /// Whether this solver has checked that the world's forces are current.
     primed: bool,
-    /// The implicit pressure solver's parameters (`None`: WCSPH through the integrator).
-    dfsph: Option<crate::pressure::DfsphParams>,
+    /// The implicit pressure solver and its parameters (`None`: WCSPH through the
+    /// integrator).
+    implicit_solver: Option<Implicit>,
+    /// The implicit solvers' scratch (IISPH uses DFSPH's lists, factors and κ).
     dfsph_state: dfsph::DfsphState,
     /// A plugin's pressure solver (`None`: a built-in).
     plugin_pressure: Option<Box<dyn crate::pressure::PressureSolver>>,
@@ -76,11 +79,15 @@ impl CpuSolver {
             gravity: sph.gravity,
         };
         let reorder_every = sph.reorder_every;
-        let dfsph = setup
-            .pressure_solver
-            .as_any()
+        let solver = setup.pressure_solver.as_any();
+        let implicit_solver = solver
             .downcast_ref::<crate::pressure::Dfsph>()
-            .map(|d| d.0);
+            .map(|d| Implicit::Dfsph(d.0))
+            .or_else(|| {
+                solver
+                    .downcast_ref::<crate::pressure::Iisph>()
+                    .map(|d| Implicit::Iisph(d.0))
+            });
         let implicit = setup.pressure_solver.implicit();
         let plugin_pressure = if setup
             .pressure_solver
@@ -121,7 +128,7 @@ impl CpuSolver {
             permute: PermuteScratch::default(),
             stats_buf: Vec::new(),
             primed: false,
-            dfsph,
+            implicit_solver,
             dfsph_state: Default::default(),
             plugin_pressure,
             plugin_scratch: Default::default(),
@@ -199,17 +206,18 @@ impl CpuSolver {
         self.engine.times.neighbors += t.elapsed().as_secs_f64() * 1e3;
     }
 
-    /// One DFSPH step (see [`dfsph`]); returns the iterations of the two solves and the
-    /// divergence solve's final error.
+    /// One step of an implicit solver: DFSPH's (see [`dfsph`]), or IISPH's (see [`iisph`]),
+    /// which is DFSPH's without the divergence solve and with its own constant-density solve.
+    /// Returns the iterations of the two solves and the divergence solve's final error.
     ///
     /// With `reorder`, the particles (and the solve's warm start) are reordered along the
     /// spatial sort just before the search that follows the position update, which has to run
     /// anyway: reordering costs no search of its own and keeps the warm start.
-    fn dfsph_step(
+    fn implicit_step(
         &mut self,
         world: &mut World,
         dt: f32,
-        params: &crate::pressure::DfsphParams,
+        method: Implicit,
         reorder: bool,
     ) -> (u32, u32, f32) {
         let p = &mut world.particles;
@@ -222,11 +230,24 @@ impl CpuSolver {
             dfsph_factors(e, p, st);
             e.times.density += t.elapsed().as_secs_f64() * 1e3;
         }
+        // κ carries last step's whole answer: the pressure that holds the fluid up, which does
+        // not depend on dt, and the push that removed its density error within that step,
+        // which goes as 1/dt². After a jump in the step (a run's first after its settle falls
+        // 20×, an implicit run's second rises as much) the mix is wrong either way: start cold.
+        if !(0.5..=2.0).contains(&(dt / st.kept_dt)) {
+            st.warm = false;
+        }
+        st.kept_dt = dt;
         // Non-pressure accelerations.
         e.non_pressure_forces(p);
         let t = Instant::now();
         crate::integrators::for_dynamic(p, |_, _, v, a| *v += a * dt);
-        let (density, _) = dfsph::solve(&e.nbrs, p, &e.cfg, st, params, dt, dfsph::Solve::Density);
+        let (density, _) = match &method {
+            Implicit::Dfsph(params) => {
+                dfsph::solve(&e.nbrs, p, &e.cfg, st, params, dt, dfsph::Solve::Density)
+            }
+            Implicit::Iisph(params) => iisph::solve(&e.nbrs, p, &e.cfg, st, params, dt),
+        };
         crate::integrators::for_dynamic(p, |_, x, v, _| *x += *v * dt);
         e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
         if reorder {
@@ -238,17 +259,18 @@ impl CpuSolver {
         e.lists_and_density(p);
         let t = Instant::now();
         dfsph_factors(e, p, st);
-        let (divergence, divergence_error) = if params.divergence_solver {
-            dfsph::solve(&e.nbrs, p, &e.cfg, st, params, dt, dfsph::Solve::Divergence)
-        } else {
-            (0, 0.0)
+        let (divergence, divergence_error) = match &method {
+            Implicit::Dfsph(params) if params.divergence_solver => {
+                dfsph::solve(&e.nbrs, p, &e.cfg, st, params, dt, dfsph::Solve::Divergence)
+            }
+            _ => (0, 0.0),
         };
         // The pressure this step's density solve applied (the density pass put the EOS's
-        // there): p_i = κ_i ρ_i² / ρ0, κ kept as dt²κ.
+        // there): p_i = κ_i ρ_i² / ρ0.
         let (dens, phase) = (&p.density, &p.phase);
         for (i, pr) in p.pressure.iter_mut().enumerate() {
             if phase[i].is_dynamic() {
-                *pr = st.kappa[i] / (dt * dt) * dens[i] * dens[i] / e.cfg.rho0;
+                *pr = st.kappa[i] * dens[i] * dens[i] / e.cfg.rho0;
             }
         }
         e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
@@ -320,8 +342,8 @@ impl Solver for CpuSolver {
         self.engine.step_dt = dt;
         self.xsph_drift(world, dt);
         let reorder = world.step.checked_rem(self.reorder_every as u64) == Some(0);
-        // DFSPH reorders inside its step, where a search follows anyway.
-        if reorder && self.dfsph.is_none() {
+        // An implicit solver reorders inside its step, where a search follows anyway.
+        if reorder && self.implicit_solver.is_none() {
             self.reorder(world);
         }
         let mut stats = StepStats {
@@ -332,7 +354,7 @@ impl Solver for CpuSolver {
             .plugin_pressure
             .as_ref()
             .and_then(|s| s.as_any().downcast_ref::<crate::pressure::PluginPressure>());
-        match (self.dfsph, plugin) {
+        match (self.implicit_solver, plugin) {
             (_, Some(solver)) => {
                 let (engine, scratch) = (&mut self.engine, &mut self.plugin_scratch);
                 let mut solved = Ok(Default::default());
@@ -346,8 +368,8 @@ impl Solver for CpuSolver {
                 }
                 stats.pressure_iterations = solved?.iterations;
             }
-            (Some(params), None) => {
-                let (density, divergence, error) = self.dfsph_step(world, dt, &params, reorder);
+            (Some(method), None) => {
+                let (density, divergence, error) = self.implicit_step(world, dt, method, reorder);
                 stats.pressure_iterations = density;
                 stats.divergence_iterations = divergence;
                 stats.divergence_error = error;
@@ -403,6 +425,15 @@ impl Solver for CpuSolver {
         stats.times = times;
         Ok(stats)
     }
+}
+
+/// The built-in implicit pressure solvers the CPU runs with its own loops.
+#[derive(Debug, Clone, Copy)]
+enum Implicit {
+    /// Divergence-free SPH.
+    Dfsph(crate::pressure::DfsphParams),
+    /// Implicit incompressible SPH.
+    Iisph(crate::pressure::IisphParams),
 }
 
 /// Applies the last search's spatial permutation to `p` and to each of `extra` (per-particle

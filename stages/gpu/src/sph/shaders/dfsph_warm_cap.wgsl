@@ -16,9 +16,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= P.counts.x) {
         return;
     }
-    let dt = P.gravity.w;
-    let scale = select(1.0 / dt, 1.0 / (dt * dt), SOLVE == 0u);
     let d = delta[i];
-    delta[i] = select(0.0, min(WARM * kappa[i] * scale, WARM_CAP * d), d > 0.0);
+    delta[i] = select(0.0, min(WARM * kappa[i], WARM_CAP * d), d > 0.0);
     kappa[i] = 0.0;
 }
