@@ -119,29 +119,44 @@ def compare(
     steps: int = 100,
     set: Optional[Mapping[str, Any]] = None,
     repeat: int = 1,
+    duration: Optional[float] = None,
 ) -> List[Dict[str, Any]]:
     """``spherode compare`` for simulation variants, in Python on :class:`Simulation`:
-    every variant runs ``steps`` steps (``repeat`` times; times are medians) from the same
-    scene and seed. Each row has the variant's values, ``ms_per_step`` (median, with each
-    phase as ``ms_<phase>``), the final metrics (``metrics.csv`` columns) and
-    ``position_rms_vs_first``: the RMS distance (m) of each particle (matched by id) from
-    where the first variant left it.
+    every variant runs ``steps`` steps, or with ``duration`` to that simulated time
+    (``repeat`` times; times are medians), from the same scene and seed. A duration
+    compares variants whose steps differ (an implicit pressure solver's are ten times
+    WCSPH's) on the same work, and their end states at the same moment. Each row has the
+    variant's values, ``steps``, ``ms_per_step`` (median, with each phase as
+    ``ms_<phase>``), ``wall_s_per_sim_s`` (the steps' wall time per simulated second), the
+    final metrics (``metrics.csv`` columns) and ``position_rms_vs_first``: the RMS distance
+    (m) of each particle (matched by id) from where the first variant left it.
     """
     from . import Simulation
 
+    if duration is not None and not (float(duration) > 0.0 and np.isfinite(float(duration))):
+        raise ValueError(f"compare: duration {duration!r} is not a positive number of seconds")
     p = _as_pipeline(pipeline)
     if set:
         p = p.with_set(set)
+    if duration is not None:
+        # The run stops at the pipeline's own duration too: let it reach this one.
+        p = p.with_set({"run.duration": float(duration)})
     rows: List[Dict[str, Any]] = []
     first: Optional[np.ndarray] = None
     for v in variants(vary):
         q = p.with_set(v) if v else p
         phases: List[Dict[str, float]] = []
         sim = None
+        rates: List[float] = []
         for _ in range(max(1, int(repeat))):
             sim = Simulation(q)
-            sim.step(int(steps))
-            phases.append(sim.ms_per_step)
+            if duration is None:
+                sim.step(int(steps))
+            else:
+                sim.run(until=float(duration))
+            ms = sim.ms_per_step
+            phases.append(ms)
+            rates.append(ms["total"] * 1e-3 * ms["steps"] / max(sim.time, 1e-300))
         assert sim is not None
         row: Dict[str, Any] = {"label": ",".join(ron_value(x) for x in v.values())}
         row.update(v)
@@ -149,6 +164,8 @@ def compare(
             row[f"ms_{k}"] = float(np.median([ph[k] for ph in phases]))
         row.update(sim.metrics)
         row["ms_per_step"] = row["ms_total"]
+        row["steps"] = int(sim.steps)
+        row["wall_s_per_sim_s"] = float(np.median(rates))
         parts = sim.particles
         order = np.argsort(parts["id"])
         pos = parts["position"][order].astype(np.float64)

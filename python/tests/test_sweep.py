@@ -78,6 +78,19 @@ def test_compare_rows(serial):
     assert rows[0]["ms_per_step"] > 0 and "density_error" in rows[0]
 
 
+def test_compare_to_a_duration_runs_every_variant_to_the_same_time(serial):
+    p, _ = serial
+    rows = spherode.compare(p, {"sph.pressure_solver.kind": "wcsph,iisph"}, duration=0.01)
+    assert [r["label"] for r in rows] == ["wcsph", "iisph"]
+    for r in rows:
+        assert 0.01 <= r["time"] < 0.0121, r
+        assert r["wall_s_per_sim_s"] > 0
+    # The implicit solver's steps are longer: fewer of them for the same simulated time.
+    assert rows[1]["steps"] * 5 < rows[0]["steps"], rows
+    with pytest.raises(ValueError):
+        spherode.compare(p, {"sph.pressure_solver.kind": "wcsph"}, duration=0)
+
+
 def test_errors_come_back_from_workers_as_themselves(serial, cluster):
     import pickle
 

@@ -50,6 +50,24 @@ fn compare(name: &str, args: &[&str]) -> (PathBuf, String) {
     (out, csv)
 }
 
+/// `spherode compare` on the test scene with `args`, which must fail; returns its stderr.
+fn refusal(name: &str, args: &[&str]) -> String {
+    let (_, p) = setup(name);
+    let mut all = vec!["compare", &p];
+    all.extend_from_slice(args);
+    let o = spherode(&all);
+    assert!(!o.status.success(), "{name}: {args:?} ran");
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The number in column `name` of a `summary.csv` line under `header`.
+fn cell(header: &str, line: &str, name: &str) -> f64 {
+    let field = line.split(',').nth(column(header, name)).unwrap();
+    field
+        .parse()
+        .unwrap_or_else(|e| panic!("{name} = {field}: {e}"))
+}
+
 /// The index of column `name` in `summary.csv`'s header line.
 fn column(header: &str, name: &str) -> usize {
     header
@@ -124,13 +142,7 @@ fn pressure_solvers_report_their_iterations_and_compression() {
         ],
     );
     let lines: Vec<&str> = csv.lines().collect();
-    let value = |line: &str, name: &str| -> f64 {
-        line.split(',')
-            .nth(column(lines[0], name))
-            .unwrap()
-            .parse()
-            .unwrap()
-    };
+    let value = |line: &str, name: &str| cell(lines[0], line, name);
     let (wcsph, dfsph) = (lines[1], lines[2]);
     assert!(
         wcsph.starts_with("\"wcsph\",") && dfsph.starts_with("\"dfsph\","),
@@ -152,12 +164,69 @@ fn pressure_solvers_report_their_iterations_and_compression() {
     );
 }
 
+/// `--duration`: every variant runs to the same simulated time, so an implicit solver's
+/// longer steps are compared on the same work: fewer steps, with wall seconds per simulated
+/// second beside ms per step, and end states taken at the same moment.
+#[test]
+fn a_duration_runs_every_variant_to_the_same_simulated_time() {
+    let (out, csv) = compare(
+        "duration",
+        &[
+            "--vary",
+            "sph.pressure_solver.kind=wcsph,iisph",
+            "--duration",
+            "0.02",
+            "--repeat",
+            "1",
+        ],
+    );
+    let lines: Vec<&str> = csv.lines().collect();
+    let value = |line: &str, name: &str| cell(lines[0], line, name);
+    let (wcsph, iisph) = (lines[1], lines[2]);
+    for line in [wcsph, iisph] {
+        let t = value(line, "sim_time");
+        // The default step bound is 2 ms: the last step ends within one of it.
+        assert!((0.02..0.0221).contains(&t), "{line}");
+        let rate = value(line, "wall_s_per_sim_s");
+        let ms = value(line, "ms_total");
+        let steps = value(line, "steps");
+        // Wall seconds per simulated second are the steps' time over the time they covered.
+        let expected = ms * 1e-3 * steps / t;
+        assert!(
+            rate > 0.0 && (rate - expected).abs() <= 0.05 * expected,
+            "{rate} against {expected}: {line}"
+        );
+    }
+    assert!(
+        value(iisph, "steps") * 5.0 < value(wcsph, "steps"),
+        "the implicit solver's steps are longer: {csv}"
+    );
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("- simulated time per repeat: 0.02 s") && report.contains("wall s / sim s"),
+        "{report}"
+    );
+}
+
+#[test]
+fn a_duration_that_is_not_positive_is_refused() {
+    let err = refusal(
+        "badduration",
+        &[
+            "--vary",
+            "sph.pressure_solver.kind=wcsph,dfsph",
+            "--duration=0",
+        ],
+    );
+    assert!(
+        err.contains("--duration 0") && err.contains("positive"),
+        "{err}"
+    );
+}
+
 #[test]
 fn unknown_vary_key_lists_the_valid_ones() {
-    let (_, p) = setup("badkey");
-    let o = spherode(&["compare", &p, "--vary", "sph.neighbour_search.kind=a,b"]);
-    assert!(!o.status.success());
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = refusal("badkey", &["--vary", "sph.neighbour_search.kind=a,b"]);
     assert!(
         err.contains("unknown key 'neighbour_search'") && err.contains("neighbor_search"),
         "{err}"
@@ -166,15 +235,10 @@ fn unknown_vary_key_lists_the_valid_ones() {
 
 #[test]
 fn unknown_vary_value_lists_the_valid_ones() {
-    let (_, p) = setup("badvalue");
-    let o = spherode(&[
-        "compare",
-        &p,
-        "--vary",
-        "sph.neighbor_search.kind=sorted_grid,octree",
-    ]);
-    assert!(!o.status.success());
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = refusal(
+        "badvalue",
+        &["--vary", "sph.neighbor_search.kind=sorted_grid,octree"],
+    );
     assert!(
         err.contains("'octree'") && err.contains("brute_force, hash_grid, sorted_grid"),
         "{err}"
@@ -224,15 +288,9 @@ fn samplers_compare_on_the_bunny() {
 
 #[test]
 fn mixing_sample_and_solver_keys_is_refused() {
-    let (_, p) = setup("mixed");
-    let o = spherode(&[
-        "compare",
-        &p,
-        "--vary",
-        "sample.count=1,2",
-        "--vary",
-        "sph.xsph=0,0.1",
-    ]);
-    assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("separate comparisons"));
+    let err = refusal(
+        "mixed",
+        &["--vary", "sample.count=1,2", "--vary", "sph.xsph=0,0.1"],
+    );
+    assert!(err.contains("separate comparisons"), "{err}");
 }

@@ -81,8 +81,10 @@ fn a_settled_tank_20_layers_deep_stays_hydrostatic_without_damping() {
         100.0 * worst
     );
     // Measured (see the note of the issue that asked for 2 % and 0.001 √(gH)): the first
-    // layer above the floor +4.6 %, every other layer within 2.9 %; a few particles in the
-    // corners rattle at up to 0.31 m/s while the energy stays put.
+    // layer above the floor +5.8 %, every other layer within 3.4 % (+4.6 % and 2.9 % at an
+    // earlier commit: the tank's noise is chaotic, and any change to the order of the sums
+    // moves it); the whole tank moves at a few cm/s, up to 0.34 m/s, while the energy
+    // stays put.
     assert!(
         worst < 0.08,
         "layer pressure off by {:.2} % of ρ0 g H",

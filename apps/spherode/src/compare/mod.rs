@@ -39,6 +39,12 @@ pub struct CompareArgs {
     /// Solver steps per repeat (simulation comparisons).
     #[arg(long, default_value_t = 100)]
     pub steps: u64,
+    /// Simulated seconds per repeat instead of a step count (simulation comparisons): every
+    /// variant runs to the same time, so variants whose steps differ (an implicit pressure
+    /// solver's are ten times WCSPH's) are compared on the same work, wall seconds per
+    /// simulated second, and their end states at the same moment.
+    #[arg(long, value_name = "SECONDS", conflicts_with = "steps")]
+    pub duration: Option<f64>,
     /// Repeats per variant; times are medians over repeats.
     #[arg(long, default_value_t = 3)]
     pub repeat: u32,
@@ -110,6 +116,11 @@ fn mode_of(axes: &[variants::Axis]) -> anyhow::Result<Mode> {
 
 /// Runs all variants and writes the report; Ctrl-C keeps the rows already finished.
 pub fn run(args: &CompareArgs, reg: &mut Registry, quiet: bool) -> anyhow::Result<()> {
+    if let Some(d) = args.duration {
+        if !(d.is_finite() && d > 0.0) {
+            anyhow::bail!("--duration {d}: expected a positive number of simulated seconds");
+        }
+    }
     let axes = variants::parse_axes(&args.vary)?;
     let mode = mode_of(&axes)?;
     let combos = variants::combinations(&axes);

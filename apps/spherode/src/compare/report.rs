@@ -29,7 +29,14 @@ pub fn write(
     let _ = writeln!(md, "- threads: {}", rayon::current_num_threads());
     let _ = writeln!(md, "- repeats: {} (times are medians)", args.repeat);
     if matches!(rows[0].measured, Measured::Sim(_)) {
-        let _ = writeln!(md, "- steps per repeat: {}", args.steps);
+        match args.duration {
+            Some(d) => {
+                let _ = writeln!(md, "- simulated time per repeat: {d} s");
+            }
+            None => {
+                let _ = writeln!(md, "- steps per repeat: {}", args.steps);
+            }
+        }
     }
     for a in axes {
         let _ = writeln!(md, "- varied `{}`: {}", a.key, a.values.join(", "));
@@ -94,10 +101,13 @@ pub fn json(
 fn explanation(m: &Measured) -> &'static str {
     match m {
         Measured::Sim(_) => {
-            "Accuracy columns compare each variant's end state with the first variant's: the \
-             relative kinetic-energy difference and the shift of the fluid's centre of mass. For a \
-             dam break, Z is the surge front over the column width at dimensionless time T = \
-             t·√(2g/a), beside Martin & Moyce (1952) at the same T."
+            "Wall s / sim s is the work a user waits for: the steps' wall time per simulated \
+             second (ms/step alone favours a solver whose steps are short). Accuracy columns \
+             compare each variant's end state with the first variant's: the relative \
+             kinetic-energy difference and the shift of the fluid's centre of mass, which mean \
+             most when every variant ran to the same time (`--duration`). For a dam break, Z is \
+             the surge front over the column width at dimensionless time T = t·√(2g/a), beside \
+             Martin & Moyce (1952) at the same T."
         }
         Measured::Sample(_) => {
             "Distances to the mesh are over the mesh's bounding-box diagonal (for up to 2,000 \
@@ -125,7 +135,7 @@ fn ke_and_com(base: &SimResult, r: &SimResult) -> (f64, f64) {
 fn csv_rows(rows: &[VariantResult]) -> (&'static str, Vec<String>) {
     match &rows[0].measured {
         Measured::Sim(base) => (
-            "particles,steps,ms_neighbors,ms_density,ms_forces,ms_integrate,ms_erosion,ms_total,particle_steps_per_s,sim_time,density_error,kinetic_energy,ke_rel_diff_vs_first,com_shift_vs_first_m,dam_break_T,dam_break_Z,reference_Z,pressure_iterations,divergence_iterations,compression_mean,compression_max",
+            "particles,steps,ms_neighbors,ms_density,ms_forces,ms_integrate,ms_erosion,ms_total,particle_steps_per_s,sim_time,density_error,kinetic_energy,ke_rel_diff_vs_first,com_shift_vs_first_m,dam_break_T,dam_break_Z,reference_Z,pressure_iterations,divergence_iterations,compression_mean,compression_max,wall_s_per_sim_s",
             rows.iter()
                 .filter_map(|r| match &r.measured {
                     Measured::Sim(s) => {
@@ -139,12 +149,13 @@ fn csv_rows(rows: &[VariantResult]) -> (&'static str, Vec<String>) {
                             None => Default::default(),
                         };
                         Some(format!(
-                            "{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.0},{:.6},{:.5},{:.6e},{:.4e},{:.4e},{t},{z},{zr},{:.2},{:.2},{:.6},{:.6}",
+                            "{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.0},{:.6},{:.5},{:.6e},{:.4e},{:.4e},{t},{z},{zr},{:.2},{:.2},{:.6},{:.6},{:.4}",
                             s.particles, s.steps, s.ms.neighbors, s.ms.density, s.ms.forces,
                             s.ms.integrate, s.ms.erosion, s.ms_total,
                             s.particles as f64 / (s.ms_total * 1e-3).max(1e-12),
                             s.sim_time, s.density_error, s.kinetic_energy, ke, com,
-                            s.iterations.0, s.iterations.1, s.compression.0, s.compression.1
+                            s.iterations.0, s.iterations.1, s.compression.0, s.compression.1,
+                            s.wall_per_sim
                         ))
                     }
                     _ => None,
@@ -184,7 +195,7 @@ pub fn table(rows: &[VariantResult]) -> String {
     let mut s = String::new();
     match &rows[0].measured {
         Measured::Sim(base) => {
-            s.push_str("| variant | ms/step | neighbors | density | forces | integrate | erosion | M particle-steps/s | density err | compression mean / max | iterations ρ / div | ΔKE vs first | Δcom vs first (m) | dam break Z (Martin–Moyce) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+            s.push_str("| variant | wall s / sim s | steps | ms/step | neighbors | density | forces | integrate | erosion | M particle-steps/s | density err | compression mean / max | iterations ρ / div | ΔKE vs first | Δcom vs first (m) | dam break Z (Martin–Moyce) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
             for r in rows {
                 let Measured::Sim(m) = &r.measured else {
                     continue;
@@ -199,8 +210,8 @@ pub fn table(rows: &[VariantResult]) -> String {
                 };
                 let _ = writeln!(
                     s,
-                    "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} | {:.4} | {:.3} % / {:.2} % | {:.1} / {:.1} | {:+.2e} | {:.2e} | {} |",
-                    r.label, m.ms_total, m.ms.neighbors, m.ms.density, m.ms.forces, m.ms.integrate,
+                    "| {} | {:.2} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} | {:.4} | {:.3} % / {:.2} % | {:.1} / {:.1} | {:+.2e} | {:.2e} | {} |",
+                    r.label, m.wall_per_sim, m.steps, m.ms_total, m.ms.neighbors, m.ms.density, m.ms.forces, m.ms.integrate,
                     m.ms.erosion, m.particles as f64 / (m.ms_total * 1e-3).max(1e-12) / 1e6,
                     m.density_error, 100.0 * m.compression.0, 100.0 * m.compression.1,
                     m.iterations.0, m.iterations.1, ke, com, db

@@ -12,8 +12,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub struct SimResult {
     /// Particles simulated (walls included).
     pub particles: usize,
-    /// Steps per repeat.
+    /// Steps per repeat (of the first; `--duration` lets it differ between variants).
     pub steps: u64,
+    /// Wall seconds the steps took per simulated second (median over repeats).
+    pub wall_per_sim: f64,
     /// Median ms per step, per phase.
     pub ms: PhaseTimes,
     /// Median total ms per step.
@@ -52,8 +54,8 @@ pub struct DamBreak {
     pub reference_z: Option<f64>,
 }
 
-/// Runs `p` for `args.steps` steps `args.repeat` times, as `spherode run` would but writing
-/// nothing; `None` when interrupted.
+/// Runs `p` for `args.steps` steps (or to `args.duration` simulated seconds) `args.repeat`
+/// times, as `spherode run` would but writing nothing; `None` when interrupted.
 pub fn measure(
     p: &Pipeline,
     reg: &Registry,
@@ -62,34 +64,56 @@ pub fn measure(
     interrupted: &AtomicBool,
 ) -> anyhow::Result<Option<VariantResult>> {
     let mut per_repeat: Vec<PhaseTimes> = Vec::new();
+    let mut wall_per_sim = Vec::new();
     let mut end: Option<(spherode_run::Row, World)> = None;
     let mut series = Vec::new();
     let mut iterations = (0u64, 0u64);
+    let mut first_steps = 0u64;
     let column = DamColumn::of(p);
+    // About a hundred points of the series, by step count or by simulated time.
     let record_every = (args.steps / 100).max(1);
+    let record_dt = args.duration.map(|d| d / 100.0);
     for r in 0..args.repeat.max(1) {
         let mut sim = Simulation::without_outputs(p.clone(), reg)?;
         sim.start()?;
+        let start = sim.world.time;
         let mut sum = PhaseTimes::default();
-        for s in 0..args.steps {
+        let mut s = 0u64;
+        let mut next_record = start;
+        let more = |sim: &Simulation, s: u64| match args.duration {
+            Some(d) => sim.world.time - start < d,
+            None => s < args.steps,
+        };
+        while more(&sim, s) {
             if interrupted.load(Ordering::SeqCst) {
                 return Ok(None);
             }
+            let record = match record_dt {
+                Some(_) => sim.world.time >= next_record,
+                None => s.is_multiple_of(record_every),
+            };
             let stats = sim.step()?;
             sum.accumulate(&stats.times);
             if r == 0 {
                 iterations.0 += u64::from(stats.pressure_iterations);
                 iterations.1 += u64::from(stats.divergence_iterations);
             }
-            if r == 0 && s % record_every == 0 {
+            if r == 0 && record {
+                next_record += record_dt.unwrap_or(0.0);
                 sim.sync()?;
                 series.push(match &column {
                     Some(c) => c.point(&sim.world),
                     None => (sim.world.time, sim.measure().kinetic_energy),
                 });
             }
+            s += 1;
         }
-        let n = args.steps.max(1) as f64;
+        if r == 0 {
+            first_steps = s;
+        }
+        let simulated = sim.world.time - start;
+        wall_per_sim.push(sum.total() * 1e-3 / simulated.max(1e-300));
+        let n = s.max(1) as f64;
         per_repeat.push(PhaseTimes {
             neighbors: sum.neighbors / n,
             density: sum.density / n,
@@ -127,14 +151,15 @@ pub fn measure(
         image,
         measured: Measured::Sim(SimResult {
             particles: world.particles.len(),
-            steps: args.steps,
+            steps: first_steps,
+            wall_per_sim: median(wall_per_sim.into_iter()),
             ms,
             ms_total: median(per_repeat.iter().map(|t| t.total())),
             sim_time: world.time,
             density_error: row.density_error,
             compression: (row.compression_mean, row.compression_max),
             iterations: {
-                let n = args.steps.max(1) as f64;
+                let n = first_steps.max(1) as f64;
                 (iterations.0 as f64 / n, iterations.1 as f64 / n)
             },
             kinetic_energy: row.kinetic_energy,

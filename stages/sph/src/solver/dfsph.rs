@@ -113,37 +113,28 @@ fn error_pass(
     which: Solve,
     delta: &mut [f32],
 ) -> f64 {
-    let (vel, phase, dens) = (&p.velocity, &p.phase, &p.density);
-    delta
-        .par_iter_mut()
-        .with_min_len(256)
-        .enumerate()
-        .map(|(i, d)| {
-            *d = 0.0;
-            if !phase[i].is_dynamic() {
-                return 0.0;
+    let (vel, dens) = (&p.velocity, &p.density);
+    sum_over_moving(p, delta, |i, d| {
+        let r = density_rate(nb, lists, vel, i);
+        match which {
+            // ρ̃ after the step: now plus dt times the rate; only compression counts.
+            Solve::Density => {
+                let e = (dens[i] / rho0 + dt * r - 1.0).max(0.0);
+                *d = e * lists.factor[i] / (dt * dt);
+                e as f64
             }
-            let r = density_rate(nb, lists, vel, i);
-            match which {
-                // ρ̃ after the step: now plus dt times the rate; only compression counts.
-                Solve::Density => {
-                    let e = (dens[i] / rho0 + dt * r - 1.0).max(0.0);
-                    *d = e * lists.factor[i] / (dt * dt);
-                    e as f64
-                }
-                // Only compressing motion counts, and only where the fluid is dense.
-                Solve::Divergence => {
-                    let e = if dens[i] >= 0.999 * rho0 {
-                        r.max(0.0)
-                    } else {
-                        0.0
-                    };
-                    *d = e * lists.factor[i] / dt;
-                    (e * dt) as f64
-                }
+            // Only compressing motion counts, and only where the fluid is dense.
+            Solve::Divergence => {
+                let e = if dens[i] >= 0.999 * rho0 {
+                    r.max(0.0)
+                } else {
+                    0.0
+                };
+                *d = e * lists.factor[i] / dt;
+                (e * dt) as f64
             }
-        })
-        .sum()
+        }
+    })
 }
 
 /// Particle i's normalized density rate r_i = Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b v_i·∇W_ib
@@ -158,6 +149,29 @@ pub(super) fn density_rate(nb: &Neighborhoods, lists: &FluidLists, vel: &[Vec3A]
         r += (vi - vel[j as usize]).dot(g);
     }
     r
+}
+
+/// Σ f(i, δ_i) over the dynamic particles, in parallel, each writing its own δ_i (static
+/// particles get δ = 0): the shape of every Jacobi iteration's measure.
+pub(super) fn sum_over_moving(
+    p: &Particles,
+    delta: &mut [f32],
+    f: impl Fn(usize, &mut f32) -> f64 + Sync,
+) -> f64 {
+    let phase = &p.phase;
+    delta
+        .par_iter_mut()
+        .with_min_len(256)
+        .enumerate()
+        .map(|(i, d)| {
+            *d = 0.0;
+            if phase[i].is_dynamic() {
+                f(i, d)
+            } else {
+                0.0
+            }
+        })
+        .sum()
 }
 
 /// Which solve: the constant-density one (on the density the velocities lead to) or the

@@ -14,10 +14,9 @@
 //! IISPH has no divergence solve: the step ends after the position update.
 
 use super::config::Config;
-use super::dfsph::{density_rate, kick_pass, DfsphState};
+use super::dfsph::{density_rate, kick_pass, sum_over_moving, DfsphState};
 use super::dfsph_lists::FluidLists;
 use crate::pressure::IisphParams;
-use rayon::prelude::*;
 use spherode_core::{Neighborhoods, Particles};
 
 /// Fraction of the last step's pressure a warm solve starts from (Ihmsen et al.'s p⁰ = ½ p).
@@ -42,27 +41,18 @@ fn residual_pass(
     kappa: &[f32],
     delta: &mut [f32],
 ) -> f64 {
-    let (vel, phase, dens) = (&p.velocity, &p.phase, &p.density);
+    let (vel, dens) = (&p.velocity, &p.density);
     let step = omega / (dt * dt);
-    delta
-        .par_iter_mut()
-        .with_min_len(256)
-        .enumerate()
-        .map(|(i, d)| {
-            *d = 0.0;
-            if !phase[i].is_dynamic() {
-                return 0.0;
-            }
-            let e = dens[i] / rho0 + dt * density_rate(nb, lists, vel, i) - 1.0;
-            let k = kappa[i];
-            *d = (k + step * e * lists.factor[i]).max(0.0) - k;
-            if k > 0.0 {
-                e.abs() as f64
-            } else {
-                e.max(0.0) as f64
-            }
-        })
-        .sum()
+    sum_over_moving(p, delta, |i, d| {
+        let e = dens[i] / rho0 + dt * density_rate(nb, lists, vel, i) - 1.0;
+        let k = kappa[i];
+        *d = (k + step * e * lists.factor[i]).max(0.0) - k;
+        if k > 0.0 {
+            e.abs() as f64
+        } else {
+            e.max(0.0) as f64
+        }
+    })
 }
 
 /// The constant-density solve: warm start, then relaxed Jacobi iterations until the mean
