@@ -168,6 +168,35 @@ fn wgpu_and_cpu_agree_on_a_dfsph_dam_break() {
     }
 }
 
+/// IISPH on the device: the same dam break at a 1 ms step, its projected Jacobi iterating on
+/// the GPU as on the CPU (no divergence solve), to the same flow and about as many
+/// iterations.
+#[test]
+fn wgpu_and_cpu_agree_on_an_iisph_dam_break() {
+    let mut pipeline: Pipeline = parse_pipeline(SCENE, Path::new("gpu_vs_cpu.ron")).unwrap();
+    pipeline.sph.pressure_solver = spherode_core::pipeline::StageSpec::named("iisph");
+    pipeline.sph.time_step.dt = 0.001;
+    let runs = backends_agree(
+        "iisph dam break",
+        &pipeline,
+        &[(30, 0.03, 0.02, 0.005), (70, 0.1, 0.1, 0.02)],
+    );
+    for [c, g] in &runs {
+        eprintln!(
+            "iisph iterations per step: cpu {:.2} gpu {:.2}",
+            c.iterations[0], g.iterations[0]
+        );
+        assert!(g.iterations[0] >= 2.0, "the GPU's solve never iterated");
+        assert_eq!(g.iterations[1], 0.0, "IISPH has no divergence solve");
+        assert!(
+            (c.iterations[0] - g.iterations[0]).abs() <= 0.25 * c.iterations[0] + 1.0,
+            "cpu {} gpu {} iterations per step",
+            c.iterations[0],
+            g.iterations[0]
+        );
+    }
+}
+
 /// Warm start on the device saves iterations as on the CPU: the same dam break with a tight
 /// density bound, with and without it.
 #[test]

@@ -16,13 +16,61 @@
 //! the step's figures. Should a solve still be short of its bound when the rounds run out,
 //! the step is undone from the copies of its start it made on the device and run again with
 //! every round up to `max_iterations`, so the result is always the one the CPU's loop gives.
+//!
+//! IISPH (Ihmsen et al. 2014) is the same step without the divergence solve, its
+//! constant-density solve's passes compiled for the projected update (`SOLVE` 2, see
+//! `shaders/dfsph_rate.wgsl`), as `solver/iisph.rs` has it on the CPU.
 
 use super::buffers::{Buffers, STORAGE};
 use super::passes::{build, Pass};
 use super::shader::KernelSources;
 use crate::{checked, GpuContext};
 use spherode_core::{Error, Result};
-use spherode_sph::pressure::DfsphParams;
+use spherode_sph::pressure::{Dfsph, DfsphParams, Iisph, PressureSolver};
+
+/// The implicit solve a pipeline asks of the device.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Implicit {
+    /// Iteration bounds, warm start, and whether the divergence solve runs (IISPH's:
+    /// never).
+    pub params: DfsphParams,
+    /// IISPH's relaxation ω; `None` for DFSPH.
+    pub iisph_omega: Option<f32>,
+}
+
+impl Implicit {
+    /// The implicit solve of `solver`; `None` for WCSPH (or a plugin's).
+    pub fn of(solver: &dyn PressureSolver) -> Option<Implicit> {
+        if let Some(d) = solver.as_any().downcast_ref::<Dfsph>() {
+            return Some(Implicit {
+                params: d.0,
+                iisph_omega: None,
+            });
+        }
+        let i = solver.as_any().downcast_ref::<Iisph>()?.0;
+        Some(Implicit {
+            params: DfsphParams {
+                max_density_error: i.max_density_error,
+                min_iterations: i.min_iterations,
+                max_iterations: i.max_iterations,
+                warm_start: i.warm_start,
+                divergence_solver: false,
+                min_divergence_iterations: 0,
+                ..DfsphParams::default()
+            },
+            iisph_omega: Some(i.omega),
+        })
+    }
+
+    /// The registered name, for messages.
+    pub fn name(&self) -> &'static str {
+        if self.iisph_omega.is_some() {
+            "iisph"
+        } else {
+            "dfsph"
+        }
+    }
+}
 
 /// Bytes of the solves' state: eight words per solve (`DONE`, `ITERATIONS`, `ERROR`,
 /// `HIT_MAX` in `shaders/dfsph_common.wgsl`).
@@ -172,10 +220,10 @@ pub struct DfsphPasses {
     pub params: DfsphParams,
 }
 
-/// The pass names of each solve's variants: start, warm start, rate, check, kick (the
-/// constant-density solve, then the divergence one; `shader.rs` compiles each with its
-/// `SOLVE`).
-const SOLVE_PASSES: [[&str; 5]; 2] = [
+/// The pass names of each solve's variants: start, warm start, rate, check, kick (DFSPH's
+/// constant-density solve, its divergence one, IISPH's constant-density one; `shader.rs`
+/// compiles each with its `SOLVE`).
+const SOLVE_PASSES: [[&str; 5]; 3] = [
     [
         "dfsph_warm_density",
         "dfsph_warm_cap_density",
@@ -190,36 +238,54 @@ const SOLVE_PASSES: [[&str; 5]; 2] = [
         "dfsph_check_divergence",
         "dfsph_kick_divergence",
     ],
+    [
+        "dfsph_warm_iisph",
+        "dfsph_warm_cap_iisph",
+        "dfsph_rate_iisph",
+        "dfsph_check_iisph",
+        "dfsph_kick_iisph",
+    ],
 ];
 
 impl DfsphPasses {
-    /// Compiles DFSPH's passes for `params`, bound to the solver's buffers `b` and DFSPH's
-    /// own `d`.
+    /// Compiles the passes of `implicit`'s solves, bound to the solver's buffers `b` and
+    /// DFSPH's own `d`.
     pub fn new(
         ctx: &GpuContext,
         k: &KernelSources,
         uniform: &wgpu::Buffer,
         b: &Buffers,
         d: &DfsphBuffers,
-        params: DfsphParams,
+        implicit: Implicit,
         n: u32,
     ) -> Result<DfsphPasses> {
+        let params = implicit.params;
         let groups = n.div_ceil(256).max(1);
         let make = |name: &'static str, buffers: &[&wgpu::Buffer], workgroups: u32| {
             build(ctx, k, name, uniform, buffers, workgroups)
         };
         let near = [&b.pos, &b.phase, &b.cell_start, &b.cell_count, &b.sorted];
-        // Solve 0 (constant density) or 1 (divergence), on its stiffness and dispatch args.
+        // Solve 0 (constant density), 1 (divergence) or 2 (IISPH's constant density), on its
+        // stiffness and dispatch args.
         let solve = |which: usize, kappa: &wgpu::Buffer| -> Result<SolvePasses> {
             let [warm, cap, rate, check, kick] = SOLVE_PASSES[which];
-            let args = &d.args[which];
+            let first = which != 1;
+            let args = &d.args[usize::from(!first)];
             let mut warm = make(warm, &[kappa, &d.delta, args], groups)?;
-            if which == 0 {
+            if first {
                 // The step's first solve starts both solves' state.
                 warm.clear = Some(d.state.clone());
             }
             let mut rate_bufs = near.to_vec();
-            rate_bufs.extend([&b.vel, &b.rho_p, &d.factor, &d.delta, &d.partials, &d.state]);
+            rate_bufs.extend([
+                &b.vel,
+                &b.rho_p,
+                &d.factor,
+                &d.delta,
+                &d.partials,
+                &d.state,
+                kappa,
+            ]);
             let mut kick_bufs = near.to_vec();
             kick_bufs.extend([&b.vel, &d.delta, kappa, &d.state]);
             let indirect = |mut pass: Pass, at: u64| {
@@ -228,7 +294,7 @@ impl DfsphPasses {
             };
             Ok(SolvePasses {
                 warm,
-                cap: (which == 0)
+                cap: first
                     .then(|| make(cap, &[kappa, &d.delta], groups))
                     .transpose()?,
                 rate: indirect(make(rate, &rate_bufs, groups)?, 0),
@@ -243,7 +309,7 @@ impl DfsphPasses {
             factor: make("dfsph_factor", &factor_bufs, groups)?,
             predict: make("dfsph_predict", &[&b.vel, &b.phase, &b.acc], groups)?,
             drift: make("dfsph_drift", &[&b.pos, &b.vel, &b.phase], groups)?,
-            density: solve(0, &d.kappa)?,
+            density: solve(if implicit.iisph_omega.is_some() { 2 } else { 0 }, &d.kappa)?,
             divergence: if params.divergence_solver {
                 Some(solve(1, &d.kappa_v)?)
             } else {

@@ -48,8 +48,10 @@ pub struct WgpuSolver {
     time_step: TimeStepRule,
     guard: BlowUpGuard,
     rest_density: f32,
-    /// A warning was printed for a DFSPH solve hitting `max_iterations`.
+    /// A warning was printed for an implicit solve hitting `max_iterations`.
     warned: bool,
+    /// The implicit solver's name, for that warning ("dfsph" or "iisph").
+    implicit_name: &'static str,
     /// DFSPH iteration rounds the next step encodes per solve (see the `dfsph` module),
     /// and the most it may (`max_iterations`).
     rounds: u32,
@@ -103,11 +105,8 @@ impl WgpuSolver {
 
         let scheme = Scheme::from_name(setup.integrator.name())
             .expect("unsupported() refused other integrators");
-        let dfsph = setup
-            .pressure_solver
-            .as_any()
-            .downcast_ref::<spherode_sph::pressure::Dfsph>()
-            .map(|d| d.0);
+        let implicit = dfsph::Implicit::of(setup.pressure_solver.as_ref());
+        let dfsph = implicit.map(|i| i.params);
         let params = Params {
             origin: [bounds.min.x, bounds.min.y, bounds.min.z, cell],
             dims: [dims.x, dims.y, dims.z, cells as u32],
@@ -140,10 +139,12 @@ impl WgpuSolver {
                 0.0,
             ],
             scheme: scheme.coefficients(),
-            dfsph: dfsph.map_or([0.0; 4], |d| {
+            // y: the divergence solve's bound, or IISPH's ω (which has no divergence solve).
+            dfsph: implicit.map_or([0.0; 4], |i| {
+                let d = i.params;
                 [
                     d.max_density_error,
-                    d.max_divergence_error,
+                    i.iisph_omega.unwrap_or(d.max_divergence_error),
                     d.min_iterations as f32,
                     d.max_iterations as f32,
                 ]
@@ -193,7 +194,7 @@ impl WgpuSolver {
             &buffers,
             &params,
             scheme,
-            dfsph,
+            implicit,
             erosion.as_ref(),
         )?;
         // A step that erodes cannot be undone (its phase changes are not kept), so with
@@ -217,6 +218,7 @@ impl WgpuSolver {
             guard: setup.guard,
             rest_density: rest,
             warned: false,
+            implicit_name: implicit.map_or("", |i| i.name()),
             rounds,
             max_rounds,
             divergence_solve: dfsph.is_some_and(|d| d.divergence_solver),
@@ -344,8 +346,10 @@ fn unsupported(setup: &SphSetup) -> Result<Option<DeviceErosion>> {
             "sph.integrator (the GPU integrates with \"symplectic_euler\", \"leapfrog\" or \"velocity_verlet\")",
         );
     }
-    if !matches!(setup.pressure_solver.name(), "wcsph" | "dfsph") {
-        missing.push("sph.pressure_solver (the GPU solves pressure with \"wcsph\" or \"dfsph\")");
+    if !matches!(setup.pressure_solver.name(), "wcsph" | "dfsph" | "iisph") {
+        missing.push(
+            "sph.pressure_solver (the GPU solves pressure with \"wcsph\", \"dfsph\" or \"iisph\")",
+        );
     }
     if setup.search.name() != "sorted_grid" {
         missing.push(
@@ -421,8 +425,9 @@ impl Solver for WgpuSolver {
             self.warned = true;
             let which = if s.hit_max[0] { 0 } else { 1 };
             eprintln!(
-                "warning: dfsph {} solve hit max_iterations = {} (mean error {:e}) on the GPU; \
+                "warning: {} {} solve hit max_iterations = {} (mean error {:e}) on the GPU; \
                  raise sph.pressure_solver.params.max_iterations or lower sph.time_step.max_dt",
+                self.implicit_name,
                 ["constant-density", "divergence"][which],
                 s.iterations[which],
                 s.errors[which],

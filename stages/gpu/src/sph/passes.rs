@@ -114,7 +114,7 @@ impl Passes {
         b: &Buffers,
         params: &Params,
         scheme: Scheme,
-        dfsph: Option<spherode_sph::pressure::DfsphParams>,
+        implicit: Option<super::dfsph::Implicit>,
         erosion: Option<&DeviceErosion>,
     ) -> Result<Passes> {
         let n = params.counts[0];
@@ -164,8 +164,8 @@ impl Passes {
             per(n, 256),
         )?;
         count.clear = Some(b.cell_count.clone());
-        let dfsph = match (dfsph, &b.dfsph) {
-            (Some(params), Some(d)) => Some(DfsphPasses::new(ctx, k, &uniform, b, d, params, n)?),
+        let dfsph = match (implicit, &b.dfsph) {
+            (Some(i), Some(d)) => Some(DfsphPasses::new(ctx, k, &uniform, b, d, i, n)?),
             _ => None,
         };
         let erosion = match (erosion, &b.erosion) {

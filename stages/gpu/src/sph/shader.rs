@@ -62,13 +62,16 @@ impl KernelSources {
         self
     }
 
-    /// Full source of one pass. DFSPH's solve passes come in two variants, `_density` and
-    /// `_divergence` (the constant-density and the divergence-free solve), which differ
-    /// only in the `SOLVE` constant they are compiled with.
+    /// Full source of one pass. The implicit solves' passes come in three variants,
+    /// `_density`, `_divergence` (DFSPH's constant-density and divergence-free solves) and
+    /// `_iisph` (IISPH's constant-density solve), which differ only in the `SOLVE` constant
+    /// they are compiled with (0, 1, 2) and the `SLOT` of the solves' state they use (IISPH's
+    /// is the constant-density one's).
     pub fn pass_source(&self, pass: &str) -> String {
         let (base, solve) = match pass.rsplit_once('_') {
             Some((base, "density")) if base.starts_with("dfsph_") => (base, Some(0)),
             Some((base, "divergence")) if base.starts_with("dfsph_") => (base, Some(1)),
+            Some((base, "iisph")) if base.starts_with("dfsph_") => (base, Some(2)),
             _ => (pass, None),
         };
         let body = match base {
@@ -136,7 +139,12 @@ impl KernelSources {
         } else {
             String::new()
         };
-        let solve = solve.map_or(String::new(), |s| format!("const SOLVE: u32 = {s}u;\n"));
+        let solve = solve.map_or(String::new(), |s| {
+            format!(
+                "const SOLVE: u32 = {s}u;\nconst SLOT: u32 = {}u;\n",
+                u32::from(s == 1)
+            )
+        });
         format!(
             "{}\n{solve}{kernels}\n{body}",
             include_str!("shaders/common.wgsl")
@@ -149,7 +157,7 @@ const NO_LAW: &str = "fn erosion_rate(tau: f32) -> f32 { return 0.0; }\n";
 
 /// Every pass [`KernelSources::pass_source`] builds, for the tests that validate them all.
 #[cfg(test)]
-pub const PASSES: [&str; 36] = [
+pub const PASSES: [&str; 41] = [
     "count",
     "scan_blocks",
     "scan_sums",
@@ -175,6 +183,11 @@ pub const PASSES: [&str; 36] = [
     "dfsph_warm_density",
     "dfsph_warm_divergence",
     "dfsph_warm_cap_density",
+    "dfsph_rate_iisph",
+    "dfsph_check_iisph",
+    "dfsph_kick_iisph",
+    "dfsph_warm_iisph",
+    "dfsph_warm_cap_iisph",
     "dfsph_predict",
     "dfsph_drift",
     "dfsph_finish",

@@ -12,7 +12,7 @@
 
 @compute @workgroup_size(256)
 fn main(@builtin(local_invocation_index) lid: u32) {
-    let base = SOLVE * 8u;
+    let base = SLOT * 8u;
     if (state[base + DONE] != 0u) {
         return;
     }

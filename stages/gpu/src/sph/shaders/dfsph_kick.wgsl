@@ -10,7 +10,7 @@
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (i >= P.counts.x || state[SOLVE * 8u + DONE] != 0u || phase[i] != 0u) {
+    if (i >= P.counts.x || state[SLOT * 8u + DONE] != 0u || phase[i] != 0u) {
         return;
     }
     let di = delta[i];

@@ -4,6 +4,8 @@
 // fluid never had. Only a particle the step compresses without pressure (δ > 0) starts warm,
 // from half the kept stiffness, at most WARM_CAP of its Jacobi steps; κ then starts from
 // zero, and the kick that follows applies δ and adds it to κ (as the CPU solver does).
+// IISPH's (SOLVE 2) is half the kept stiffness everywhere: its projected iterations take
+// back what overshoots.
 @group(0) @binding(1) var<storage, read_write> kappa: array<f32>;
 @group(0) @binding(2) var<storage, read_write> delta: array<f32>;
 
@@ -17,6 +19,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let d = delta[i];
-    delta[i] = select(0.0, min(WARM * kappa[i], WARM_CAP * d), d > 0.0);
+    if (SOLVE == 2u) {
+        delta[i] = WARM * kappa[i];
+    } else {
+        delta[i] = select(0.0, min(WARM * kappa[i], WARM_CAP * d), d > 0.0);
+    }
     kappa[i] = 0.0;
 }
