@@ -28,14 +28,14 @@ huge="${GPU_BENCH_HUGE:-10000000}"
 cargo build --release -p spherode
 bin=target/release/spherode
 
-echo "== 1. bench_32k: cpu and wgpu, wcsph and dfsph ($sizes, then $large)"
-"$bin" bench sph --backend cpu,wgpu --pressure-solver wcsph,dfsph --neighbor-search sorted_grid \
+echo "== 1. bench_32k: cpu and wgpu, wcsph, dfsph and iisph ($sizes, then $large)"
+"$bin" bench sph --backend cpu,wgpu --pressure-solver wcsph,dfsph,iisph --neighbor-search sorted_grid \
   --particles "$sizes" --steps "$steps"
 if [ "${GPU_BENCH_CPU_1M:-0}" = 1 ]; then
-  "$bin" bench sph --backend cpu,wgpu --pressure-solver wcsph,dfsph --neighbor-search sorted_grid \
+  "$bin" bench sph --backend cpu,wgpu --pressure-solver wcsph,dfsph,iisph --neighbor-search sorted_grid \
     --particles "$large" --steps "$steps"
 else
-  "$bin" bench sph --backend wgpu --pressure-solver wcsph,dfsph --particles "$large" --steps "$steps"
+  "$bin" bench sph --backend wgpu --pressure-solver wcsph,dfsph,iisph --particles "$large" --steps "$steps"
 fi
 
 echo "== 2. dam break at $large fluid particles, dfsph on the GPU"
