@@ -244,7 +244,8 @@ impl PySimulation {
 
     /// Milliseconds per step taken through this object: `total` (wall clock of the solver
     /// steps, as `metrics.csv`'s `ms_per_step`), and per phase where the solver times them
-    /// (`neighbors`, `density`, `forces`, `integrate`, `erosion`); `steps` counts them.
+    /// (`neighbors`, `density`, `forces`, `pressure` (an implicit solve), `integrate`,
+    /// `erosion`); `steps` counts them.
     #[getter]
     fn ms_per_step<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let sim = self.lock();
@@ -255,6 +256,7 @@ impl PySimulation {
         d.set_item("neighbors", t.neighbors / n)?;
         d.set_item("density", t.density / n)?;
         d.set_item("forces", t.forces / n)?;
+        d.set_item("pressure", t.pressure / n)?;
         d.set_item("integrate", t.integrate / n)?;
         d.set_item("erosion", t.erosion / n)?;
         d.set_item("total", 1e3 * sim.step_seconds / n)?;

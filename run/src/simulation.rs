@@ -412,6 +412,7 @@ impl Simulation {
                 "neighbors": per(t.neighbors),
                 "density": per(t.density),
                 "forces": per(t.forces),
+                "pressure": per(t.pressure),
                 "integrate": per(t.integrate),
                 "erosion": per(t.erosion),
                 "total": per(t.total()),

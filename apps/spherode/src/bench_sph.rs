@@ -94,8 +94,8 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
             outln!("GPU adapter: {a}")?;
         }
         outln!(
-            "{:>9} {:>9} {:>7} {:>13} {:>6} {:>9} {:>12} {:>10} | ms/step: {:>9} {:>8} {:>8} {:>9} | {:>8} | {:>12} | {:>9} | {:>6}",
-            "fluid", "total", "backend", "search", "solver", "steps/s", "Mpart-st/s", "ns/pt-st", "neighbors", "density", "forces", "integrate",
+            "{:>9} {:>9} {:>7} {:>13} {:>6} {:>9} {:>12} {:>10} | ms/step: {:>9} {:>8} {:>8} {:>8} {:>9} | {:>8} | {:>12} | {:>9} | {:>6}",
+            "fluid", "total", "backend", "search", "solver", "steps/s", "Mpart-st/s", "ns/pt-st", "neighbors", "density", "forces", "pressure", "integrate",
             "find ms", "cpu ms/step", "s/sim-s", "iters"
         )?;
     }
@@ -176,6 +176,7 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                         "neighbors": per(times.neighbors),
                         "density": per(times.density),
                         "forces": per(times.forces),
+                        "pressure": per(times.pressure),
                         "integrate": per(times.integrate + times.erosion),
                         "total": per(times.total()),
                     },
@@ -186,7 +187,7 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                 continue;
             }
             outln!(
-                "{:>9} {:>9} {:>7} {:>13} {:>6} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>9.2} | {:>8} | {:>12} | {:>9.1} | {:>6.1}",
+                "{:>9} {:>9} {:>7} {:>13} {:>6} {:>9.1} {:>12.2} {:>10.1} | {:>18.2} {:>8.2} {:>8.2} {:>8.2} {:>9.2} | {:>8} | {:>12} | {:>9.1} | {:>6.1}",
                 fluid,
                 sim.world.particles.len(),
                 backend.as_str(),
@@ -198,6 +199,7 @@ pub fn run(args: &BenchSphArgs, registry: &Registry) -> anyhow::Result<()> {
                 per(times.neighbors),
                 per(times.density),
                 per(times.forces),
+                per(times.pressure),
                 per(times.integrate + times.erosion),
                 find_ms.map_or_else(|| "n/a".into(), |f| format!("{f:.2}")),
                 cpu_ms.map(|c| format!("{c:.2}")).unwrap_or_else(|| "n/a".into()),

@@ -99,15 +99,21 @@ fn bench_json_has_a_row_per_run() {
             "1",
             "--neighbor-search",
             "sorted_grid",
+            "--pressure-solver",
+            "wcsph,iisph",
             "--json",
         ],
     ));
     assert_eq!(v["bench"], "sph");
     let runs = v["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 1);
+    assert_eq!(runs.len(), 2);
     assert_eq!(runs[0]["search"], "sorted_grid");
     assert!(runs[0]["steps_per_second"].as_f64().unwrap() > 0.0);
     assert!(runs[0]["ms_per_step"]["total"].as_f64().unwrap() > 0.0);
+    // The implicit solver's iterations are a phase of their own; WCSPH has none.
+    let pressure = |r: &serde_json::Value| r["ms_per_step"]["pressure"].as_f64().unwrap();
+    assert_eq!(pressure(&runs[0]), 0.0, "{}", runs[0]);
+    assert!(pressure(&runs[1]) > 0.0, "{}", runs[1]);
 
     let bunny = root().join("assets/bunny.obj");
     let v = json(&spherode_in(

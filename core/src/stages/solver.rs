@@ -8,8 +8,12 @@ pub struct PhaseTimes {
     pub neighbors: f64,
     /// Density summation and equation of state.
     pub density: f64,
-    /// Pressure, viscosity, surface tension and boundary forces.
+    /// Pressure, viscosity, surface tension and boundary forces (an implicit solver's
+    /// non-pressure forces).
     pub forces: f64,
+    /// An implicit pressure solver's iterations (its solves, with their warm starts): where
+    /// DFSPH and IISPH spend most of a step, apart from the rest of the integration.
+    pub pressure: f64,
     /// Time integration.
     pub integrate: f64,
     /// Erosion and deposition.
@@ -19,7 +23,7 @@ pub struct PhaseTimes {
 impl PhaseTimes {
     /// Sum of all phases.
     pub fn total(&self) -> f64 {
-        self.neighbors + self.density + self.forces + self.integrate + self.erosion
+        self.neighbors + self.density + self.forces + self.pressure + self.integrate + self.erosion
     }
 
     /// Adds another step's times.
@@ -27,6 +31,7 @@ impl PhaseTimes {
         self.neighbors += o.neighbors;
         self.density += o.density;
         self.forces += o.forces;
+        self.pressure += o.pressure;
         self.integrate += o.integrate;
         self.erosion += o.erosion;
     }

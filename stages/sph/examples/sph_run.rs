@@ -68,12 +68,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let per = |x: f64| x / world.step.max(1) as f64;
     println!(
-        "{} steps in {:.2} s; ms per step: neighbors {:.2}, density {:.2}, forces {:.2}, integrate/solve {:.2}, erosion {:.2}",
+        "{} steps in {:.2} s; ms per step: neighbors {:.2}, density {:.2}, forces {:.2}, pressure solve {:.2}, integrate {:.2}, erosion {:.2}",
         world.step,
         t0.elapsed().as_secs_f64(),
         per(phases.neighbors),
         per(phases.density),
         per(phases.forces),
+        per(phases.pressure),
         per(phases.integrate),
         per(phases.erosion)
     );

@@ -72,6 +72,7 @@ fn segments(r: &VariantResult) -> Vec<(&'static str, f64)> {
             ("neighbors", s.ms.neighbors),
             ("density", s.ms.density),
             ("forces", s.ms.forces),
+            ("pressure", s.ms.pressure),
             ("integrate", s.ms.integrate),
             ("erosion", s.ms.erosion),
         ],

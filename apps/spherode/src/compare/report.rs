@@ -135,7 +135,7 @@ fn ke_and_com(base: &SimResult, r: &SimResult) -> (f64, f64) {
 fn csv_rows(rows: &[VariantResult]) -> (&'static str, Vec<String>) {
     match &rows[0].measured {
         Measured::Sim(base) => (
-            "particles,steps,ms_neighbors,ms_density,ms_forces,ms_integrate,ms_erosion,ms_total,particle_steps_per_s,sim_time,density_error,kinetic_energy,ke_rel_diff_vs_first,com_shift_vs_first_m,dam_break_T,dam_break_Z,reference_Z,pressure_iterations,divergence_iterations,compression_mean,compression_max,wall_s_per_sim_s",
+            "particles,steps,ms_neighbors,ms_density,ms_forces,ms_pressure,ms_integrate,ms_erosion,ms_total,particle_steps_per_s,sim_time,density_error,kinetic_energy,ke_rel_diff_vs_first,com_shift_vs_first_m,dam_break_T,dam_break_Z,reference_Z,pressure_iterations,divergence_iterations,compression_mean,compression_max,wall_s_per_sim_s",
             rows.iter()
                 .filter_map(|r| match &r.measured {
                     Measured::Sim(s) => {
@@ -149,9 +149,9 @@ fn csv_rows(rows: &[VariantResult]) -> (&'static str, Vec<String>) {
                             None => Default::default(),
                         };
                         Some(format!(
-                            "{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.0},{:.6},{:.5},{:.6e},{:.4e},{:.4e},{t},{z},{zr},{:.2},{:.2},{:.6},{:.6},{:.4}",
+                            "{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.0},{:.6},{:.5},{:.6e},{:.4e},{:.4e},{t},{z},{zr},{:.2},{:.2},{:.6},{:.6},{:.4}",
                             s.particles, s.steps, s.ms.neighbors, s.ms.density, s.ms.forces,
-                            s.ms.integrate, s.ms.erosion, s.ms_total,
+                            s.ms.pressure, s.ms.integrate, s.ms.erosion, s.ms_total,
                             s.particles as f64 / (s.ms_total * 1e-3).max(1e-12),
                             s.sim_time, s.density_error, s.kinetic_energy, ke, com,
                             s.iterations.0, s.iterations.1, s.compression.0, s.compression.1,
@@ -195,7 +195,7 @@ pub fn table(rows: &[VariantResult]) -> String {
     let mut s = String::new();
     match &rows[0].measured {
         Measured::Sim(base) => {
-            s.push_str("| variant | wall s / sim s | steps | ms/step | neighbors | density | forces | integrate | erosion | M particle-steps/s | density err | compression mean / max | iterations ρ / div | ΔKE vs first | Δcom vs first (m) | dam break Z (Martin–Moyce) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+            s.push_str("| variant | wall s / sim s | steps | ms/step | neighbors | density | forces | pressure | integrate | erosion | M particle-steps/s | density err | compression mean / max | iterations ρ / div | ΔKE vs first | Δcom vs first (m) | dam break Z (Martin–Moyce) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
             for r in rows {
                 let Measured::Sim(m) = &r.measured else {
                     continue;
@@ -210,8 +210,8 @@ pub fn table(rows: &[VariantResult]) -> String {
                 };
                 let _ = writeln!(
                     s,
-                    "| {} | {:.2} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} | {:.4} | {:.3} % / {:.2} % | {:.1} / {:.1} | {:+.2e} | {:.2e} | {} |",
-                    r.label, m.wall_per_sim, m.steps, m.ms_total, m.ms.neighbors, m.ms.density, m.ms.forces, m.ms.integrate,
+                    "| {} | {:.2} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} | {:.4} | {:.3} % / {:.2} % | {:.1} / {:.1} | {:+.2e} | {:.2e} | {} |",
+                    r.label, m.wall_per_sim, m.steps, m.ms_total, m.ms.neighbors, m.ms.density, m.ms.forces, m.ms.pressure, m.ms.integrate,
                     m.ms.erosion, m.particles as f64 / (m.ms_total * 1e-3).max(1e-12) / 1e6,
                     m.density_error, 100.0 * m.compression.0, 100.0 * m.compression.1,
                     m.iterations.0, m.iterations.1, ke, com, db

@@ -118,6 +118,7 @@ pub fn measure(
             neighbors: sum.neighbors / n,
             density: sum.density / n,
             forces: sum.forces / n,
+            pressure: sum.pressure / n,
             integrate: sum.integrate / n,
             erosion: sum.erosion / n,
         });
@@ -131,6 +132,7 @@ pub fn measure(
         neighbors: median(per_repeat.iter().map(|t| t.neighbors)),
         density: median(per_repeat.iter().map(|t| t.density)),
         forces: median(per_repeat.iter().map(|t| t.forces)),
+        pressure: median(per_repeat.iter().map(|t| t.pressure)),
         integrate: median(per_repeat.iter().map(|t| t.integrate)),
         erosion: median(per_repeat.iter().map(|t| t.erosion)),
     };

@@ -63,8 +63,8 @@ pub fn view_panel(rect: Rect, label: Option<&str>, snap: Option<&Snapshot>, look
             let m = &f.ms;
             lines.push((
                 format!(
-                    "{:.2} ms/step: neighbors {:.2}, density {:.2}, forces {:.2}, integrate {:.2}, erosion {:.2}",
-                    m.total, m.neighbors, m.density, m.forces, m.integrate, m.erosion
+                    "{:.2} ms/step: neighbors {:.2}, density {:.2}, forces {:.2}, pressure {:.2}, integrate {:.2}, erosion {:.2}",
+                    m.total, m.neighbors, m.density, m.forces, m.pressure, m.integrate, m.erosion
                 ),
                 WHITE,
             ));

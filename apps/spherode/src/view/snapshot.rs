@@ -54,8 +54,10 @@ pub struct PhaseMs {
     pub neighbors: f64,
     /// Density and EOS.
     pub density: f64,
-    /// Forces (and an implicit pressure solve).
+    /// Forces.
     pub forces: f64,
+    /// An implicit pressure solve.
+    pub pressure: f64,
     /// Integration.
     pub integrate: f64,
     /// Erosion.
@@ -72,6 +74,7 @@ impl PhaseMs {
             neighbors: times.neighbors / n,
             density: times.density / n,
             forces: times.forces / n,
+            pressure: times.pressure / n,
             integrate: times.integrate / n,
             erosion: times.erosion / n,
             total: times.total() / n,

@@ -99,7 +99,8 @@ impl Timing {
     /// `None` when they do not run forward (a clock that wrapped or an adapter that writes
     /// zeros). An `implicit` (DFSPH) step sets its marks in its own order: the ends of the
     /// forces, the solves and drift, the grid and the densities with their factors; the
-    /// solves count as integration, as on the CPU. A step that erodes has its erosion timed
+    /// solves count as `pressure`, as on the CPU, with the small passes between them (the
+    /// prediction v*, the drift, the output pressure), which no mark separates. A step that erodes has its erosion timed
     /// apart: from the mark `eroding` names (the end of the pass before it) to [`ERODED`].
     ///
     /// [`staging`]: Self::staging
@@ -128,7 +129,8 @@ impl Timing {
                 forces: ms(START, INTEGRATED),
                 neighbors: ms(GRID, DENSITY),
                 density: ms(DENSITY, FORCES),
-                integrate: ms(INTEGRATED, GRID) + ms(FORCES, END) - erosion,
+                pressure: ms(INTEGRATED, GRID) + ms(FORCES, END) - erosion,
+                integrate: 0.0,
                 erosion,
             }));
         }
@@ -138,6 +140,7 @@ impl Timing {
             forces: ms(DENSITY, FORCES),
             integrate: ms(START, INTEGRATED) + ms(FORCES, END) - erosion,
             erosion,
+            ..PhaseTimes::default()
         }))
     }
 }

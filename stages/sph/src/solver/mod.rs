@@ -242,12 +242,16 @@ impl CpuSolver {
         e.non_pressure_forces(p);
         let t = Instant::now();
         crate::integrators::for_dynamic(p, |_, _, v, a| *v += a * dt);
+        e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
+        let t = Instant::now();
         let (density, _) = match &method {
             Implicit::Dfsph(params) => {
                 dfsph::solve(&e.nbrs, p, &e.cfg, st, params, dt, dfsph::Solve::Density)
             }
             Implicit::Iisph(params) => iisph::solve(&e.nbrs, p, &e.cfg, st, params, dt),
         };
+        e.times.pressure += t.elapsed().as_secs_f64() * 1e3;
+        let t = Instant::now();
         crate::integrators::for_dynamic(p, |_, x, v, _| *x += *v * dt);
         e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
         if reorder {
@@ -259,12 +263,16 @@ impl CpuSolver {
         e.lists_and_density(p);
         let t = Instant::now();
         dfsph_factors(e, p, st);
+        e.times.density += t.elapsed().as_secs_f64() * 1e3;
+        let t = Instant::now();
         let (divergence, divergence_error) = match &method {
             Implicit::Dfsph(params) if params.divergence_solver => {
                 dfsph::solve(&e.nbrs, p, &e.cfg, st, params, dt, dfsph::Solve::Divergence)
             }
             _ => (0, 0.0),
         };
+        e.times.pressure += t.elapsed().as_secs_f64() * 1e3;
+        let t = Instant::now();
         // The pressure this step's density solve applied (the density pass put the EOS's
         // there): p_i = κ_i ρ_i² / ρ0.
         let (dens, phase) = (&p.density, &p.phase);
@@ -420,8 +428,13 @@ impl Solver for CpuSolver {
             timestep::density_error(&world.particles, &self.engine.cfg, &mut self.stats_buf);
         let mut times = self.engine.times;
         let total = start.elapsed().as_secs_f64() * 1e3;
-        times.integrate =
-            (total - times.neighbors - times.density - times.forces - times.erosion).max(0.0);
+        times.integrate = (total
+            - times.neighbors
+            - times.density
+            - times.forces
+            - times.pressure
+            - times.erosion)
+            .max(0.0);
         stats.times = times;
         Ok(stats)
     }

@@ -163,6 +163,6 @@ pub(crate) fn evaluate(
     if cfg.traction {
         pressure_traction(e, p, &s.grads);
     }
-    e.times.forces += t.elapsed().as_secs_f64() * 1e3;
+    e.times.pressure += t.elapsed().as_secs_f64() * 1e3;
     Ok(stats)
 }
