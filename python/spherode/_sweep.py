@@ -160,7 +160,8 @@ def compare(
         assert sim is not None
         row: Dict[str, Any] = {"label": ",".join(ron_value(x) for x in v.values())}
         row.update(v)
-        for k in ("neighbors", "density", "forces", "integrate", "erosion", "total"):
+        phase_names = ("neighbors", "density", "forces", "pressure", "integrate", "erosion")
+        for k in phase_names + ("total",):
             row[f"ms_{k}"] = float(np.median([ph[k] for ph in phases]))
         row.update(sim.metrics)
         row["ms_per_step"] = row["ms_total"]

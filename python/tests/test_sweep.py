@@ -87,6 +87,8 @@ def test_compare_to_a_duration_runs_every_variant_to_the_same_time(serial):
         assert r["wall_s_per_sim_s"] > 0
     # The implicit solver's steps are longer: fewer of them for the same simulated time.
     assert rows[1]["steps"] * 5 < rows[0]["steps"], rows
+    # Its iterations are timed as a phase of their own; WCSPH has none.
+    assert rows[0]["ms_pressure"] == 0.0 and rows[1]["ms_pressure"] > 0.0, rows
     with pytest.raises(ValueError):
         spherode.compare(p, {"sph.pressure_solver.kind": "wcsph"}, duration=0)
 
