@@ -197,6 +197,34 @@ fn wgpu_and_cpu_agree_on_an_iisph_dam_break() {
     }
 }
 
+/// The settled tank under IISPH on the device stays at rest: the run's first step is the
+/// pipeline's 0.1 ms and its second the implicit 2 ms, and the first step's stiffness, which
+/// carries a push that went as 1/dt², must not warm-start the second (the solve starts cold
+/// after the step changed more than 2×, as on the CPU).
+#[test]
+fn the_settled_tank_stays_at_rest_under_iisph_on_the_gpu() {
+    let adapter = spherode_gpu::context().err().map(|e| e.to_string());
+    if !spherode_tests::gpu_available_or_skip("iisph tank", adapter.as_deref()) {
+        return;
+    }
+    let path = spherode_tests::root_file("pipelines/hydrostatic.ron");
+    let mut p = spherode_core::pipeline::load_pipeline(&path).unwrap();
+    p.sph.artificial_viscosity = 0.0;
+    p.sph.xsph = 0.0;
+    p.sph.pressure_solver = spherode_core::pipeline::StageSpec::named("iisph");
+    let reg = registry();
+    let setup = SphSetup::resolve(&p, &reg).unwrap();
+    let mut world = build_world(&setup, &[]).unwrap();
+    spherode_sph::settle(&p, &reg, &mut world).unwrap();
+    let mut gpu = WgpuSolver::new(setup, &world).unwrap();
+    let mut fastest = 0.0f32;
+    while world.time < 0.1 {
+        fastest = fastest.max(gpu.step(&mut world).unwrap().max_speed);
+    }
+    eprintln!("iisph tank on the GPU: max speed {fastest:.4} m/s over 0.1 s");
+    assert!(fastest < 0.15, "moving at {fastest} m/s");
+}
+
 /// Warm start on the device saves iterations as on the CPU: the same dam break with a tight
 /// density bound, with and without it.
 #[test]

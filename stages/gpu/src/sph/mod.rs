@@ -52,6 +52,10 @@ pub struct WgpuSolver {
     warned: bool,
     /// The implicit solver's name, for that warning ("dfsph" or "iisph").
     implicit_name: &'static str,
+    /// Whether the pipeline's implicit solve starts warm.
+    warm_start: bool,
+    /// The step the kept stiffness was solved at (0: none yet).
+    kept_dt: f32,
     /// DFSPH iteration rounds the next step encodes per solve (see the `dfsph` module),
     /// and the most it may (`max_iterations`).
     rounds: u32,
@@ -219,6 +223,8 @@ impl WgpuSolver {
             rest_density: rest,
             warned: false,
             implicit_name: implicit.map_or("", |i| i.name()),
+            warm_start: implicit.is_some_and(|i| i.params.warm_start),
+            kept_dt: 0.0,
             rounds,
             max_rounds,
             divergence_solve: dfsph.is_some_and(|d| d.divergence_solver),
@@ -376,6 +382,14 @@ impl Solver for WgpuSolver {
         // the device has them; elsewhere the whole step counts as integration.
         let t = Instant::now();
         let dt = self.dt;
+        // As on the CPU (`solver/mod.rs`): after the step changed more than 2×, the kept
+        // stiffness is no start, and this step's solve starts cold.
+        let warm = u32::from(self.warm_start && (0.5..=2.0).contains(&(dt / self.kept_dt)));
+        if self.params.flags[1] != warm {
+            self.params.flags[1] = warm;
+            self.passes.write_params(self.ctx, &self.params);
+        }
+        self.kept_dt = dt;
         let mut result = self.passes.step(self.ctx, &self.buffers, self.rounds)?;
         if let Some(s) = result.solves {
             if !s.done[0] || (self.divergence_solve && !s.done[1]) {
