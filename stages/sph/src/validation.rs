@@ -62,3 +62,32 @@ pub fn potential_energy(p: &spherode_core::Particles, gravity: glam::Vec3) -> f6
 pub fn mechanical_energy(world: &World, gravity: glam::Vec3) -> f64 {
     world.particles.kinetic_energy() + potential_energy(&world.particles, gravity)
 }
+
+/// The mean pressure (Pa) and height (m) of the fluid layer `k` of a tank at rest (the
+/// particles whose height above the floor `domain.min.y` lies in [k s, (k + 1) s)), away
+/// from the side walls (two spacings in from each); `None` if it holds none. What the
+/// hydrostatic tests hold against ρ0 g (H − y), layer by layer, the first above the floor
+/// included.
+pub fn layer_pressure(
+    world: &World,
+    k: usize,
+    spacing: f32,
+    domain: &spherode_core::Aabb,
+) -> Option<(f64, f64)> {
+    let (p, s, lo, hi) = (&world.particles, spacing, domain.min, domain.max);
+    let (mut sp, mut sy, mut n) = (0.0f64, 0.0f64, 0usize);
+    for i in 0..p.len() {
+        let x = p.position[i];
+        let inside = x.x > lo.x + 2.0 * s
+            && x.x < hi.x - 2.0 * s
+            && x.z > lo.z + 2.0 * s
+            && x.z < hi.z - 2.0 * s;
+        let band = ((x.y - lo.y) / s).floor() as i64 == k as i64;
+        if p.phase[i] == Phase::Fluid && inside && band {
+            sp += p.pressure[i] as f64;
+            sy += x.y as f64;
+            n += 1;
+        }
+    }
+    (n > 0).then(|| (sp / n as f64, sy / n as f64))
+}

@@ -6,28 +6,7 @@
 
 mod common;
 
-use spherode_core::{Phase, Solver, World};
-
-/// Mean pressure and height of the fluid layer `k` (counted from the floor) away from the
-/// side walls.
-fn layer(w: &World, k: usize, s: f32, lo: glam::Vec3, hi: glam::Vec3) -> Option<(f64, f64)> {
-    let p = &w.particles;
-    let (mut sp, mut sy, mut n) = (0.0f64, 0.0f64, 0usize);
-    for i in 0..p.len() {
-        let x = p.position[i];
-        let inside = x.x > lo.x + 2.0 * s
-            && x.x < hi.x - 2.0 * s
-            && x.z > lo.z + 2.0 * s
-            && x.z < hi.z - 2.0 * s;
-        let band = ((x.y - lo.y) / s).floor() as i64 == k as i64;
-        if p.phase[i] == Phase::Fluid && inside && band {
-            sp += p.pressure[i] as f64;
-            sy += x.y as f64;
-            n += 1;
-        }
-    }
-    (n > 0).then(|| (sp / n as f64, sy / n as f64))
-}
+use spherode_core::{Solver, World};
 
 fn energy(w: &World, g: glam::Vec3) -> f64 {
     spherode_sph::validation::mechanical_energy(w, g)
@@ -57,7 +36,7 @@ fn a_settled_tank_20_layers_deep_stays_hydrostatic_without_damping() {
         // Time-average the last quarter second: WCSPH pressure carries acoustic noise.
         if world.time > 0.75 && world.step % 10 == 0 {
             for (k, acc) in sums.iter_mut().enumerate() {
-                if let Some((pk, yk)) = layer(&world, k, s, d.min, d.max) {
+                if let Some((pk, yk)) = spherode_sph::validation::layer_pressure(&world, k, s, &d) {
                     acc.0 += pk;
                     acc.1 += yk;
                 }
