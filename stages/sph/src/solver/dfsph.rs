@@ -258,14 +258,7 @@ pub(crate) fn solve(
             params.max_iterations
         );
     }
-    // Pressure for output (momentum form): p_i = κ_i ρ_i² / ρ0, from the density solve.
-    if which == Solve::Density {
-        let (dens, phase) = (&p.density, &p.phase);
-        for (i, pr) in p.pressure.iter_mut().enumerate() {
-            if phase[i].is_dynamic() {
-                *pr = kappa[i] * dens[i] * dens[i] / cfg.rho0;
-            }
-        }
-    }
+    // The pressure for output is the step's to write (`CpuSolver::implicit_step`), from κ
+    // and the densities at the new positions, once: the density pass between overwrites any.
     (iterations, error)
 }

@@ -238,11 +238,10 @@ impl CpuSolver {
             st.warm = false;
         }
         st.kept_dt = dt;
-        // Non-pressure accelerations.
+        // Non-pressure accelerations. (The integration's share of the step is what the
+        // other phases leave: `step` takes it as the remainder.)
         e.non_pressure_forces(p);
-        let t = Instant::now();
         crate::integrators::for_dynamic(p, |_, _, v, a| *v += a * dt);
-        e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
         let t = Instant::now();
         let (density, _) = match &method {
             Implicit::Dfsph(params) => {
@@ -251,9 +250,7 @@ impl CpuSolver {
             Implicit::Iisph(params) => iisph::solve(&e.nbrs, p, &e.cfg, st, params, dt),
         };
         e.times.pressure += t.elapsed().as_secs_f64() * 1e3;
-        let t = Instant::now();
         crate::integrators::for_dynamic(p, |_, x, v, _| *x += *v * dt);
-        e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
         if reorder {
             let t = Instant::now();
             // The density solve just sized κ to the particles.
@@ -272,7 +269,6 @@ impl CpuSolver {
             _ => (0, 0.0),
         };
         e.times.pressure += t.elapsed().as_secs_f64() * 1e3;
-        let t = Instant::now();
         // The pressure this step's density solve applied (the density pass put the EOS's
         // there): p_i = κ_i ρ_i² / ρ0.
         let (dens, phase) = (&p.density, &p.phase);
@@ -281,7 +277,6 @@ impl CpuSolver {
                 *pr = st.kappa[i] * dens[i] * dens[i] / e.cfg.rho0;
             }
         }
-        e.times.integrate += t.elapsed().as_secs_f64() * 1e3;
         st.fresh = true;
         st.warm = true;
         (density, divergence, divergence_error)
