@@ -120,6 +120,24 @@ fn bad_set_path_is_refused() {
 }
 
 #[test]
+fn a_neighbor_skin_outside_0_to_1_is_refused_by_its_key() {
+    for bad in ["-0.1", "1.5", "NaN"] {
+        let o = spherode(&[
+            "validate",
+            "pipelines/dam_break.ron",
+            "--set",
+            &format!("sph.neighbor_skin={bad}"),
+        ]);
+        assert!(!o.status.success(), "{bad} accepted");
+        let (_, err) = text(&o);
+        assert!(
+            err.contains("sph.neighbor_skin must be in [0, 1]"),
+            "{bad}: {err}"
+        );
+    }
+}
+
+#[test]
 fn malformed_ron_fails_with_line_and_column() {
     let cases = [
         (

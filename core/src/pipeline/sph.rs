@@ -43,6 +43,11 @@ pub struct SphSettings {
     pub max_speed: f32,
     /// Reorder particles in memory along the spatial sort every this many steps (0: never).
     pub reorder_every: u32,
+    /// Verlet skin of the CPU's neighbour lists, as a fraction of h (0: a search every
+    /// step): the search reaches (1 + skin)·h and its lists serve, filtered to h, until a
+    /// particle has moved half the skin. The lists are exactly the same; only the work
+    /// changes (less for WCSPH's short steps, more for an implicit solver's long ones).
+    pub neighbor_skin: f32,
 }
 
 impl Default for SphSettings {
@@ -66,6 +71,7 @@ impl Default for SphSettings {
             time_step: TimeStep::default(),
             max_speed: 100.0,
             reorder_every: 25,
+            neighbor_skin: 0.1,
         }
     }
 }

@@ -124,6 +124,12 @@ pub fn validate_physics(p: &Pipeline) -> Result<()> {
             sph.boundary.layers
         ));
     }
+    if !(0.0..=1.0).contains(&sph.neighbor_skin) {
+        return bad(format!(
+            "sph.neighbor_skin must be in [0, 1] (a fraction of h), got {}",
+            sph.neighbor_skin
+        ));
+    }
     if !(sph.max_speed.is_finite() && sph.max_speed > 0.0) {
         return bad("sph.max_speed must be positive".into());
     }

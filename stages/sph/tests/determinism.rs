@@ -68,6 +68,45 @@ fn all_searches_and_integrators_give_identical_or_sane_runs() {
 }
 
 #[test]
+fn a_verlet_skin_changes_no_bit_of_the_run() {
+    // Every integrator, and an implicit solver (whose long steps pause the skin), with the
+    // reorders every 7 steps: the run with a skin is the run without one.
+    let reg = common::registry();
+    for (integrator, solver) in [
+        ("leapfrog", "wcsph"),
+        ("symplectic_euler", "wcsph"),
+        ("velocity_verlet", "wcsph"),
+        ("leapfrog", "dfsph"),
+    ] {
+        let mut runs = Vec::new();
+        for skin in [0.0, 0.1, 0.3] {
+            let mut p = scene();
+            p.sph.integrator.kind = integrator.into();
+            p.sph.pressure_solver.kind = solver.into();
+            p.sph.neighbor_skin = skin;
+            let (mut world, mut s) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
+            for _ in 0..60 {
+                s.step(&mut world).unwrap();
+            }
+            runs.push((world, s.list_sources()));
+        }
+        let (plain, _) = &runs[0];
+        assert!(plain.particles.velocity.iter().any(|v| v.length() > 0.1));
+        for (world, (searches, reuses)) in &runs[1..] {
+            assert_eq!(world, plain, "{integrator}, {solver}");
+            if solver == "wcsph" {
+                // The skin served most evaluations (with a reorder every 7 steps, 2 in 7 search
+                // anyway).
+                assert!(
+                    *reuses > *searches,
+                    "{integrator}: {searches} searches, {reuses} reuses"
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn resume_equals_uninterrupted() {
     let p = scene();
     let reg = common::registry();

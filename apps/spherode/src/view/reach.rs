@@ -41,6 +41,7 @@ const SOLVER_KEYS: &[&str] = &[
     "time_step",
     "max_speed",
     "reorder_every",
+    "neighbor_skin",
 ];
 
 /// The reach of `key` (a `--set` key path); `plugins` cannot change in a running viewer.

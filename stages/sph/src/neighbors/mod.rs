@@ -13,12 +13,14 @@ mod csr;
 mod hash_grid;
 mod radix;
 mod search_impl;
+mod skin_lists;
 mod sorted_grid;
 mod static_cells;
 
 pub use brute_force::BruteForce;
 pub use hash_grid::HashGrid;
 pub use search_impl::SearchImpl;
+pub use skin_lists::SkinLists;
 pub use sorted_grid::SortedGrid;
 
 use glam::Vec3A;

@@ -7,7 +7,7 @@ use super::density::{density_pass, psi_pass, Aux};
 use super::forces::{forces_pass, traction_pass};
 use super::grains::grain_pass;
 use crate::kernels::KernelImpl;
-use crate::neighbors::{SearchImpl, SortedGrid};
+use crate::neighbors::{SearchImpl, SkinLists, SortedGrid};
 use crate::with_kernel;
 use spherode_core::pipeline::BoundaryKind;
 use spherode_core::{EquationOfState, Neighborhoods, Particles, Phase, PhaseTimes};
@@ -18,6 +18,8 @@ use std::time::Instant;
 pub(crate) struct Engine {
     pub cfg: Config,
     pub search: SearchImpl,
+    /// The lists' Verlet skin: when the search must run, and the candidates it left.
+    pub skin: SkinLists,
     pub nbrs: Neighborhoods,
     pub density_k: KernelImpl,
     pub pressure_k: KernelImpl,
@@ -131,14 +133,8 @@ impl Engine {
     /// particles need no lists of their own: their traction is scattered from the fluid side.
     /// Solid particles keep theirs (erosion reads them).
     pub fn rebuild_lists(&mut self, p: &Particles) {
-        let phase = &p.phase;
-        self.search.find_split(
-            &p.position,
-            self.cfg.radius,
-            &|i| !phase[i].is_dynamic(),
-            &|i| phase[i] != Phase::Boundary,
-            &mut self.nbrs,
-        );
+        self.skin
+            .find(&mut self.search, p, self.cfg.radius, &mut self.nbrs);
     }
 
     /// Recomputes ψ of every static particle with the solver's density kernel: at the

@@ -102,6 +102,7 @@ impl CpuSolver {
         let engine = Engine {
             cfg,
             search: setup.search,
+            skin: crate::neighbors::SkinLists::new(sph.neighbor_skin),
             nbrs: Default::default(),
             density_k: k.density.kernel,
             pressure_k: k.pressure.kernel,
@@ -145,6 +146,12 @@ impl CpuSolver {
     /// The neighbor lists of the last force evaluation (wall particles' lists are empty).
     pub fn neighborhoods(&self) -> &spherode_core::Neighborhoods {
         &self.engine.nbrs
+    }
+
+    /// How many evaluations' lists came from a search, and how many from the Verlet skin's
+    /// candidates without one (`sph.neighbor_skin`).
+    pub fn list_sources(&self) -> (u64, u64) {
+        (self.engine.skin.searches, self.engine.skin.reuses)
     }
 
     /// The numerical speed of sound (m/s) the EOS implies.
@@ -343,8 +350,13 @@ impl Solver for CpuSolver {
             self.primed = true;
         }
         self.engine.step_dt = dt;
-        self.xsph_drift(world, dt);
         let reorder = world.step.checked_rem(self.reorder_every as u64) == Some(0);
+        // A reorder step and the step before it search at every evaluation, so the reorder
+        // follows the sort it would without a skin (an implicit step reorders after its own
+        // first search; see `SkinLists::search_every_call`).
+        let reorder_next = (world.step + 1).checked_rem(self.reorder_every as u64) == Some(0);
+        self.engine.skin.search_every_call(reorder || reorder_next);
+        self.xsph_drift(world, dt);
         // An implicit solver reorders inside its step, where a search follows anyway.
         if reorder && self.implicit_solver.is_none() {
             self.reorder(world);
