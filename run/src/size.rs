@@ -12,10 +12,12 @@ pub const WARN_POINTS: u64 = 10_000_000;
 pub const WARN_BYTES: u64 = 2_000_000_000;
 
 /// Memory per simulated particle: the particle arrays (about 105 B), the neighbour lists (a
-/// lattice particle has about 33 neighbours within two spacings, at 4 B each) and the
+/// lattice particle has about 33 neighbours within two spacings, at 4 B each), the Verlet
+/// skin's candidate lists (a third more at `sph.neighbor_skin` 0.1) and anchors, and the
 /// solver's per-particle scratch (sort keys, permutation buffers). Peak resident memory over
-/// particles of `spherode bench sph` at 308k and 1.18M particles (walls included) is 740 B.
-pub const BYTES_PER_PARTICLE: u64 = 750;
+/// particles of `spherode bench sph --particles 262144` (307,972 with walls) is 1,062 B with
+/// the skin and 737 B without (740 B at 1.18M before the skin).
+pub const BYTES_PER_PARTICLE: u64 = 1100;
 /// Memory per sampled point: position and normal, three f32 each, as kept in memory and
 /// written to PLY.
 pub const BYTES_PER_POINT: u64 = 24;

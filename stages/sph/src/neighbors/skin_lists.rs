@@ -8,8 +8,8 @@
 //! A weakly compressible step moves the fastest particle a few hundredths of h, so the
 //! search runs every few steps and each step between only walks its candidates (a third more
 //! than its neighbours at a skin of 0.1 h) instead of sorting and scanning the grid. An
-//! implicit solver's step is ten times longer; there the skin would buy little and the
-//! setting is best left at 0.
+//! implicit solver's step is ten times longer and moves particles past half the skin at
+//! every step; there the skin pauses ([`IDLE_LIMIT`], [`PAUSE`]) and the search runs at h.
 //!
 //! Everything is checked against the particles as they are, slot by slot: a displacement
 //! past the bound (a reorder, which moves particles between slots, counts as one; so does a
@@ -89,8 +89,8 @@ impl Scan for Filter<'_> {
 
 impl SkinLists {
     /// Lists with a skin of `skin` times the radius (0: none). Until the solver says
-    /// otherwise, every call searches at the radius: the
-    /// evaluations before a run's first step are the search that step's reorder follows.
+    /// otherwise, every call searches at the radius: the evaluations before a run's first
+    /// step are the search that step's reorder follows.
     pub fn new(skin: f32) -> SkinLists {
         SkinLists {
             // A NaN or negative skin is none.
@@ -166,10 +166,10 @@ impl SkinLists {
     }
 
     /// While `on`, every call searches at the radius itself, as with no skin. The solver
-    /// turns it on for the step before a reorder: the reorder follows the last search's
-    /// sort, whose cells are the radius's, and with the same search behind it the particles
-    /// land in the same order as without a skin, so a run with a skin is the run without one,
-    /// bit for bit (sums in another order would round differently).
+    /// turns it on for a reorder step and the step before it: the reorder follows the last
+    /// search's sort, whose cells are the radius's, and with the same search behind it the
+    /// particles land in the same order as without a skin, so a run with a skin is the run
+    /// without one, bit for bit (sums in another order would round differently).
     pub fn search_every_call(&mut self, on: bool) {
         self.always = on;
     }
