@@ -279,8 +279,11 @@ mod tests {
         assert_eq!(mem_total_bytes("nothing"), None);
         assert!(default_max_bytes() > 0);
         let l = Limits::new(Some(1_000_000), None);
-        assert!(l.check(&particles_estimate(1000), "x", "y").is_ok());
-        let e = l.check(&particles_estimate(10_000), "x", "y").unwrap_err();
+        let fits = 1_000_000 / BYTES_PER_PARTICLE;
+        assert!(l.check(&particles_estimate(fits), "x", "y").is_ok());
+        let e = l
+            .check(&particles_estimate(fits + 1), "x", "y")
+            .unwrap_err();
         assert!(e.to_string().contains("--max-memory"), "{e}");
         let l = Limits::new(None, Some(10));
         let e = l.check(&particles_estimate(11), "x", "y").unwrap_err();
