@@ -73,7 +73,7 @@ impl Implicit {
 }
 
 /// Bytes of the solves' state: eight words per solve (`DONE`, `ITERATIONS`, `ERROR`,
-/// `HIT_MAX` in `shaders/dfsph_common.wgsl`).
+/// `HIT_MAX`, and IISPH's `LAST` and `HALVINGS` in `shaders/dfsph_solve.wgsl`).
 const STATE_BYTES: u64 = 64;
 /// Bytes of one solve's indirect dispatch arguments (three dispatches of three words).
 const ARGS_BYTES: u64 = 36;

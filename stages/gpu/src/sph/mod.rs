@@ -438,9 +438,13 @@ impl Solver for WgpuSolver {
         if let Some(s) = solves.filter(|s| s.hit_max.contains(&true) && !self.warned) {
             self.warned = true;
             let which = if s.hit_max[0] { 0 } else { 1 };
+            let advice = if self.implicit_name == "iisph" {
+                spherode_sph::IISPH_ADVICE
+            } else {
+                "raise sph.pressure_solver.params.max_iterations or lower sph.time_step.max_dt"
+            };
             eprintln!(
-                "warning: {} {} solve hit max_iterations = {} (mean error {:e}) on the GPU; \
-                 raise sph.pressure_solver.params.max_iterations or lower sph.time_step.max_dt",
+                "warning: {} {} solve hit max_iterations = {} (mean error {:e}) on the GPU; {advice}",
                 self.implicit_name,
                 ["constant-density", "divergence"][which],
                 s.iterations[which],

@@ -12,6 +12,15 @@
 //! DFSPH's iterations, which only ever add stiffness, this one takes back what overshoots,
 //! so it can start from half of the last step's pressure without running the flow ahead.
 //! IISPH has no divergence solve: the step ends after the position update.
+//!
+//! Relaxed Jacobi converges only while ω is small enough for the system, and some systems
+//! are poorly conditioned: with Müller's poly6 as the density kernel (whose gradient vanishes
+//! between close particles) `bench_32k` at ω = 0.5 hit `max_iterations` and blew up at step
+//! 96 (at step 216 with `max_dt` halved). So a residual that grows from one iteration to the
+//! next halves ω for the rest of the solve, at most four times; on that scene the run then
+//! holds (13.6 iterations a step at 0.3 s, max speed 3.9 m/s, as DFSPH's 4.0), and on the
+//! shipped cubic-spline scenes, whose residual falls, nothing changes (the dam breaks give
+//! the same bits).
 
 use super::config::Config;
 use super::dfsph::{density_rate, kick_pass, sum_over_moving, DfsphState};
@@ -55,6 +64,13 @@ fn residual_pass(
     })
 }
 
+/// What to change when the relaxed Jacobi iterations do not converge within the bound (the
+/// halving of ω keeps them from diverging; a smaller ω from the start can still save
+/// iterations). Shared with the GPU's warning.
+pub const IISPH_ADVICE: &str = "lower sph.pressure_solver.params.omega (relaxed Jacobi \
+     converges only for an ω small enough for the system: try 0.25), or raise \
+     sph.pressure_solver.params.max_iterations or lower sph.time_step.max_dt";
+
 /// The constant-density solve: warm start, then relaxed Jacobi iterations until the mean
 /// residual is within `max_density_error` (or `max_iterations`). The velocities leave
 /// with the pressure accelerations applied; κ stays for the next step's warm start (as
@@ -80,6 +96,8 @@ pub(crate) fn solve(
     let fluid = p.phase.iter().filter(|ph| ph.is_dynamic()).count().max(1) as f64;
     let mut iterations = 0;
     let mut error;
+    let mut omega = params.omega;
+    let mut last = f32::INFINITY;
     loop {
         let sum = residual_pass(
             nb,
@@ -87,11 +105,16 @@ pub(crate) fn solve(
             &st.lists,
             cfg.rho0,
             dt,
-            params.omega,
+            omega,
             &st.kappa,
             &mut st.delta,
         );
         error = (sum / fluid) as f32;
+        // A residual that grew: ω is too large for this system (see the module's doc).
+        if error > last && omega > params.omega / 16.0 {
+            omega *= 0.5;
+        }
+        last = error;
         let converged = iterations >= params.min_iterations && error <= params.max_density_error;
         if converged || iterations >= params.max_iterations {
             break;
@@ -103,7 +126,7 @@ pub(crate) fn solve(
         st.warned = true;
         eprintln!(
             "warning: iisph solve hit max_iterations = {} (mean error {error:e}, bound {:e}); \
-             raise sph.pressure_solver.params.max_iterations or lower sph.time_step.max_dt",
+             {IISPH_ADVICE}",
             params.max_iterations, params.max_density_error
         );
     }

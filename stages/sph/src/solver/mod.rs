@@ -22,6 +22,7 @@ mod timestep;
 mod wall_relax;
 
 pub(crate) use engine::compute_psi;
+pub use iisph::IISPH_ADVICE;
 pub use wall_relax::PSI_RELAX_TIME;
 
 use crate::neighbors::SearchImpl;

@@ -32,6 +32,14 @@ fn main(@builtin(local_invocation_index) lid: u32) {
     let iterations = state[base + ITERATIONS];
     let max_iterations = u32(P.dfsph.w);
     let least = select(u32(P.dfsph.z), P.flags.w, SOLVE == 1u);
+    if (SOLVE == 2u) {
+        // IISPH: a residual that grew halves ω for the iterations after (`solver/iisph.rs`).
+        let grew = iterations > 0u && mean > bitcast<f32>(state[base + LAST]);
+        if (grew && state[base + HALVINGS] < 4u) {
+            state[base + HALVINGS] = state[base + HALVINGS] + 1u;
+        }
+        state[base + LAST] = bitcast<u32>(mean);
+    }
     if ((iterations >= least && mean <= bound) || iterations >= max_iterations) {
         state[base + DONE] = 1u;
         state[base + ERROR] = bitcast<u32>(mean);

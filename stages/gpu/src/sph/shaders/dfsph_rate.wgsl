@@ -4,7 +4,8 @@
 // (density: max(ρ_i/ρ0 + dt r_i − 1, 0); divergence: max(r_i, 0) where the fluid is dense),
 // the stiffness increment δ_i = error·α_i/dt² (or /dt), and the workgroup's summed error and
 // particle count for `dfsph_check`. IISPH's relaxed Jacobi works on the signed error
-// e_i = ρ_i/ρ0 + dt r_i − 1: δ_i = max(κ_i + ω e_i α_i/dt², 0) − κ_i (ω = P.dfsph.y), its
+// e_i = ρ_i/ρ0 + dt r_i − 1: δ_i = max(κ_i + ω e_i α_i/dt², 0) − κ_i (ω = P.dfsph.y, halved
+// for each growth of the residual `dfsph_check` counted), its
 // error |e_i| where κ_i > 0 and max(e_i, 0) elsewhere, as `solver/iisph.rs` on the CPU.
 // Nothing runs once the solve has converged.
 @group(0) @binding(6) var<storage, read> vel: array<vec4<f32>>;
@@ -54,7 +55,8 @@ fn main(
             delta[i] = err * factor[i] / (dt * dt);
         } else if (SOLVE == 2u) {
             let e = rho + dt * r - 1.0;
-            delta[i] = max(k + P.dfsph.y * e * factor[i] / (dt * dt), 0.0) - k;
+            let omega = P.dfsph.y * exp2(-f32(state[SLOT * 8u + HALVINGS]));
+            delta[i] = max(k + omega * e * factor[i] / (dt * dt), 0.0) - k;
             err = select(max(e, 0.0), abs(e), k > 0.0);
         } else {
             let e = select(0.0, max(r, 0.0), rho >= 0.999);

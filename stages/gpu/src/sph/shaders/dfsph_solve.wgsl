@@ -5,6 +5,10 @@ const DONE: u32 = 0u;
 const ITERATIONS: u32 = 1u;
 const ERROR: u32 = 2u;
 const HIT_MAX: u32 = 3u;
+// IISPH's: the last iteration's mean residual (f32 bits) and how often ω was halved since
+// (a residual that grows halves it, at most four times, as on the CPU).
+const LAST: u32 = 4u;
+const HALVINGS: u32 = 5u;
 
 var<workgroup> errs: array<f32, 256>;
 var<workgroup> counts: array<f32, 256>;
