@@ -25,7 +25,7 @@ pub use backend::{
 };
 pub use kernels::{KernelImpl, SphKernel, TabulatedKernel};
 pub use setup::{expected_top_speed, SphSetup};
-pub use solver::{phase_counts, CpuSolver, IISPH_ADVICE, PSI_RELAX_TIME};
+pub use solver::{phase_counts, CpuSolver, DFSPH_ADVICE, IISPH_ADVICE, PSI_RELAX_TIME};
 pub use validation::front_position;
 pub use world_build::build_world;
 

@@ -441,7 +441,7 @@ impl Solver for WgpuSolver {
             let advice = if self.implicit_name == "iisph" {
                 spherode_sph::IISPH_ADVICE
             } else {
-                "raise sph.pressure_solver.params.max_iterations or lower sph.time_step.max_dt"
+                spherode_sph::DFSPH_ADVICE
             };
             eprintln!(
                 "warning: {} {} solve hit max_iterations = {} (mean error {:e}) on the GPU; {advice}",

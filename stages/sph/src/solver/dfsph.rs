@@ -182,6 +182,11 @@ pub(crate) enum Solve {
     Divergence,
 }
 
+/// What to change when a DFSPH solve stops at `max_iterations` rather than within its bound.
+/// Shared with the GPU's warning (IISPH has its own, [`super::iisph::IISPH_ADVICE`]).
+pub const DFSPH_ADVICE: &str =
+    "raise sph.pressure_solver.params.max_iterations or lower sph.time_step.max_dt";
+
 /// One solve: warm start, then Jacobi iterations until the mean error is within bound (or
 /// `max_iterations`). Returns the iterations taken and the final mean error.
 #[allow(clippy::too_many_arguments)]
@@ -250,7 +255,7 @@ pub(crate) fn solve(
         st.warned = true;
         eprintln!(
             "warning: dfsph {} solve hit max_iterations = {} (mean error {error:e}, bound {bound:e}); \
-             raise sph.pressure_solver.params.max_iterations or lower sph.time_step.max_dt",
+             {DFSPH_ADVICE}",
             match which {
                 Solve::Density => "constant-density",
                 Solve::Divergence => "divergence",

@@ -21,6 +21,7 @@ mod settle;
 mod timestep;
 mod wall_relax;
 
+pub use dfsph::DFSPH_ADVICE;
 pub(crate) use engine::compute_psi;
 pub use iisph::IISPH_ADVICE;
 pub use wall_relax::PSI_RELAX_TIME;
