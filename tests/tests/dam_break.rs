@@ -56,7 +56,7 @@ fn worst_front_error(spacing_factor: f32) -> f64 {
 
 #[test]
 fn front_follows_martin_moyce_up_to_t3_at_the_shipped_spacing() {
-    // Measured: +4.0, +6.4, +0.7, −3.3 % at T = 0.83, 1.22, 2.00, 2.55. The issue asks for
+    // Measured: +4.2, +6.0, −1.3, −5.0 % at T = 0.83, 1.22, 2.00, 2.55. The issue asks for
     // 5 %; the early front runs ahead of the experiment (whose gate took time to lift).
     let worst = worst_front_error(1.0);
     assert!(worst <= 0.10, "worst front error {:.1} %", 100.0 * worst);
@@ -64,7 +64,7 @@ fn front_follows_martin_moyce_up_to_t3_at_the_shipped_spacing() {
 
 #[test]
 fn front_follows_martin_moyce_up_to_t3_at_half_the_spacing() {
-    // Measured: +8.2, +10.5, +4.3, +0.4 % at T = 0.83, 1.22, 2.00, 2.55.
+    // Measured: +8.7, +10.2, +3.2, −0.7 % at T = 0.83, 1.22, 2.00, 2.55.
     let worst = worst_front_error(0.5);
     assert!(worst <= 0.12, "worst front error {:.1} %", 100.0 * worst);
 }

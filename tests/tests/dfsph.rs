@@ -134,11 +134,14 @@ fn hydrostatic_profile(solver: &str) -> Vec<f64> {
         .collect()
 }
 
-/// Both implicit solvers hold the tank's interior hydrostatic. Measured: every layer above
-/// the first within 2.4 % (dfsph) and 2.2 % (iisph) of ρ0 g H, the first above the floor at
-/// +8.8 % and +9.7 % (the issue asks 1 % at every depth: missed there).
+/// Both implicit solvers hold the tank hydrostatic, the first layer above the floor included.
+/// Measured: every layer within 2.3 % (dfsph) and 2.5 % (iisph) of ρ0 g H, the first at
+/// +0.99 % and +2.47 % (+8.8 % and +10.1 % while the walls pushed with p_i alone: the wall's
+/// depth below the particle, `forces::wall_depth_pressure`, is what holds it). The issue
+/// asks 1 % at every depth: missed in the lower half, whose settled particles' vertical
+/// gradient normalization is 0.98 (see `hydrostatic.rs` in spherode-sph).
 #[test]
-fn implicit_solvers_hold_the_tank_hydrostatic_above_its_first_layer() {
+fn implicit_solvers_hold_the_tank_hydrostatic_at_every_depth() {
     for solver in ["dfsph", "iisph"] {
         let errors = hydrostatic_profile(solver);
         let line: Vec<String> = errors
@@ -150,16 +153,8 @@ fn implicit_solvers_hold_the_tank_hydrostatic_above_its_first_layer() {
             "{solver}: layer pressure − ρ0 g (H − y), % of ρ0 g H: {}",
             line.join(" ")
         );
-        let interior = errors[1..].iter().fold(0.0f64, |m, e| m.max(e.abs()));
-        assert!(
-            interior < 4.0,
-            "{solver}: a layer above the first is off by {interior:.2} %"
-        );
-        assert!(
-            errors[0].abs() < 12.0,
-            "{solver}: the first layer is off by {:.2} %",
-            errors[0]
-        );
+        let worst = errors.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+        assert!(worst < 3.5, "{solver}: a layer is off by {worst:.2} %");
     }
 }
 

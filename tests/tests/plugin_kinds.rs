@@ -129,10 +129,27 @@ fn cole_without_background_pressure_matches_tait() {
         d < 1e-3 * p.scene.spacing,
         "tabulated Cole and built-in Tait differ by {d} m"
     );
-    // A background pressure changes the law (and the run), as it should.
+    // A background pressure changes the law, and so the run: the column starts placed where
+    // the law's density of each depth puts it (`world_build`), up to p_b/c² = 1.25 kg/m³
+    // less dense (0.99 on average measured: the under-dense surface is clamped in both), and
+    // moves otherwise.
+    let mean_fluid_density = |w: &World| {
+        let p = &w.particles;
+        let fluid: Vec<f64> = (0..p.len())
+            .filter(|&i| p.phase[i] == Phase::Fluid)
+            .map(|i| p.density[i] as f64)
+            .collect();
+        fluid.iter().sum::<f64>() / fluid.len() as f64
+    };
+    let (plain_once, plain) = (run_cpu(&p, &reg, 1), run_cpu(&p, &reg, 50));
     p.sph.eos.params = ron::from_str("(speed_of_sound: 20.0, background_pressure: 500.0)").unwrap();
-    let shifted = run_cpu(&p, &reg, 50);
-    assert!(shifted.particles.pressure.iter().any(|&x| x >= 500.0));
+    let (shifted_once, shifted) = (run_cpu(&p, &reg, 1), run_cpu(&p, &reg, 50));
+    let lighter = mean_fluid_density(&plain_once) - mean_fluid_density(&shifted_once);
+    assert!(
+        (0.5..1.5).contains(&lighter),
+        "the start is {lighter} kg/m³ less dense"
+    );
+    assert!(max_distance(&plain, &shifted) > 1e-3 * p.scene.spacing);
 }
 
 /// The hydrostatic tank, without its settling phase, at a fixed step.

@@ -279,7 +279,7 @@ fn push_walls(p: &mut Particles, d: &Aabb, s: f32, gap: f32, layers: u32, open_t
                 );
                 p.push(x.into(), Vec3A::ZERO, 0.0, Phase::Boundary);
                 // The wall's inward normal (summed over the faces an edge or corner joins),
-                // which the floor's hydrostatic push reads.
+                // which the renderers shade a wall particle by.
                 let face = |i: i64, n: i64| {
                     if i < 0 {
                         1.0

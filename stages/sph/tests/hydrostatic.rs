@@ -60,12 +60,14 @@ fn a_settled_tank_20_layers_deep_stays_hydrostatic_without_damping() {
         100.0 * worst
     );
     // Measured (see the note of the issue that asked for 2 % and 0.001 √(gH)): the first
-    // layer above the floor +5.8 %, every other layer within 3.4 % (+4.6 % and 2.9 % at an
-    // earlier commit: the tank's noise is chaotic, and any change to the order of the sums
-    // moves it); the whole tank moves at a few cm/s, up to 0.34 m/s, while the energy
-    // stays put.
+    // layer above the floor +3.3 % (+5.6 % while the walls pushed with p_i and half a layer
+    // of floor pressure: this fails then), every layer within 3.4 %, the lower half high
+    // because the settled particles' vertical gradient normalization −Σ V_j y_ij ∂W/∂y is
+    // 0.98 (the horizontal 0.999), so the same force needs a 2 % steeper pressure; the tank's
+    // noise is chaotic, and any change to the order of the sums moves these figures by a few
+    // tenths. The whole tank moves at a few cm/s, up to 0.33 m/s, while the energy stays put.
     assert!(
-        worst < 0.08,
+        worst < 0.045,
         "layer pressure off by {:.2} % of ρ0 g H",
         100.0 * worst
     );

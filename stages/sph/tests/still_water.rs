@@ -1,16 +1,12 @@
-//! Water at rest in a small, shallow tank with no damping at all (no artificial viscosity, no
-//! XSPH): the regime `pipelines/hydrostatic.ron` (α = 0.2) does not cover.
+//! Water at rest in a small, shallow tank (the erosion channel's, without its solid) with no
+//! damping at all (no artificial viscosity, no XSPH).
 //!
-//! With the cubic spline for density the motion left from the lattice start (the summation
-//! density of the lattice is not exactly ρ0) stays bounded: a few tenths of a m/s of sloshing
-//! that only damping removes. With Müller's poly6 density and spiky pressure gradient (the
-//! default kernel set) the same tank gains energy on its own (mean speed 0.25 → 0.94 m/s
-//! from 0.1 s to 0.4 s, the water rising and thinning; the same at a quarter of the time
-//! step, so not an integrator error). The likely reason is that poly6 density and the spiky
-//! pressure gradient are not the gradient of one density estimate, so the pressure force need
-//! not conserve energy; the cubic spline (also paired with spiky here) happens to stay
-//! bounded. Runs with the default kernel set need damping
-//! (α ≈ 0.05 or XSPH, as the erosion channel and `pipelines/spot_erosion.ron` use).
+//! With the cubic spline for density (the default) the motion left from the lattice start
+//! stays bounded and gains no energy. With Müller's poly6 density and spiky pressure gradient
+//! the same tank gains energy on its own (0.13 → 1.47 m/s mean speed, 2.27 → 8.95 J from
+//! 0.1 s to 0.4 s; the same at a quarter of the time step, so not an integrator error): poly6
+//! density and the spiky gradient are not the gradient of one density estimate, so the
+//! pressure force need not conserve energy. Runs with that kernel set need damping.
 
 mod erosion_common;
 
@@ -39,14 +35,23 @@ fn undamped_still_water_with_a_consistent_density_kernel_does_not_speed_up() {
     let mut reg = spherode_core::Registry::new();
     spherode_sph::register_builtin(&mut reg);
     let (mut w, mut solver) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
+    let energy = |w: &World| spherode_sph::validation::mechanical_energy(w, p.sph.gravity);
     let mut early = None;
     while w.time < 0.4 {
         solver.step(&mut w).unwrap();
         if early.is_none() && w.time >= 0.1 {
-            early = Some(mean_speed(&w));
+            early = Some((mean_speed(&w), energy(&w)));
         }
     }
-    let (early, late) = (early.unwrap(), mean_speed(&w));
-    eprintln!("mean speed {early} m/s at 0.1 s, {late} m/s at 0.4 s");
-    assert!(late < 0.3 && late < 1.3 * early, "{early} → {late} m/s");
+    let ((v_early, e_early), v_late, e_late) = (early.unwrap(), mean_speed(&w), energy(&w));
+    eprintln!(
+        "mean speed {v_early} m/s at 0.1 s, {v_late} m/s at 0.4 s; energy {e_early:.6} J → {e_late:.6} J"
+    );
+    // The water left moving by the lattice start trades height, motion and compression as it
+    // settles (the mean speed may rise, and kinetic plus potential energy swings by a few
+    // 1e-3 as the compression's share comes and goes); what must not happen is energy from
+    // nowhere. Measured: 0.07 → 0.10 m/s, 2.22495 → 2.22577 J; with poly6 density and the
+    // spiky gradient 0.13 → 1.47 m/s and 2.27 → 8.95 J.
+    assert!(v_late < 0.3, "{v_early} → {v_late} m/s");
+    assert!(e_late <= e_early * 1.01, "energy {e_early} → {e_late} J");
 }

@@ -166,7 +166,7 @@ impl WgpuSolver {
             walls: [
                 spherode_sph::setup::wall_viscosity(p, h, setup.speed_of_sound),
                 setup.walls.weight,
-                setup.floor_pressure(),
+                0.0,
                 setup.grains.contact,
             ],
             grains: [

@@ -38,8 +38,7 @@ pub struct Params {
     /// (`shaders/mirror.wgsl`), and the least iterations of DFSPH's divergence solve.
     pub flags: [u32; 4],
     /// The walls as the CPU's `wall_accel` has them: wall-friction viscosity, the calibrated
-    /// wall weight κ, the floor's hydrostatic increment ρ0|g|s/2, the grains' contact
-    /// distance with static particles.
+    /// wall weight κ, 0 (unused), the grains' contact distance with static particles.
     pub walls: [f32; 4],
     /// Sediment grains' drag (`shaders/grains.wgsl`): the Shepard fill norm, buoyancy ρ/ρs,
     /// relaxation time τp, bed friction.

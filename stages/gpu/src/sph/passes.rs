@@ -219,7 +219,6 @@ impl Passes {
                     &b.sorted,
                     &b.rho_p,
                     &b.eos_table,
-                    &b.normal,
                 ],
                 per(n, 256),
             )?,

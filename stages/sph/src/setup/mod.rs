@@ -153,14 +153,6 @@ impl SphSetup {
         let w0 = self.kernels.density.kernel.w(0.0, 0.0);
         1.0 / (1.0 - w0 * self.particle_volume).max(0.1)
     }
-
-    /// The floor's hydrostatic increment ρ0 |g| s/2 (Pa): the half layer of water a floor
-    /// particle stands in for, which it adds to the pressure it pushes the first layer with
-    /// (see `solver::forces::wall_accel`).
-    pub fn floor_pressure(&self) -> f32 {
-        let sph = &self.pipeline.sph;
-        0.5 * sph.rest_density * sph.gravity.length() * self.spacing
-    }
 }
 
 /// The wall-friction viscosity (Pa·s): `friction` times the fluid's whole effective viscosity,

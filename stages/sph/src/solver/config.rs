@@ -42,11 +42,6 @@ pub(crate) struct Config {
     pub restitution: f32,
     /// κ of the wall weights ψ_b = κ ρ0 / Σ W.
     pub wall_weight: f32,
-    /// The half layer of hydrostatic pressure, ρ0 |g| s / 2 (Pa), a floor adds to the
-    /// pressure it pushes with (see [`super::forces::wall_accel`]).
-    pub floor_pressure: f32,
-    /// The unit vector against gravity (zero without gravity).
-    pub up: Vec3A,
     /// Collect the fluid's force on static particles: only an erosion model reads it, and
     /// the serial pass over every particle touching a wall costs a tenth of a step.
     pub traction: bool,
@@ -83,8 +78,6 @@ impl Config {
             restitution: b.restitution,
             wall_weight: setup.walls.weight,
             traction: setup.erosion.is_some(),
-            floor_pressure: setup.floor_pressure(),
-            up: (-Vec3A::from(sph.gravity)).normalize_or_zero(),
             grains: super::grains::GrainConfig {
                 law: setup.grains,
                 fill_norm: setup.grain_fill_norm(),

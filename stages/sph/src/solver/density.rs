@@ -32,29 +32,18 @@ pub(crate) fn density_pass<D: SphKernel>(
     aux: &mut Vec<Aux>,
 ) {
     aux.resize(p.len(), Aux::default());
-    let (pos, mass, phase, psi, normal) = (&p.position, &p.mass, &p.phase, &p.psi, &p.normal);
+    let (pos, mass, phase, psi) = (&p.position, &p.mass, &p.phase, &p.psi);
     (&mut p.density, &mut p.pressure, &mut aux[..])
         .into_par_iter()
         .with_min_len(256)
         .enumerate()
         .for_each(|(i, (rho, pr, ax))| {
             let ph = phase[i];
-            if ph == spherode_core::Phase::Sediment {
-                // Grains are outside the fluid's sums (see `grains`).
+            // Grains are outside the fluid's sums (see `grains`); static particles push with
+            // the pressure of the fluid beside them (see `forces::wall_accel`).
+            if ph == spherode_core::Phase::Sediment || !ph.is_dynamic() {
                 *rho = cfg.rho0;
                 *pr = 0.0;
-                *ax = Aux::default();
-                return;
-            }
-            if !ph.is_dynamic() {
-                *rho = cfg.rho0;
-                // A floor's hydrostatic increment (see `forces::wall_accel`); zero for side
-                // walls, ceilings and solids.
-                *pr = if ph == spherode_core::Phase::Boundary {
-                    cfg.floor_pressure * normal[i].dot(cfg.up).max(0.0)
-                } else {
-                    0.0
-                };
                 *ax = Aux::default();
                 return;
             }

@@ -15,16 +15,16 @@ use spherode_core::pipeline::PressureForm;
 use spherode_core::{Neighborhoods, Particles, Phase};
 
 /// Acceleration of fluid particle i from static particle b at offset `d` = x_i − x_b:
-/// −ψ_b ((p_i + P_b)/ρ_i²) ∇W_ib, Akinci et al. 2012's boundary pressure (the
-/// gradient of the wall's share of the density, so the scheme conserves energy; ψ_b is
-/// calibrated, [`crate::setup::WallModel`], so a flat wall pushes as the fluid it replaces),
-/// plus wall friction in the form of eq. 14 with the wall's volume ψ_b/ρ0 and zero wall
-/// velocity (the friction alone without `pressure`, for an implicit solver's non-pressure
-/// forces). P_b is the floor's hydrostatic increment: the fluid a floor stands in for is half
-/// a layer deeper than the layer it holds, which the p_i-only push lacks, and the first layer
-/// above a floor then carries ρ0 g s more than ρ0 g (H − y) (+6 % of ρ0 g H measured at 20
-/// layers); P_b = ρ0 |g| s/2 scaled by how much the wall faces up (the density pass stores it
-/// as the static particle's pressure), a constant, so the force is still a gradient. The same function gives the reaction on b, so the two cancel exactly.
+/// −ψ_b ((p_i + P_ib)/ρ_i²) ∇W_ib, Akinci et al. 2012's boundary pressure (the gradient of
+/// the wall's share of the density; ψ_b is calibrated, [`crate::setup::WallModel`], so a
+/// flat wall pushes as the fluid it replaces), plus wall friction in the form of eq. 14 with
+/// the wall's volume ψ_b/ρ0 and zero wall velocity. P_ib is the wall's hydrostatic pressure
+/// below i ([`wall_depth_pressure`]): Akinci's wall pushes with p_i alone, as if the fluid it
+/// stands in for were at i's depth, and the first layer above a floor then has to carry one
+/// more layer of weight (+5.6 % of ρ0 g H at 20 layers under WCSPH, +8.8 % under DFSPH).
+/// Without `pressure` (an implicit solver's non-pressure forces, whose solve supplies the
+/// p_i part) the friction and the P_ib push. The same function gives the reaction on b, so
+/// the two cancel exactly.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn wall_accel<P: SphKernel, V: SphKernel>(
@@ -35,7 +35,6 @@ pub(crate) fn wall_accel<P: SphKernel, V: SphKernel>(
     r: f32,
     psi_b: f32,
     wall: bool,
-    lift_b: f32,
     p_i: f32,
     rho_i: f32,
     v_i: Vec3A,
@@ -45,10 +44,17 @@ pub(crate) fn wall_accel<P: SphKernel, V: SphKernel>(
     // pressure correction, not more wall.
     let volume_b = if wall { psi_b / cfg.wall_weight } else { psi_b };
     let friction = v_i * (-cfg.wall_mu * volume_b / (cfg.rho0 * rho_i) * kv.lap(r));
-    if !pressure {
-        return friction;
-    }
-    kp.grad(d, r) * (-psi_b * (p_i + lift_b) / (rho_i * rho_i)) + friction
+    let push = wall_depth_pressure(cfg, d) + if pressure { p_i } else { 0.0 };
+    kp.grad(d, r) * (-psi_b * push / (rho_i * rho_i)) + friction
+}
+
+/// The pressure the fluid a static particle stands in for has beyond p_i: ρ0 g·(x_b − x_i),
+/// the hydrostatic difference of Adami et al. 2012's wall pressure, where the wall lies below
+/// i; zero where it lies level or above (a side wall above the surface must not pull the
+/// fluid up it). `d` = x_i − x_b.
+#[inline(always)]
+pub(crate) fn wall_depth_pressure(cfg: &Config, d: Vec3A) -> f32 {
+    (-cfg.rho0 * cfg.gravity.dot(d)).max(0.0)
 }
 
 /// What the fluid-pair terms read of every particle, shared by the pairs of one pass.
@@ -194,7 +200,7 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                     wall = true;
                     let wall_j = phase[j] == Phase::Boundary;
                     a_w += wall_accel(
-                        kp, kv, cfg, d, r, psi[j], wall_j, pres[j], own.p, own.rho, own.v, pressure,
+                        kp, kv, cfg, d, r, psi[j], wall_j, own.p, own.rho, own.v, pressure,
                     );
                     continue;
                 }
@@ -266,7 +272,6 @@ pub(crate) fn traction_pass<P: SphKernel, V: SphKernel>(
                 d.length(),
                 p.psi[b],
                 p.phase[b] == Phase::Boundary,
-                p.pressure[b],
                 pi,
                 ri,
                 vi,

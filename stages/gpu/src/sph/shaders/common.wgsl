@@ -13,7 +13,7 @@ struct Params {
     scheme: vec4<f32>,   // the integrator's q, k (integrate.wgsl), c, w (integrate_end.wgsl)
     dfsph: vec4<f32>,    // DFSPH: density and divergence error bounds, min and max iterations
     flags: vec4<u32>,    // 1 when pressure is implicit (forces leave it out), DFSPH warm start, clamp faces as mirrors, DFSPH divergence solve's least iterations
-    walls: vec4<f32>,    // wall-friction viscosity, wall weight κ, floor increment ρ0|g|s/2, grain contact
+    walls: vec4<f32>,    // wall-friction viscosity, wall weight κ, unused, grain contact
     grains: vec4<f32>,   // grains: Shepard fill norm, buoyancy ρ/ρs, relaxation time τp, bed friction
     erosion: vec4<f32>,  // spacing, ρ0·C_f, suspended fraction, rest time to deposit
     transport: vec4<f32>, // capacity K_c, settling speed w_s, deposition speed, contact distance

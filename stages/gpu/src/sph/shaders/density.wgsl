@@ -1,8 +1,8 @@
 // Pass 6: density by summation over the 27 cells around each fluid particle (Müller eq. 3;
 // a static particle contributes its Akinci mass ψ = ρ0·V_b, stored in pos.w; sediment grains
 // are outside the fluid's sums, as on the CPU), then pressure from the tabulated equation of
-// state. A static particle gets ρ0 and, on a floor, the hydrostatic increment it pushes the
-// first layer with (ρ0|g|s/2 times how much it faces up; `solver/density.rs` on the CPU).
+// state. A static particle gets ρ0 and no pressure of its own: it pushes with the pressure of
+// the fluid beside it (`forces.wgsl`; `solver/density.rs` on the CPU).
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> phase: array<u32>;
 @group(0) @binding(3) var<storage, read> cell_start: array<u32>;
@@ -10,7 +10,6 @@
 @group(0) @binding(5) var<storage, read> sorted: array<u32>;
 @group(0) @binding(6) var<storage, read_write> rho_p: array<vec2<f32>>;
 @group(0) @binding(7) var<storage, read> eos_table: array<f32>;
-@group(0) @binding(8) var<storage, read> normal: array<vec4<f32>>;
 
 fn eos_pressure(rho: f32) -> f32 {
     let len = P.eos.z;
@@ -28,11 +27,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let ph = phase[i];
     if (ph != 0u) {
-        var lift = 0.0;
-        if (ph == 3u && dot(P.gravity.xyz, P.gravity.xyz) > 0.0) {
-            lift = P.walls.z * max(dot(normal[i].xyz, -normalize(P.gravity.xyz)), 0.0);
-        }
-        rho_p[i] = vec2<f32>(P.fluid.y, lift);
+        rho_p[i] = vec2<f32>(P.fluid.y, 0.0);
         return;
     }
     let h = P.fluid.x;

@@ -1,7 +1,7 @@
 // Accelerations of fluid particles: pressure (symmetric Müller eq. 10 or the
 // momentum-conserving form), viscosity (eq. 14), Monaghan's artificial viscosity, Müller's
-// colour-field surface tension (eqs. 15–19), Akinci boundary pressure (with a floor's
-// hydrostatic increment, kept as its pressure) and friction from static particles, gravity
+// colour-field surface tension (eqs. 15–19), Akinci boundary pressure (with the wall's
+// hydrostatic depth below the particle) and friction from static particles, gravity
 // (`solver/forces.rs` on the CPU). Sediment grains are outside these sums and get their
 // accelerations from `grains.wgsl`.
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
@@ -101,14 +101,18 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                 lap_c = lap_c + pair.lap_c;
             } else {
                 // Static particle of (calibrated) mass ψ: Akinci 2012's boundary
-                // pressure, the gradient of the wall's share of the density (a floor adds
-                // its hydrostatic increment, its rho_p.y), and wall friction through the
-                // wall's own volume (the calibrated weight κ is a pressure correction).
+                // pressure, the gradient of the wall's share of the density, with the
+                // hydrostatic pressure of the wall's depth below i, ρ0 g·(x_b − x_i) where
+                // positive (Adami et al. 2012; an implicit solver's solve adds p_i), and wall
+                // friction through the wall's own volume (the calibrated weight κ is a
+                // pressure correction).
                 let grad = pressure_grad_w(d, h);
                 let lap = viscosity_laplacian_w(r, h);
+                var push = max(-rest * dot(P.gravity.xyz, d), 0.0);
                 if (explicit_pressure) {
-                    a = a - pj.w * ((rpi.y + rho_p[j].y) / (rpi.x * rpi.x)) * grad;
+                    push = push + rpi.y;
                 }
+                a = a - pj.w * (push / (rpi.x * rpi.x)) * grad;
                 var volume_j = pj.w;
                 if (phase_j == 3u) {
                     volume_j = pj.w / P.walls.y;
