@@ -30,6 +30,8 @@ struct Tank {
     steps: u64,
     /// The worst mean compression of any step.
     worst: f32,
+    /// The mean compression averaged over the steps.
+    average: f64,
     /// The highest energy over the start's, relative.
     rise: f64,
     /// The fastest particle of any step (m/s).
@@ -49,12 +51,15 @@ fn run(p: &Pipeline, seconds: f64) -> Tank {
     let g = p.sph.gravity;
     let e0 = mechanical_energy(&world, g);
     let (mut iterations, mut worst, mut e_max, mut max_speed) = (0u64, 0.0f32, e0, 0.0f32);
+    let mut sum = 0.0f64;
     let start = world.step;
     while world.time < seconds {
         let s = solver.step(&mut world).unwrap();
         iterations += s.pressure_iterations as u64;
         max_speed = max_speed.max(s.max_speed);
-        worst = worst.max(compression(&world.particles, p.sph.rest_density).mean);
+        let mean = compression(&world.particles, p.sph.rest_density).mean;
+        worst = worst.max(mean);
+        sum += mean as f64;
         e_max = e_max.max(mechanical_energy(&world, g));
     }
     let steps = world.step - start;
@@ -63,6 +68,7 @@ fn run(p: &Pipeline, seconds: f64) -> Tank {
         iterations,
         steps,
         worst,
+        average: sum / steps as f64,
         rise: (e_max - e0) / e0,
         max_speed,
     }
@@ -73,11 +79,12 @@ fn holds_the_tank_at_ten_times_the_wcsph_step(solver: &str) {
     let t = run(&tank(solver, "()"), 0.3);
     let dt_w = run(&tank("wcsph", "()"), 0.02).dt;
     println!(
-        "{solver}: mean dt {:.2} ms ({:.1}× wcsph's {:.3} ms), {:.1} density iterations per step, worst mean compression {:.4} %, energy rise {:+.2e}, max speed {:.3} m/s",
+        "{solver}: mean dt {:.2} ms ({:.1}× wcsph's {:.3} ms), {:.1} density iterations per step, mean compression {:.4} % averaged over the steps, {:.4} % at the worst step, energy rise {:+.2e}, max speed {:.3} m/s",
         t.dt * 1e3,
         t.dt / dt_w,
         dt_w * 1e3,
         t.iterations_per_step(),
+        100.0 * t.average,
         100.0 * t.worst,
         t.rise,
         t.max_speed
