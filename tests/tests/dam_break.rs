@@ -7,9 +7,10 @@ use spherode_run::dam_break::{martin_moyce, DamColumn};
 use spherode_run::Simulation;
 use std::sync::atomic::AtomicBool;
 
-/// The worst relative front error up to T = 3 at `spacing_factor` times the shipped spacing,
-/// under the pressure solver `solver`.
-fn worst_front_error(spacing_factor: f32, solver: &str) -> f64 {
+/// Asserts that the front stays within `bound` (relative) of Martin & Moyce's at every data
+/// point up to T = 3, at `spacing_factor` times the shipped spacing under the pressure solver
+/// `solver`.
+fn assert_front_within(spacing_factor: f32, solver: &str, bound: f64) {
     let path = spherode_tests::root_file("pipelines/dam_break.ron");
     let mut p = spherode_core::pipeline::load_pipeline(&path).unwrap_or_else(|e| panic!("{e}"));
     p.scene.spacing *= spacing_factor;
@@ -54,36 +55,36 @@ fn worst_front_error(spacing_factor: f32, solver: &str) -> f64 {
         );
         worst = worst.max(err.abs());
     }
-    worst
+    assert!(
+        worst <= bound,
+        "{solver}, spacing ×{spacing_factor}: worst front error {:.1} %",
+        100.0 * worst
+    );
 }
 
 #[test]
 fn front_follows_martin_moyce_up_to_t3_at_the_shipped_spacing() {
     // Measured: +4.2, +6.0, −1.3, −5.0 % at T = 0.83, 1.22, 2.00, 2.55. The issue asks for
     // 5 %; the early front runs ahead of the experiment (whose gate took time to lift).
-    let worst = worst_front_error(1.0, "wcsph");
-    assert!(worst <= 0.10, "worst front error {:.1} %", 100.0 * worst);
+    assert_front_within(1.0, "wcsph", 0.10);
 }
 
 #[test]
 fn front_follows_martin_moyce_up_to_t3_at_half_the_spacing() {
     // Measured: +8.7, +10.2, +3.2, −0.7 % at T = 0.83, 1.22, 2.00, 2.55.
-    let worst = worst_front_error(0.5, "wcsph");
-    assert!(worst <= 0.12, "worst front error {:.1} %", 100.0 * worst);
+    assert_front_within(0.5, "wcsph", 0.12);
 }
 
 /// The same column under DFSPH (issue 12 asks 5 % at every data point to T = 3).
 #[test]
 fn dfsph_front_follows_martin_moyce_up_to_t3() {
     // Measured: +4.5, +6.4, −1.1, −4.6 % at T = 0.83, 1.22, 2.00, 2.55, as WCSPH's.
-    let worst = worst_front_error(1.0, "dfsph");
-    assert!(worst <= 0.10, "worst front error {:.1} %", 100.0 * worst);
+    assert_front_within(1.0, "dfsph", 0.10);
 }
 
 #[test]
 fn dfsph_front_follows_martin_moyce_up_to_t3_at_half_the_spacing() {
     // Measured: +11.0, +16.5, +2.9, −1.5 % at T = 0.83, 1.22, 2.00, 2.55: the early surge at
     // the finer spacing runs further ahead than WCSPH's (+8.7, +10.2 %).
-    let worst = worst_front_error(0.5, "dfsph");
-    assert!(worst <= 0.20, "worst front error {:.1} %", 100.0 * worst);
+    assert_front_within(0.5, "dfsph", 0.20);
 }
