@@ -27,9 +27,11 @@ fn a_settled_tank_20_layers_deep_stays_hydrostatic_without_damping() {
     let rho_g = (p.sph.rest_density * g.length()) as f64;
     let e0 = energy(&world, g);
     let (mut sums, mut samples, mut vmax, mut e_max) = (vec![(0.0, 0.0); layers], 0, 0.0f32, e0);
+    let mut v_end = 0.0f32;
     while world.time < 1.0 {
         let stats = solver.step(&mut world).unwrap();
         vmax = vmax.max(stats.max_speed);
+        v_end = stats.max_speed;
         if world.step % 20 == 0 {
             e_max = e_max.max(energy(&world, g));
         }
@@ -56,7 +58,7 @@ fn a_settled_tank_20_layers_deep_stays_hydrostatic_without_damping() {
     }
     let limit = 0.001 * (g.length() as f64 * depth as f64).sqrt();
     println!(
-        "worst layer {:.2} % of ρ0 g H; max speed {vmax:.4} m/s (0.001 √(gH) = {limit:.4}); energy {e0:.6} J → max {e_max:.6} J",
+        "worst layer {:.2} % of ρ0 g H; max speed {vmax:.4} m/s over the run, {v_end:.4} m/s at 1 s (0.001 √(gH) = {limit:.4}); energy {e0:.6} J → max {e_max:.6} J",
         100.0 * worst
     );
     // Measured (see the note of the issue that asked for 2 % and 0.001 √(gH)): the first
