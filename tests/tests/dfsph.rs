@@ -91,10 +91,10 @@ fn holds_the_tank_at_ten_times_the_wcsph_step(solver: &str) {
     );
     assert!(t.dt >= 10.0 * dt_w, "dt {} vs wcsph {dt_w}", t.dt);
     assert!(t.worst <= 0.001, "mean compression {}", t.worst);
-    // Measured +0.9e-3 to +1.1e-3 over 0.3 s: the projections are not exactly energy
+    // Measured +1.34e-3 (dfsph) and +0.76e-3 (iisph) over 0.3 s: the projections are not exactly energy
     // neutral (the issue asks for non-increasing; this holds the drift to its measured size).
     assert!(t.rise <= 2e-3, "energy rose {}", t.rise);
-    // Measured 0.07–0.09 m/s (the settled tank's residual motion). A warm start carried
+    // Measured 0.079 and 0.096 m/s (the settled tank's residual motion). A warm start carried
     // across the settle's 20× fall of the step threw IISPH's to 1.3 m/s.
     assert!(t.max_speed < 0.15, "moving at {} m/s", t.max_speed);
 }
