@@ -72,8 +72,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                     // The reaction of `forces.wgsl`'s push on fluid particle k (at −d), with the
                     // hydrostatic pressure of b's depth below k.
                     let rk = rho_p[k];
-                    let depth = max(rest * dot(P.gravity.xyz, d), 0.0);
-                    let push = pressure_grad_w(-d, h) * (-psi_b * (rk.y + depth) / (rk.x * rk.x));
+                    let push = pressure_grad_w(-d, h)
+                        * (-psi_b * (rk.y + wall_depth_pressure(-d)) / (rk.x * rk.x));
                     let drag = vel[k].xyz
                         * (-P.walls.x * psi_b / (rest * rk.x) * viscosity_laplacian_w(r, h));
                     traction = traction - (push + drag) * pos[k].w;

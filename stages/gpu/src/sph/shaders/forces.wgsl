@@ -108,7 +108,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                 // pressure correction).
                 let grad = pressure_grad_w(d, h);
                 let lap = viscosity_laplacian_w(r, h);
-                var push = max(-rest * dot(P.gravity.xyz, d), 0.0);
+                var push = wall_depth_pressure(d);
                 if (explicit_pressure) {
                     push = push + rpi.y;
                 }
