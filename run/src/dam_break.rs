@@ -58,6 +58,9 @@ pub struct DamColumn {
     pub a: f64,
     /// √(2g/a) (1/s): T = t · time_scale.
     pub time_scale: f64,
+    /// The support radius h (m): the front's spray test looks this far
+    /// ([`spherode_sph::validation::front_position`]).
+    pub h: f32,
 }
 
 impl DamColumn {
@@ -75,12 +78,13 @@ impl DamColumn {
             x0,
             a,
             time_scale: (2.0 * g / a).sqrt(),
+            h: p.sph.support_ratio * p.scene.spacing,
         })
     }
 
     /// (T, Z) of `world` now: its dimensionless time and surge front.
     pub fn point(&self, world: &World) -> (f64, f64) {
-        let front = spherode_sph::validation::front_position(world) as f64;
+        let front = spherode_sph::validation::front_position(world, self.h) as f64;
         (world.time * self.time_scale, (front - self.x0) / self.a)
     }
 }

@@ -1,7 +1,9 @@
 //! The Martin & Moyce (1952) dam break (`pipelines/dam_break.ron`), run the way `spherode
 //! run` runs it: the surge front Z = x/a against T = t·√(2g/a) stays within 10 % (12 % at
 //! half the spacing) of the measured front up to T = 3, at the shipped spacing and at half of
-//! it; and under DFSPH within 10 % (20 % at half the spacing).
+//! it; and under DFSPH within 10 % (15 % at half the spacing). The front is the foremost
+//! fluid particle with water around it (`spherode_sph::validation::front_position`), not a
+//! drop of spray ahead of the surge.
 
 use spherode_run::dam_break::{martin_moyce, DamColumn};
 use spherode_run::Simulation;
@@ -84,7 +86,9 @@ fn dfsph_front_follows_martin_moyce_up_to_t3() {
 
 #[test]
 fn dfsph_front_follows_martin_moyce_up_to_t3_at_half_the_spacing() {
-    // Measured: +11.0, +16.5, +2.9, −1.5 % at T = 0.83, 1.22, 2.00, 2.55: the early surge at
-    // the finer spacing runs further ahead than WCSPH's (+8.7, +10.2 %).
-    assert_front_within(0.5, "dfsph", 0.20);
+    // Measured: +11.2, +11.9, +2.4, −2.0 % at T = 0.83, 1.22, 2.00, 2.55: the early surge at
+    // the finer spacing runs a little further ahead than WCSPH's (+8.7, +10.2 %). Before the
+    // front left spray out (`validation::FRONT_CLUSTER`), a pair of drops flung ahead of the
+    // surge decided it: +16.5 % at T = 1.22 in one run and +23.9 % after a change of rounding.
+    assert_front_within(0.5, "dfsph", 0.15);
 }

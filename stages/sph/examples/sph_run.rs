@@ -48,7 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 s.max_speed,
                 s.density_error,
                 spherode_sph::validation::mechanical_energy(&world, p.sph.gravity),
-                front_position(&world),
+                front_position(&world, solver.h()),
                 surface_height(&world),
                 mean_pressure_in_band(&world, floor, floor + s_).unwrap_or(0.0),
                 s.times.total()

@@ -3,13 +3,42 @@
 
 use spherode_core::{Phase, World};
 
-/// The dam-break surge front: the largest x of any fluid particle (m).
-pub fn front_position(world: &World) -> f32 {
+/// Fluid particles within the support radius, itself included, that the foremost particle
+/// needs around it to count as the surge front: a droplet of one or two particles flung
+/// ahead of the surge is spray, not the front Martin & Moyce photographed. (At half the
+/// dam-break spacing under DFSPH, a pair of drops 2 cm above the floor led the water by
+/// 12 % of the column's width at T = 1.2; the water's own front was the same with a cluster
+/// of 3 or of 6.)
+pub const FRONT_CLUSTER: usize = 3;
+
+/// Candidates from the front tested for [`FRONT_CLUSTER`] before the front falls back to the
+/// foremost particle (a world of nothing but spray has no surge to measure).
+const FRONT_CANDIDATES: usize = 64;
+
+/// The dam-break surge front (m): the largest x of a fluid particle with at least
+/// [`FRONT_CLUSTER`] fluid particles within `radius` (the support radius h), itself included.
+pub fn front_position(world: &World, radius: f32) -> f32 {
     let p = &world.particles;
-    (0..p.len())
-        .filter(|&i| p.phase[i] == Phase::Fluid)
-        .map(|i| p.position[i].x)
-        .fold(f32::NEG_INFINITY, f32::max)
+    let mut fluid: Vec<usize> = (0..p.len())
+        .filter(|&i| p.phase[i] == Phase::Fluid && p.position[i].x.is_finite())
+        .collect();
+    fluid.sort_unstable_by(|&a, &b| p.position[b].x.total_cmp(&p.position[a].x));
+    let r2 = radius * radius;
+    let in_cluster = |i: usize| {
+        let xi = p.position[i];
+        fluid
+            .iter()
+            .filter(|&&j| (p.position[j] - xi).length_squared() < r2)
+            .take(FRONT_CLUSTER)
+            .count()
+            >= FRONT_CLUSTER
+    };
+    let front = fluid
+        .iter()
+        .take(FRONT_CANDIDATES)
+        .find(|&&i| in_cluster(i))
+        .or(fluid.first());
+    front.map_or(f32::NEG_INFINITY, |&i| p.position[i].x)
 }
 
 /// The highest fluid particle (m): the free-surface height of a tank at rest.
@@ -90,4 +119,41 @@ pub fn layer_pressure(
         }
     }
     (n > 0).then(|| (sp / n as f64, sy / n as f64))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3A;
+
+    fn world(points: &[(f32, f32)]) -> World {
+        let mut w = World::default();
+        for &(x, y) in points {
+            w.particles
+                .push(Vec3A::new(x, y, 0.0), Vec3A::ZERO, 1e-3, Phase::Fluid);
+        }
+        w
+    }
+
+    /// A surge of nine particles on the floor and a pair of drops flung ahead of it: the
+    /// front is the surge's, not the spray's.
+    #[test]
+    fn the_front_is_the_surge_not_the_spray_ahead_of_it() {
+        let s = 0.01;
+        let mut pts: Vec<(f32, f32)> = (0..9)
+            .map(|k| ((k % 3) as f32 * s, (k / 3) as f32 * s))
+            .collect();
+        pts.extend([(0.1, 0.02), (0.1 + s, 0.02)]);
+        let w = world(&pts);
+        assert_eq!(front_position(&w, 2.0 * s), 2.0 * s);
+        // Three drops together count as water, and a world of spray alone still has a front.
+        let mut with_three = pts.clone();
+        with_three.push((0.1, 0.02 + s));
+        assert_eq!(front_position(&world(&with_three), 2.0 * s), 0.1 + s);
+        assert_eq!(front_position(&world(&[(0.5, 0.0)]), 2.0 * s), 0.5);
+        assert_eq!(
+            front_position(&World::default(), 2.0 * s),
+            f32::NEG_INFINITY
+        );
+    }
 }
