@@ -82,15 +82,18 @@ struct Own {
     /// (m/ρ)² p of the particle.
     vol2p: f32,
     inv_m: f32,
+    /// 2 α c ℓ: artificial viscosity's constant (2 for the mean density ρ̄_ij).
+    av: f32,
 }
 
-/// The fluid-pair sums of one particle: pressure, viscosity, artificial viscosity, colour
-/// gradient and Laplacian.
+/// The fluid-pair sums of one particle: the pressure and artificial-viscosity terms, which
+/// both lie along the pressure kernel's gradient and so share one sum, viscosity, colour
+/// gradient and Laplacian. Few sums keep the pair loop in registers (with four vector sums
+/// and the kernels' constants it spilled them to the stack every pair).
 #[derive(Default)]
 struct PairSums {
-    a_p: Vec3A,
+    a_g: Vec3A,
     a_v: Vec3A,
-    a_art: Vec3A,
     n: Vec3A,
     lap_c: f32,
 }
@@ -101,25 +104,28 @@ impl<P: SphKernel, V: SphKernel, S: SphKernel> FluidPairs<'_, P, V, S> {
     /// loops it compiled to a call per pair with the sums in memory.
     #[inline(always)]
     fn add(&self, own: &Own, sums: &mut PairSums, d: Vec3A, r: f32, vj: Vec3A, j: usize) {
-        let (mj, aj) = (self.mass[j], self.aux[j]);
+        let aj = self.aux[j];
         let dv = vj - own.v;
         if self.pressure || self.cfg.alpha > 0.0 {
-            let g = self.kp.grad(d, r);
+            // The coefficient of −∇W_ij: pressure, then Monaghan's Π_ij m_j.
+            let mut k = 0.0;
             if self.pressure {
-                match self.cfg.form {
-                    PressureForm::Momentum => sums.a_p -= g * ((own.vol2p + aj.vol2p) * own.inv_m),
-                    PressureForm::Symmetric => {
-                        sums.a_p -= g * (aj.vol * (own.p + self.pres[j]) / (2.0 * own.rho))
-                    }
-                }
+                k += match self.cfg.form {
+                    PressureForm::Momentum => (own.vol2p + aj.vol2p) * own.inv_m,
+                    PressureForm::Symmetric => aj.vol * (own.p + self.pres[j]) / (2.0 * own.rho),
+                };
             }
-            let vr = -dv.dot(d);
-            if self.cfg.alpha > 0.0 && vr < 0.0 {
+            if self.cfg.alpha > 0.0 {
+                // Only approaching pairs (v_ij·x_ij < 0) are damped. Taken as min(·, 0)
+                // rather than a branch: the sign is a coin toss per pair, and the
+                // mispredicted branch cost more than the whole term. m_j Π_ij =
+                // −α c ℓ m_j v_ij·x_ij / ((r² + 0.01 ℓ²) ρ̄_ij), with one division.
+                let vr = (-dv.dot(d)).min(0.0);
                 let ls = self.ls;
-                let mu_ij = ls * vr / (r * r + 0.01 * ls * ls);
-                let pi_ij = -self.cfg.alpha * self.cfg.c * mu_ij / (0.5 * (own.rho + self.rho[j]));
-                sums.a_art -= g * (mj * pi_ij);
+                k -= own.av * self.mass[j] * vr
+                    / ((r * r + 0.01 * ls * ls) * (own.rho + self.rho[j]));
             }
+            sums.a_g -= self.kp.grad(d, r) * k;
         }
         let vol_j = aj.vol;
         sums.a_v += dv * (vol_j * self.kv.lap(r));
@@ -185,6 +191,7 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                 p: pres[i],
                 vol2p: aux[i].vol2p,
                 inv_m: 1.0 / pairs.mass[i],
+                av: 2.0 * cfg.alpha * cfg.c * pairs.ls,
             };
             let mut sums = PairSums::default();
             let mut a_w = Vec3A::ZERO;
@@ -222,7 +229,7 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                     }
                 }
             }
-            let mut a = sums.a_p + sums.a_v * (cfg.mu / own.rho) + sums.a_art + a_w + cfg.gravity;
+            let mut a = sums.a_g + sums.a_v * (cfg.mu / own.rho) + a_w + cfg.gravity;
             let nl = sums.n.length();
             if cfg.sigma > 0.0 && nl > cfg.threshold {
                 a -= sums.n * (cfg.sigma * sums.lap_c / (nl * own.rho));
