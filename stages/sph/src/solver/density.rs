@@ -72,13 +72,22 @@ pub(crate) fn density_pass<D: SphKernel>(
                 }
             }
             *rho = mass[i] * fluid + wall;
-            *pr = eos.pressure(*rho, cfg.rho0);
-            let vol = mass[i] / *rho;
-            *ax = Aux {
-                vol,
-                vol2p: vol * vol * *pr,
-            };
+            (*pr, *ax) = state_of(*rho, mass[i], cfg, eos);
         });
+}
+
+/// The EOS pressure of a particle of density `rho` and its [`Aux`], from its summed density.
+#[inline]
+pub(crate) fn state_of(rho: f32, mass: f32, cfg: &Config, eos: &dyn EquationOfState) -> (f32, Aux) {
+    let pr = eos.pressure(rho, cfg.rho0);
+    let vol = mass / rho;
+    (
+        pr,
+        Aux {
+            vol,
+            vol2p: vol * vol * pr,
+        },
+    )
 }
 
 /// ψ_b = ρ0 / Σ_k W(x_b − x_k) over static neighbors k (Akinci et al. 2012): the fluid mass a

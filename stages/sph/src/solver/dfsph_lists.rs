@@ -1,26 +1,45 @@
-//! DFSPH's own view of the neighbour lists, built once per set of lists: each dynamic
-//! particle's fluid neighbours with their V_j ∇W_ij, first in its range of the lists, and the
-//! sum of its static neighbours' V_b ∇W_ib as one vector, and the solve's factor α from the
-//! same gradients.
+//! DFSPH's own view of the neighbour lists, built once per set of lists in the same walk
+//! that sums the densities: each dynamic particle's fluid neighbours with their V_j ∇W_ij,
+//! first in its range of the lists, and the sum of its static neighbours' V_b ∇W_ib as one
+//! vector, and the solve's factor α from the same gradients.
 //!
 //! Walls and solids do not move and have no stiffness, so within a solve their terms are the
 //! particle's own κ_i or v_i times that one sum: the Jacobi iterations (a dozen passes a step)
 //! walk only the fluid pairs, with no phase test per pair.
 
 use super::config::Config;
+use super::density::{state_of, Aux};
 use crate::kernels::SphKernel;
 use glam::Vec3A;
 use rayon::prelude::*;
-use spherode_core::{Neighborhoods, Particles, Phase};
+use spherode_core::{EquationOfState, Neighborhoods, Particles, Phase};
+
+/// One fluid neighbour j of a particle and V_j ∇W_ij, packed in 16 bytes: the Jacobi
+/// iterations stream these, and one 16-byte entry instead of an index (4) and a vector (16)
+/// in two arrays reads a fifth less memory per pair.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(16))]
+pub(crate) struct Pair {
+    grad: [f32; 3],
+    /// The neighbour's index.
+    pub j: u32,
+}
+
+impl Pair {
+    /// V_j ∇W_ij.
+    #[inline(always)]
+    pub fn grad(&self) -> Vec3A {
+        Vec3A::from_array(self.grad)
+    }
+}
 
 /// The lists' fluid pairs and wall sums.
 #[derive(Debug, Default)]
 pub(crate) struct FluidLists {
-    /// Particle i's fluid neighbours (itself and grains left out) at the start of its range
-    /// `nb.offsets[i]..`; the rest of the range is unused.
-    pub index: Vec<u32>,
-    /// V_j ∇W_ij (V_j = m_j/ρ0) beside each entry of `index`.
-    pub grad: Vec<Vec3A>,
+    /// Particle i's fluid neighbours (itself and grains left out) with their V_j ∇W_ij
+    /// (V_j = m_j/ρ0), at the start of its range `nb.offsets[i]..`; the rest of the range is
+    /// unused.
+    pub pairs: Vec<Pair>,
     /// How many entries of particle i's range are fluid neighbours.
     pub len: Vec<u32>,
     /// Σ_b V_b ∇W_ib over particle i's static neighbours (V_b = ψ_b/ρ0).
@@ -34,10 +53,9 @@ pub(crate) struct FluidLists {
 impl FluidLists {
     /// Particle i's fluid neighbours and their V_j ∇W_ij.
     #[inline]
-    pub fn of(&self, nb: &Neighborhoods, i: usize) -> (&[u32], &[Vec3A]) {
+    pub fn of(&self, nb: &Neighborhoods, i: usize) -> &[Pair] {
         let start = nb.offsets[i] as usize;
-        let end = start + self.len[i] as usize;
-        (&self.index[start..end], &self.grad[start..end])
+        &self.pairs[start..start + self.len[i] as usize]
     }
 }
 
@@ -49,67 +67,97 @@ pub(crate) struct Shared<T>(pub *mut T);
 unsafe impl<T> Send for Shared<T> {}
 unsafe impl<T> Sync for Shared<T> {}
 
-/// Fills `out` from the lists `nb` at the particles' current positions.
-pub(crate) fn fluid_lists_pass<K: SphKernel>(
+/// Fills `out` from the lists `nb` at the particles' current positions, and the densities,
+/// EOS pressures and `aux` as [`super::density::density_pass`] does, in the same walk of the
+/// lists: both need every pair's distance and the density kernel there, and the implicit
+/// solvers always want both at once (one walk instead of two saves a tenth of a DFSPH step).
+/// Implicit solvers have no mirrored clamp faces, so there are no images to add.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn density_and_lists_pass<K: SphKernel>(
     k: &K,
     nb: &Neighborhoods,
-    p: &Particles,
+    p: &mut Particles,
     cfg: &Config,
+    eos: &dyn EquationOfState,
+    aux: &mut Vec<Aux>,
     out: &mut FluidLists,
 ) {
+    debug_assert!(
+        cfg.mirrors.is_none(),
+        "implicit solvers mirror no clamp faces"
+    );
     let n = p.len();
-    out.index.resize(nb.indices.len(), 0);
-    out.grad.resize(nb.indices.len(), Vec3A::ZERO);
+    aux.resize(n, Aux::default());
+    out.pairs.resize(nb.indices.len(), Pair::default());
     out.len.resize(n, 0);
     out.wall.resize(n, Vec3A::ZERO);
     out.factor.resize(n, 0.0);
-    let (index, grad) = (
-        Shared(out.index.as_mut_ptr()),
-        Shared(out.grad.as_mut_ptr()),
-    );
+    let pairs = Shared(out.pairs.as_mut_ptr());
     let (pos, phase, psi, mass) = (&p.position, &p.phase, &p.psi, &p.mass);
-    (&mut out.len, &mut out.wall, &mut out.factor)
+    (
+        &mut p.density,
+        &mut p.pressure,
+        &mut aux[..],
+        &mut out.len,
+        &mut out.wall,
+        &mut out.factor,
+    )
         .into_par_iter()
         .with_min_len(256)
         .enumerate()
-        .for_each(|(i, (len, wall, factor))| {
-            let (index, grad) = (&index, &grad);
+        .for_each(|(i, (rho, pr, ax, len, wall, factor))| {
+            let pairs = &pairs;
             *len = 0;
             *wall = Vec3A::ZERO;
             *factor = 0.0;
-            // Grains are outside the fluid's sums (see `grains`), and only fluid is solved.
+            // Grains are outside the fluid's sums (see `grains`), static particles push with
+            // the pressure of the fluid beside them, and only fluid is solved.
             if phase[i] != Phase::Fluid {
+                *rho = cfg.rho0;
+                *pr = 0.0;
+                *ax = Aux::default();
                 return;
             }
             let start = nb.offsets[i] as usize;
             let xi = pos[i];
             let mut kept = 0;
+            let (mut fluid, mut wall_w) = (0.0f32, 0.0f32);
             let (mut sum, mut sq) = (Vec3A::ZERO, 0.0f32);
             for &j in nb.of(i) {
                 let j = j as usize;
-                if j == i || phase[j] == Phase::Sediment {
-                    continue;
-                }
                 let d = xi - pos[j];
-                let g = k.grad(d, d.length());
-                if phase[j].is_dynamic() {
-                    let g = g * (mass[j] / cfg.rho0);
-                    sum += g;
-                    sq += g.length_squared();
-                    // SAFETY: start + kept stays inside particle i's own range
-                    // [offsets[i], offsets[i+1]), which no other iteration touches, and both
-                    // buffers have nb.indices.len() entries.
-                    unsafe {
-                        *index.0.add(start + kept) = j as u32;
-                        *grad.0.add(start + kept) = g;
+                let r2 = d.length_squared();
+                let r = r2.sqrt();
+                match phase[j] {
+                    Phase::Sediment => {}
+                    Phase::Fluid => {
+                        fluid += k.w(r, r2);
+                        if j != i {
+                            let g = k.grad(d, r) * (mass[j] / cfg.rho0);
+                            sum += g;
+                            sq += g.length_squared();
+                            // SAFETY: start + kept stays inside particle i's own range
+                            // [offsets[i], offsets[i+1]), which no other iteration touches,
+                            // and the buffer has nb.indices.len() entries.
+                            unsafe {
+                                *pairs.0.add(start + kept) = Pair {
+                                    grad: g.to_array(),
+                                    j: j as u32,
+                                };
+                            }
+                            kept += 1;
+                        }
                     }
-                    kept += 1;
-                } else {
-                    *wall += g * (psi[j] / cfg.rho0);
+                    _ => {
+                        wall_w += psi[j] * k.w(r, r2);
+                        *wall += k.grad(d, r) * (psi[j] / cfg.rho0);
+                    }
                 }
             }
             *len = kept as u32;
             let den = (sum + *wall).length_squared() + sq;
             *factor = if den > 1e-6 { 1.0 / den } else { 0.0 };
+            *rho = mass[i] * fluid + wall_w;
+            (*pr, *ax) = state_of(*rho, mass[i], cfg, eos);
         });
 }

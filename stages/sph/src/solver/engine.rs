@@ -51,6 +51,15 @@ impl Engine {
 
     /// Clamp walls, neighbor lists, densities (and EOS pressures).
     pub fn lists_and_density(&mut self, p: &mut Particles) {
+        self.lists(p);
+        let t = Instant::now();
+        let (nb, cfg, eos, aux) = (&self.nbrs, &self.cfg, self.eos.as_ref(), &mut self.aux);
+        with_kernel!(&self.density_k, |k| density_pass(k, nb, p, cfg, eos, aux));
+        self.times.density += ms(t);
+    }
+
+    /// Clamp walls and neighbor lists for the particles as they are.
+    pub fn lists(&mut self, p: &mut Particles) {
         let t = Instant::now();
         // Particle walls hold the fluid; the clamp is then only a backstop at the box.
         match self.cfg.boundary {
@@ -60,11 +69,6 @@ impl Engine {
         }
         self.rebuild_lists(p);
         self.times.neighbors += ms(t);
-
-        let t = Instant::now();
-        let (nb, cfg, eos, aux) = (&self.nbrs, &self.cfg, self.eos.as_ref(), &mut self.aux);
-        with_kernel!(&self.density_k, |k| density_pass(k, nb, p, cfg, eos, aux));
-        self.times.density += ms(t);
     }
 
     /// Accelerations (and normals, traction) from the densities and pressures as they are.

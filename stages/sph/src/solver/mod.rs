@@ -234,10 +234,8 @@ impl CpuSolver {
         let st = &mut self.dfsph_state;
         // Particles added from outside (a caller's push) leave the lists short too.
         if !st.fresh || e.nbrs.len() != p.len() {
-            e.lists_and_density(p);
-            let t = Instant::now();
-            dfsph_factors(e, p, st);
-            e.times.density += t.elapsed().as_secs_f64() * 1e3;
+            e.lists(p);
+            density_and_factors(e, p, st);
         }
         // κ carries last step's whole answer: the pressure that holds the fluid up, which does
         // not depend on dt, and the push that removed its density error within that step,
@@ -266,10 +264,8 @@ impl CpuSolver {
             reorder_by_hint(&mut e.search, p, &mut self.permute, &mut [&mut st.kappa]);
             e.times.neighbors += t.elapsed().as_secs_f64() * 1e3;
         }
-        e.lists_and_density(p);
-        let t = Instant::now();
-        dfsph_factors(e, p, st);
-        e.times.density += t.elapsed().as_secs_f64() * 1e3;
+        e.lists(p);
+        density_and_factors(e, p, st);
         let t = Instant::now();
         let (divergence, divergence_error) = match &method {
             Implicit::Dfsph(params) if params.divergence_solver => {
@@ -480,15 +476,25 @@ fn reorder_by_hint(
     search.hint_applied();
 }
 
-/// DFSPH's fluid pairs and wall sums, and its factors α, for the lists `e` holds.
-fn dfsph_factors(e: &Engine, p: &spherode_core::Particles, st: &mut dfsph::DfsphState) {
-    with_kernel!(&e.density_k, |k| dfsph_lists::fluid_lists_pass(
+/// Densities, DFSPH's fluid pairs and wall sums, and its factors α, for the lists `e`
+/// holds, in one walk of them (timed as the density phase).
+fn density_and_factors(
+    e: &mut Engine,
+    p: &mut spherode_core::Particles,
+    st: &mut dfsph::DfsphState,
+) {
+    let t = Instant::now();
+    let (nb, cfg, eos, aux) = (&e.nbrs, &e.cfg, e.eos.as_ref(), &mut e.aux);
+    with_kernel!(&e.density_k, |k| dfsph_lists::density_and_lists_pass(
         k,
-        &e.nbrs,
+        nb,
         p,
-        &e.cfg,
+        cfg,
+        eos,
+        aux,
         &mut st.lists
     ));
+    e.times.density += t.elapsed().as_secs_f64() * 1e3;
 }
 
 /// Counts particles of each phase (fluid, solid, sediment, boundary).
