@@ -10,6 +10,9 @@ use super::{within, CELL_MARGIN};
 use glam::Vec3A;
 use rayon::prelude::*;
 
+/// Candidates one step of a lookup tests at once.
+const LANES: usize = 8;
+
 /// The grid's geometry for one table.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Grid {
@@ -112,9 +115,12 @@ pub(crate) struct CellTable {
     keys: Vec<u32>,
     /// The point (index into the caller's positions) in each sorted slot.
     pub order: Vec<u32>,
-    /// Positions in sorted order, so a lookup reads memory sequentially. A slot whose
-    /// position is NaN is dead: no distance test passes it.
-    pub sorted_pos: Vec<Vec3A>,
+    /// Positions in sorted order, one array per axis, so a lookup reads memory
+    /// sequentially and tests eight candidates at once. A slot whose x is NaN is dead: no
+    /// distance test passes it.
+    xs: Vec<f32>,
+    ys: Vec<f32>,
+    zs: Vec<f32>,
     /// `starts[c]` = first sorted slot whose cell is ≥ c (length cells + 1).
     starts: Vec<u32>,
     radix: RadixSorter,
@@ -166,25 +172,48 @@ impl CellTable {
             .zip(self.order.par_iter())
             .for_each(|(k, &i)| *k = grid.key(grid.coords(positions[i as usize])));
         if m == 0 {
-            self.sorted_pos.clear();
+            self.xs.clear();
+            self.ys.clear();
+            self.zs.clear();
             self.starts.clear();
             self.starts.resize(grid.cells() as usize + 1, 0);
             return;
         }
         let cells = grid.cells();
         self.radix.sort(&mut self.keys, &mut self.order, cells - 1);
-        self.sorted_pos.resize(m, Vec3A::ZERO);
-        self.sorted_pos
-            .par_iter_mut()
+        for axis in [&mut self.xs, &mut self.ys, &mut self.zs] {
+            axis.resize(m, 0.0);
+        }
+        (&mut self.xs, &mut self.ys, &mut self.zs, &self.order)
+            .into_par_iter()
             .with_min_len(1024)
-            .zip(self.order.par_iter())
-            .for_each(|(s, &o)| *s = positions[o as usize]);
+            .for_each(|(x, y, z, &o)| {
+                let p = positions[o as usize];
+                (*x, *y, *z) = (p.x, p.y, p.z);
+            });
         self.build_starts(cells as usize);
     }
 
     /// Slots in the table (dead ones included).
     pub fn len(&self) -> usize {
         self.order.len()
+    }
+
+    /// The position in slot `k`, NaN when the slot is dead.
+    #[inline]
+    pub fn slot_pos(&self, k: usize) -> Vec3A {
+        Vec3A::new(self.xs[k], self.ys[k], self.zs[k])
+    }
+
+    /// Whether slot `k` is dead.
+    #[inline]
+    pub fn is_dead(&self, k: usize) -> bool {
+        self.xs[k].is_nan()
+    }
+
+    /// Kills slot `k`: no lookup finds its point again.
+    pub fn kill(&mut self, k: usize) {
+        (self.xs[k], self.ys[k], self.zs[k]) = (f32::NAN, f32::NAN, f32::NAN);
     }
 
     /// Calls `run(s, e)` for each of the (2k+1)² runs of slots `s..e` whose cells lie
@@ -209,21 +238,49 @@ impl CellTable {
         }
     }
 
-    /// Appends every live point of the table within the radius of `p` to `list`, without a
-    /// branch per candidate: each candidate is written, and the length advances only past
-    /// the ones that pass (a hit rate of one in six mispredicts a branch too often).
+    /// Appends every live point of the table within the radius of `p` to `list`, in slot
+    /// order. The candidates of a run are tested [`LANES`] at a time into a bit mask (the
+    /// loop the compiler turns into vector compares), and only the hits, one in six, are
+    /// visited: a third faster on the splash scene than a scalar test that wrote every
+    /// candidate and advanced past the hits, and than that write after the vector test. The
+    /// test is [`within`]'s, term for term, so every search agrees bit for bit.
     #[inline]
     pub fn scan_into(&self, p: Vec3A, list: &mut Vec<u32>) {
+        let r2 = self.r2;
+        let (px, py, pz) = (p.x, p.y, p.z);
         self.for_each_run(p, |s, e| {
             list.reserve(e - s);
             let mut len = list.len();
             let out = list.as_mut_ptr();
-            let (pos, order) = (&self.sorted_pos[s..e], &self.order[s..e]);
-            for (q, &j) in pos.iter().zip(order) {
-                // SAFETY: `reserve` made room for e − s more, and at most one slot per
-                // candidate is written past the length.
-                unsafe { out.add(len).write(j) };
-                len += usize::from(within(p, *q, self.r2));
+            let (xs, ys, zs) = (&self.xs[s..e], &self.ys[s..e], &self.zs[s..e]);
+            let order = &self.order[s..e];
+            let mut push = |k: usize| {
+                // SAFETY: `reserve` made room for e − s more, and each candidate k < e − s
+                // is pushed at most once.
+                unsafe { out.add(len).write(order[k]) };
+                len += 1;
+            };
+            let full = xs.len() / LANES * LANES;
+            for base in (0..full).step_by(LANES) {
+                let (x, y, z) = (
+                    &xs[base..base + LANES],
+                    &ys[base..base + LANES],
+                    &zs[base..base + LANES],
+                );
+                let mut mask = 0u32;
+                for l in 0..LANES {
+                    let (dx, dy, dz) = (px - x[l], py - y[l], pz - z[l]);
+                    mask |= u32::from((dx * dx + dy * dy) + dz * dz < r2) << l;
+                }
+                while mask != 0 {
+                    push(base + mask.trailing_zeros() as usize);
+                    mask &= mask - 1;
+                }
+            }
+            for k in full..xs.len() {
+                if within(p, Vec3A::new(xs[k], ys[k], zs[k]), r2) {
+                    push(k);
+                }
             }
             // SAFETY: slots below `len` were all written above (or were there before).
             unsafe { list.set_len(len) };

@@ -72,16 +72,16 @@ impl StaticCells {
         self.in_table.resize(n, false);
         let mut dead = 0;
         let t = &mut self.table;
-        for (k, slot) in t.sorted_pos.iter_mut().enumerate() {
-            if slot.x.is_nan() {
+        for k in 0..t.len() {
+            if t.is_dead(k) {
                 dead += 1;
                 continue;
             }
             let i = t.order[k] as usize;
-            if i < n && !self.in_table[i] && positions[i] == *slot && is_static(i) {
+            if i < n && !self.in_table[i] && positions[i] == t.slot_pos(k) && is_static(i) {
                 self.in_table[i] = true;
             } else {
-                *slot = Vec3A::NAN;
+                t.kill(k);
                 dead += 1;
             }
         }
@@ -130,9 +130,9 @@ impl StaticCells {
         out.extend(
             t.order
                 .iter()
-                .zip(&t.sorted_pos)
-                .filter(|(_, p)| !p.x.is_nan())
-                .map(|(&i, _)| i),
+                .enumerate()
+                .filter(|&(k, _)| !t.is_dead(k))
+                .map(|(_, &i)| i),
         );
     }
 
@@ -141,9 +141,9 @@ impl StaticCells {
     pub fn renumber_after_hint(&mut self, moving: usize) {
         let t = &mut self.table;
         let mut next = moving as u32;
-        for (i, p) in t.order.iter_mut().zip(&t.sorted_pos) {
-            if !p.x.is_nan() {
-                *i = next;
+        for k in 0..t.len() {
+            if !t.is_dead(k) {
+                t.order[k] = next;
                 next += 1;
             }
         }
