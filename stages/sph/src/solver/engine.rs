@@ -4,7 +4,7 @@
 use super::boundary::clamp;
 use super::config::Config;
 use super::density::{density_pass, psi_pass, Aux};
-use super::forces::{forces_pass, traction_pass};
+use super::forces::{forces_pass, traction_pass, Neighbour};
 use super::grains::grain_pass;
 use crate::kernels::KernelImpl;
 use crate::neighbors::{SearchImpl, SkinLists, SortedGrid};
@@ -28,6 +28,8 @@ pub(crate) struct Engine {
     pub eos: Box<dyn EquationOfState>,
     pub touches: Vec<bool>,
     pub aux: Vec<Aux>,
+    /// The force loop's packed per-particle records, reused every evaluation.
+    pub packed: Vec<Neighbour>,
     pub times: PhaseTimes,
     /// Search and lists over static particles for ψ, kept so that re-deriving ψ after an
     /// erosion step reuses their buffers instead of allocating.
@@ -88,30 +90,31 @@ impl Engine {
         let t = Instant::now();
         let (nb, cfg) = (&self.nbrs, &self.cfg);
         self.touches.resize(p.len(), false);
-        let (kv, ks, touches, aux) = (
+        let (kv, ks, touches, aux, packed) = (
             &self.viscosity_k,
             &self.tension_k,
             &mut self.touches,
             &self.aux,
+            &mut self.packed,
         );
         match (&self.pressure_k, kv, ks) {
             // Müller's own choice of kernels, fully monomorphized: no match per pair at all.
             (KernelImpl::Spiky(kp), KernelImpl::Viscosity(kv), KernelImpl::Poly6(ks)) => {
-                forces_pass(kp, kv, ks, nb, p, cfg, aux, touches, pressure);
+                forces_pass(kp, kv, ks, nb, p, cfg, aux, touches, packed, pressure);
                 if cfg.traction {
                     traction_pass(kp, kv, nb, p, cfg, touches, pressure);
                 }
             }
             // The defaults, likewise.
             (KernelImpl::CubicSpline(kp), KernelImpl::Viscosity(kv), KernelImpl::Poly6(ks)) => {
-                forces_pass(kp, kv, ks, nb, p, cfg, aux, touches, pressure);
+                forces_pass(kp, kv, ks, nb, p, cfg, aux, touches, packed, pressure);
                 if cfg.traction {
                     traction_pass(kp, kv, nb, p, cfg, touches, pressure);
                 }
             }
             // Any other combination: the pressure kernel monomorphized, the others matched.
             _ => with_kernel!(&self.pressure_k, |k| {
-                forces_pass(k, kv, ks, nb, p, cfg, aux, touches, pressure);
+                forces_pass(k, kv, ks, nb, p, cfg, aux, touches, packed, pressure);
                 if cfg.traction {
                     traction_pass(k, kv, nb, p, cfg, touches, pressure);
                 }

@@ -57,21 +57,85 @@ pub(crate) fn wall_depth_pressure(cfg: &Config, d: Vec3A) -> f32 {
     (-cfg.rho0 * cfg.gravity.dot(d)).max(0.0)
 }
 
-/// What the fluid-pair terms read of every particle, shared by the pairs of one pass.
+/// What the pair loop reads of a particle, packed into one 64-byte record per particle just
+/// before the loop: one load (and one index test) brings a neighbour, where seven arrays
+/// cost seven base pointers, seven index tests and as many cache lines, and left the loop
+/// about 140 instructions a pair.
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+pub(crate) struct Neighbour {
+    x: Vec3A,
+    v: Vec3A,
+    /// m/ρ, and (m/ρ)² p ([`Aux`]).
+    vol: f32,
+    vol2p: f32,
+    mass: f32,
+    rho: f32,
+    p: f32,
+    /// The Akinci weight of a static particle.
+    psi: f32,
+    /// 1 for fluid, 0 for anything else: tested first, as a plain compare (a test of the
+    /// phase itself compiled to a jump table per pair).
+    fluid: u32,
+    phase: Phase,
+}
+
+impl Default for Neighbour {
+    fn default() -> Self {
+        Neighbour {
+            x: Vec3A::ZERO,
+            v: Vec3A::ZERO,
+            vol: 0.0,
+            vol2p: 0.0,
+            mass: 0.0,
+            rho: 0.0,
+            p: 0.0,
+            psi: 0.0,
+            fluid: 1,
+            phase: Phase::Fluid,
+        }
+    }
+}
+
+/// Fills `out` with every particle's [`Neighbour`] record as the particles are now.
+fn pack(p: &Particles, aux: &[Aux], out: &mut Vec<Neighbour>) {
+    out.resize(p.len(), Neighbour::default());
+    out.par_iter_mut()
+        .with_min_len(1024)
+        .enumerate()
+        .for_each(|(i, q)| {
+            let a = aux.get(i).copied().unwrap_or_default();
+            *q = Neighbour {
+                x: p.position[i],
+                v: p.velocity[i],
+                vol: a.vol,
+                vol2p: a.vol2p,
+                mass: p.mass[i],
+                rho: p.density[i],
+                p: p.pressure[i],
+                psi: p.psi[i],
+                fluid: u32::from(p.phase[i] == Phase::Fluid),
+                phase: p.phase[i],
+            }
+        });
+}
+
+/// What the fluid-pair terms read besides the neighbours, shared by the pairs of one pass.
 struct FluidPairs<'a, P, V, S> {
     kp: &'a P,
     kv: &'a V,
     ks: &'a S,
-    cfg: &'a Config,
-    mass: &'a [f32],
-    rho: &'a [f32],
-    pres: &'a [f32],
-    aux: &'a [Aux],
     /// Artificial viscosity's length scale (h/2).
     ls: f32,
     /// Whether pressure pushes (false: an implicit solver's non-pressure forces, whose
     /// pressures are all zero, so no pair evaluates the pressure kernel's gradient for them).
     pressure: bool,
+    /// The pressure force in the momentum-conserving form (else Müller's symmetric one).
+    momentum: bool,
+    /// Artificial viscosity and surface tension act (α > 0, σ > 0): the pair loop tests
+    /// these copies, not the configuration behind a pointer.
+    viscous: bool,
+    tension: bool,
 }
 
 /// The particle whose pairs are being summed.
@@ -99,45 +163,45 @@ struct PairSums {
 }
 
 impl<P: SphKernel, V: SphKernel, S: SphKernel> FluidPairs<'_, P, V, S> {
-    /// Adds fluid neighbour j (or its image) at offset d = x_i − x_j moving at vj. Inlined
+    /// Adds fluid neighbour `q` (or its image) at offset d = x_i − x_j moving at vj. Inlined
     /// into both pair loops so the sums stay in registers: as a closure called from two
     /// loops it compiled to a call per pair with the sums in memory.
     #[inline(always)]
-    fn add(&self, own: &Own, sums: &mut PairSums, d: Vec3A, r: f32, vj: Vec3A, j: usize) {
-        let aj = self.aux[j];
+    fn add(&self, own: &Own, sums: &mut PairSums, d: Vec3A, r: f32, vj: Vec3A, q: &Neighbour) {
         let dv = vj - own.v;
-        if self.pressure || self.cfg.alpha > 0.0 {
+        if self.pressure || self.viscous {
             // The coefficient of −∇W_ij: pressure, then Monaghan's Π_ij m_j.
             let mut k = 0.0;
             if self.pressure {
-                k += match self.cfg.form {
-                    PressureForm::Momentum => (own.vol2p + aj.vol2p) * own.inv_m,
-                    PressureForm::Symmetric => aj.vol * (own.p + self.pres[j]) / (2.0 * own.rho),
+                k += if self.momentum {
+                    (own.vol2p + q.vol2p) * own.inv_m
+                } else {
+                    q.vol * (own.p + q.p) / (2.0 * own.rho)
                 };
             }
-            if self.cfg.alpha > 0.0 {
+            if self.viscous {
                 // Only approaching pairs (v_ij·x_ij < 0) are damped. Taken as min(·, 0)
                 // rather than a branch: the sign is a coin toss per pair, and the
                 // mispredicted branch cost more than the whole term. m_j Π_ij =
                 // −α c ℓ m_j v_ij·x_ij / ((r² + 0.01 ℓ²) ρ̄_ij), with one division.
                 let vr = (-dv.dot(d)).min(0.0);
                 let ls = self.ls;
-                k -= own.av * self.mass[j] * vr
-                    / ((r * r + 0.01 * ls * ls) * (own.rho + self.rho[j]));
+                k -= own.av * q.mass * vr / ((r * r + 0.01 * ls * ls) * (own.rho + q.rho));
             }
             sums.a_g -= self.kp.grad(d, r) * k;
         }
-        let vol_j = aj.vol;
+        let vol_j = q.vol;
         sums.a_v += dv * (vol_j * self.kv.lap(r));
         sums.n += self.ks.grad(d, r) * vol_j;
-        if self.cfg.sigma > 0.0 {
+        if self.tension {
             sums.lap_c += self.ks.lap(r) * vol_j;
         }
     }
 }
 
 /// Fills `acceleration` and `normal` of dynamic particles, and marks in `touches` those
-/// with a static neighbor (whose reactions [`traction_pass`] then collects).
+/// with a static neighbor (whose reactions [`traction_pass`] then collects). `packed` is
+/// scratch for the particles' [`Neighbour`] records.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
     kp: &P,
@@ -148,82 +212,76 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
     cfg: &Config,
     aux: &[Aux],
     touches: &mut [bool],
+    packed: &mut Vec<Neighbour>,
     pressure: bool,
 ) {
-    let (pos, vel, phase, psi, rho, pres) = (
-        &p.position,
-        &p.velocity,
-        &p.phase,
-        &p.psi,
-        &p.density,
-        &p.pressure,
-    );
+    pack(p, aux, packed);
+    let packed = &packed[..];
     let pairs = FluidPairs {
         kp,
         kv,
         ks,
-        cfg,
-        mass: &p.mass,
-        rho,
-        pres,
-        aux,
         ls: 0.5 * cfg.h,
         pressure,
+        momentum: cfg.form == PressureForm::Momentum,
+        viscous: cfg.alpha > 0.0,
+        tension: cfg.sigma > 0.0,
     };
     (&mut p.acceleration, &mut p.normal, touches)
         .into_par_iter()
         .with_min_len(128)
         .enumerate()
         .for_each(|(i, (acc, nrm, touch))| {
-            let ph = phase[i];
-            if ph != Phase::Fluid {
+            let me = &packed[i];
+            if me.phase != Phase::Fluid {
                 // Static particles do not move; grains get theirs from `grains::grain_pass`.
                 *acc = Vec3A::ZERO;
                 *touch = false;
                 return;
             }
-            let xi = pos[i];
+            let xi = me.x;
             // (m_i/ρ_i)² p_i: the momentum pressure force m_j(p_i/ρ_i² + p_j/ρ_j²) written
             // with volumes, so the pair loop reads one precomputed number per neighbour.
             let own = Own {
-                v: vel[i],
-                rho: rho[i],
-                p: pres[i],
-                vol2p: aux[i].vol2p,
-                inv_m: 1.0 / pairs.mass[i],
+                v: me.v,
+                rho: me.rho,
+                p: me.p,
+                vol2p: me.vol2p,
+                inv_m: 1.0 / me.mass,
                 av: 2.0 * cfg.alpha * cfg.c * pairs.ls,
             };
             let mut sums = PairSums::default();
             let mut a_w = Vec3A::ZERO;
             let mut wall = false;
             for &j in nb.of(i) {
-                let j = j as usize;
-                let d = xi - pos[j];
+                let Some(q) = packed.get(j as usize) else {
+                    continue;
+                };
+                let d = xi - q.x;
                 let r = d.length();
-                if phase[j] == Phase::Sediment {
+                if q.fluid == 0 {
+                    if q.phase.is_static() {
+                        wall = true;
+                        let wall_j = q.phase == Phase::Boundary;
+                        a_w += wall_accel(
+                            kp, kv, cfg, d, r, q.psi, wall_j, own.p, own.rho, own.v, pressure,
+                        );
+                    }
                     continue;
                 }
-                if !phase[j].is_dynamic() {
-                    wall = true;
-                    let wall_j = phase[j] == Phase::Boundary;
-                    a_w += wall_accel(
-                        kp, kv, cfg, d, r, psi[j], wall_j, own.p, own.rho, own.v, pressure,
-                    );
-                    continue;
-                }
-                pairs.add(&own, &mut sums, d, r, vel[j], j);
+                pairs.add(&own, &mut sums, d, r, q.v, q);
             }
             // Clamp faces as mirrors: the images of the fluid neighbours push and drag as
             // the neighbours do.
             if let Some(near) = cfg.mirrors.and_then(|m| m.near(xi)) {
                 for &j in nb.of(i) {
-                    let j = j as usize;
-                    if phase[j] == Phase::Fluid {
-                        for_each_image(&near, pos[j], vel[j], |xm, vm| {
+                    let q = &packed[j as usize];
+                    if q.phase == Phase::Fluid {
+                        for_each_image(&near, q.x, q.v, |xm, vm| {
                             let d = xi - xm;
                             let r = d.length();
                             if r > 0.0 && r < cfg.h {
-                                pairs.add(&own, &mut sums, d, r, vm, j);
+                                pairs.add(&own, &mut sums, d, r, vm, q);
                             }
                         });
                     }

@@ -113,6 +113,7 @@ impl CpuSolver {
             eos: setup.eos,
             touches: Vec::new(),
             aux: Vec::new(),
+            packed: Vec::new(),
             times: Default::default(),
             psi_grid: Default::default(),
             psi_nbrs: Default::default(),
