@@ -68,9 +68,10 @@ pub(super) fn kick_pass(
     let phase = &p.phase;
     let kick = |i: usize, v: &mut Vec3A| {
         let si = s[i];
+        let (index, grads) = lists.of(nb, i);
         let mut a = lists.wall[i] * si;
-        for pair in lists.of(nb, i) {
-            a += pair.grad() * (si + s[pair.j as usize]);
+        for (&j, &g) in index.iter().zip(grads) {
+            a += g * (si + s[j as usize]);
         }
         *v -= a * dt;
     };
@@ -142,9 +143,10 @@ fn error_pass(
 #[inline(always)]
 pub(super) fn density_rate(nb: &Neighborhoods, lists: &FluidLists, vel: &[Vec3A], i: usize) -> f32 {
     let vi = vel[i];
+    let (index, grads) = lists.of(nb, i);
     let mut r = vi.dot(lists.wall[i]);
-    for pair in lists.of(nb, i) {
-        r += (vi - vel[pair.j as usize]).dot(pair.grad());
+    for (&j, &g) in index.iter().zip(grads) {
+        r += (vi - vel[j as usize]).dot(g);
     }
     r
 }

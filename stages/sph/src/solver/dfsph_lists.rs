@@ -14,32 +14,16 @@ use glam::Vec3A;
 use rayon::prelude::*;
 use spherode_core::{EquationOfState, Neighborhoods, Particles, Phase};
 
-/// One fluid neighbour j of a particle and V_j ∇W_ij, packed in 16 bytes: the Jacobi
-/// iterations stream these, and one 16-byte entry instead of an index (4) and a vector (16)
-/// in two arrays reads a fifth less memory per pair.
-#[derive(Debug, Clone, Copy, Default)]
-#[repr(C, align(16))]
-pub(crate) struct Pair {
-    grad: [f32; 3],
-    /// The neighbour's index.
-    pub j: u32,
-}
-
-impl Pair {
-    /// V_j ∇W_ij.
-    #[inline(always)]
-    pub fn grad(&self) -> Vec3A {
-        Vec3A::from_array(self.grad)
-    }
-}
-
 /// The lists' fluid pairs and wall sums.
 #[derive(Debug, Default)]
 pub(crate) struct FluidLists {
-    /// Particle i's fluid neighbours (itself and grains left out) with their V_j ∇W_ij
-    /// (V_j = m_j/ρ0), at the start of its range `nb.offsets[i]..`; the rest of the range is
-    /// unused.
-    pub pairs: Vec<Pair>,
+    /// Particle i's fluid neighbours (itself and grains left out) at the start of its range
+    /// `nb.offsets[i]..`; the rest of the range is unused. (Packing an index into each
+    /// gradient's unused fourth lane saves a fifth of the memory, but the compiler then
+    /// multiplies those bits, as a float often a denormal, which some processors do slowly.)
+    pub index: Vec<u32>,
+    /// V_j ∇W_ij (V_j = m_j/ρ0) beside each entry of `index`.
+    pub grad: Vec<Vec3A>,
     /// How many entries of particle i's range are fluid neighbours.
     pub len: Vec<u32>,
     /// Σ_b V_b ∇W_ib over particle i's static neighbours (V_b = ψ_b/ρ0).
@@ -53,9 +37,10 @@ pub(crate) struct FluidLists {
 impl FluidLists {
     /// Particle i's fluid neighbours and their V_j ∇W_ij.
     #[inline]
-    pub fn of(&self, nb: &Neighborhoods, i: usize) -> &[Pair] {
+    pub fn of(&self, nb: &Neighborhoods, i: usize) -> (&[u32], &[Vec3A]) {
         let start = nb.offsets[i] as usize;
-        &self.pairs[start..start + self.len[i] as usize]
+        let end = start + self.len[i] as usize;
+        (&self.index[start..end], &self.grad[start..end])
     }
 }
 
@@ -88,11 +73,15 @@ pub(crate) fn density_and_lists_pass<K: SphKernel>(
     );
     let n = p.len();
     aux.resize(n, Aux::default());
-    out.pairs.resize(nb.indices.len(), Pair::default());
+    out.index.resize(nb.indices.len(), 0);
+    out.grad.resize(nb.indices.len(), Vec3A::ZERO);
     out.len.resize(n, 0);
     out.wall.resize(n, Vec3A::ZERO);
     out.factor.resize(n, 0.0);
-    let pairs = Shared(out.pairs.as_mut_ptr());
+    let (index, grad) = (
+        Shared(out.index.as_mut_ptr()),
+        Shared(out.grad.as_mut_ptr()),
+    );
     let (pos, phase, psi, mass) = (&p.position, &p.phase, &p.psi, &p.mass);
     (
         &mut p.density,
@@ -106,7 +95,7 @@ pub(crate) fn density_and_lists_pass<K: SphKernel>(
         .with_min_len(256)
         .enumerate()
         .for_each(|(i, (rho, pr, ax, len, wall, factor))| {
-            let pairs = &pairs;
+            let (index, grad) = (&index, &grad);
             *len = 0;
             *wall = Vec3A::ZERO;
             *factor = 0.0;
@@ -138,12 +127,10 @@ pub(crate) fn density_and_lists_pass<K: SphKernel>(
                             sq += g.length_squared();
                             // SAFETY: start + kept stays inside particle i's own range
                             // [offsets[i], offsets[i+1]), which no other iteration touches,
-                            // and the buffer has nb.indices.len() entries.
+                            // and both buffers have nb.indices.len() entries.
                             unsafe {
-                                *pairs.0.add(start + kept) = Pair {
-                                    grad: g.to_array(),
-                                    j: j as u32,
-                                };
+                                *index.0.add(start + kept) = j as u32;
+                                *grad.0.add(start + kept) = g;
                             }
                             kept += 1;
                         }
