@@ -7,11 +7,11 @@
 
 use super::radix::RadixSorter;
 use super::{within, CELL_MARGIN};
-use glam::Vec3A;
+use glam::{Vec3A, Vec4};
 use rayon::prelude::*;
 
-/// Candidates one step of a lookup tests at once.
-const LANES: usize = 8;
+/// Candidates one step of a lookup tests at once (one SSE vector of each coordinate).
+const LANES: usize = 4;
 
 /// The grid's geometry for one table.
 #[derive(Debug, Clone, Copy, Default)]
@@ -116,7 +116,7 @@ pub(crate) struct CellTable {
     /// The point (index into the caller's positions) in each sorted slot.
     pub order: Vec<u32>,
     /// Positions in sorted order, one array per axis, so a lookup reads memory
-    /// sequentially and tests eight candidates at once. A slot whose x is NaN is dead: no
+    /// sequentially and tests four candidates at once. A slot whose x is NaN is dead: no
     /// distance test passes it.
     xs: Vec<f32>,
     ys: Vec<f32>,
@@ -239,11 +239,11 @@ impl CellTable {
     }
 
     /// Appends every live point of the table within the radius of `p` to `list`, in slot
-    /// order. The candidates of a run are tested [`LANES`] at a time into a bit mask (the
-    /// loop the compiler turns into vector compares), and only the hits, one in six, are
-    /// visited: a third faster on the splash scene than a scalar test that wrote every
-    /// candidate and advanced past the hits, and than that write after the vector test. The
-    /// test is [`within`]'s, term for term, so every search agrees bit for bit.
+    /// order. The candidates of a run are tested [`LANES`] at a time, one vector per
+    /// coordinate, into a bit mask, and only the hits, one in six, are visited: a third
+    /// faster on the splash scene than a scalar test that wrote every candidate and advanced
+    /// past the hits, and than that write after the vector test. The test is [`within`]'s,
+    /// term for term and lane by lane, so every search agrees bit for bit.
     #[inline]
     pub fn scan_into(&self, p: Vec3A, list: &mut Vec<u32>) {
         let r2 = self.r2;
@@ -261,17 +261,18 @@ impl CellTable {
                 len += 1;
             };
             let full = xs.len() / LANES * LANES;
+            let (qx, qy, qz, radius2) = (
+                Vec4::splat(px),
+                Vec4::splat(py),
+                Vec4::splat(pz),
+                Vec4::splat(r2),
+            );
             for base in (0..full).step_by(LANES) {
-                let (x, y, z) = (
-                    &xs[base..base + LANES],
-                    &ys[base..base + LANES],
-                    &zs[base..base + LANES],
-                );
-                let mut mask = 0u32;
-                for l in 0..LANES {
-                    let (dx, dy, dz) = (px - x[l], py - y[l], pz - z[l]);
-                    mask |= u32::from((dx * dx + dy * dy) + dz * dz < r2) << l;
-                }
+                let lanes = base..base + LANES;
+                let dx = qx - Vec4::from_slice(&xs[lanes.clone()]);
+                let dy = qy - Vec4::from_slice(&ys[lanes.clone()]);
+                let dz = qz - Vec4::from_slice(&zs[lanes]);
+                let mut mask = ((dx * dx + dy * dy) + dz * dz).cmplt(radius2).bitmask();
                 while mask != 0 {
                     push(base + mask.trailing_zeros() as usize);
                     mask &= mask - 1;
