@@ -125,8 +125,10 @@ struct FluidPairs<'a, P, V, S> {
     kp: &'a P,
     kv: &'a V,
     ks: &'a S,
-    /// Artificial viscosity's length scale (h/2).
+    /// Artificial viscosity's length scale ℓ = h/2, and its constant 2 α c ℓ (2 for the mean
+    /// density ρ̄_ij).
     ls: f32,
+    av: f32,
     /// Whether pressure pushes (false: an implicit solver's non-pressure forces, whose
     /// pressures are all zero, so no pair evaluates the pressure kernel's gradient for them).
     pressure: bool,
@@ -146,8 +148,6 @@ struct Own {
     /// (m/ρ)² p of the particle.
     vol2p: f32,
     inv_m: f32,
-    /// 2 α c ℓ: artificial viscosity's constant (2 for the mean density ρ̄_ij).
-    av: f32,
 }
 
 /// The fluid-pair sums of one particle: the pressure and artificial-viscosity terms, which
@@ -186,7 +186,7 @@ impl<P: SphKernel, V: SphKernel, S: SphKernel> FluidPairs<'_, P, V, S> {
                 // −α c ℓ m_j v_ij·x_ij / ((r² + 0.01 ℓ²) ρ̄_ij), with one division.
                 let vr = (-dv.dot(d)).min(0.0);
                 let ls = self.ls;
-                k -= own.av * q.mass * vr / ((r * r + 0.01 * ls * ls) * (own.rho + q.rho));
+                k -= self.av * q.mass * vr / ((r * r + 0.01 * ls * ls) * (own.rho + q.rho));
             }
             sums.a_g -= self.kp.grad(d, r) * k;
         }
@@ -222,6 +222,7 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
         kv,
         ks,
         ls: 0.5 * cfg.h,
+        av: cfg.alpha * cfg.c * cfg.h,
         pressure,
         momentum: cfg.form == PressureForm::Momentum,
         viscous: cfg.alpha > 0.0,
@@ -248,7 +249,6 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                 p: me.p,
                 vol2p: me.vol2p,
                 inv_m: 1.0 / me.mass,
-                av: 2.0 * cfg.alpha * cfg.c * pairs.ls,
             };
             let mut sums = PairSums::default();
             let mut a_w = Vec3A::ZERO;
