@@ -267,23 +267,46 @@ impl CellTable {
             list.reserve(count + LANES);
             let mut len = list.len();
             let out = list.as_mut_ptr();
-            // The run and the padding after it: every group of LANES is in bounds.
-            let pad = s..e + LANES - 1;
-            let (xs, ys, zs) = (&self.xs[pad.clone()], &self.ys[pad.clone()], &self.zs[pad]);
-            let order = &self.order[s..e];
-            for base in (0..count).step_by(LANES) {
-                let lanes = base..base + LANES;
-                let dx = qx - Vec4::from_slice(&xs[lanes.clone()]);
-                let dy = qy - Vec4::from_slice(&ys[lanes.clone()]);
-                let dz = qz - Vec4::from_slice(&zs[lanes]);
-                let valid = (count - base).min(LANES);
-                let mask = ((dx * dx + dy * dy) + dz * dz).cmplt(radius2).bitmask()
-                    & (0xf >> (LANES - valid));
+            assert!(e + LANES - 1 <= self.xs.len() && e <= self.order.len());
+            let at = |v: &Vec<f32>| v[s..].as_ptr();
+            let (xs, ys, zs, order) = (
+                at(&self.xs),
+                at(&self.ys),
+                at(&self.zs),
+                self.order[s..e].as_ptr(),
+            );
+            // The hit mask of the group of LANES candidates from `base`.
+            let test = |base: usize| {
+                // SAFETY: base < count, and the three arrays hold LANES − 1 slots of padding
+                // past the last run (asserted above), so the group is in bounds.
+                let load = |a: *const f32| {
+                    Vec4::from_array(unsafe { a.add(base).cast::<[f32; 4]>().read_unaligned() })
+                };
+                let dx = qx - load(xs);
+                let dy = qy - load(ys);
+                let dz = qz - load(zs);
+                ((dx * dx + dy * dy) + dz * dz).cmplt(radius2).bitmask()
+            };
+            let full = count / LANES * LANES;
+            for base in (0..full).step_by(LANES) {
+                let mask = test(base);
                 for lane in 0..LANES {
-                    // SAFETY: `len` grew by at most the hits so far (≤ count), and `reserve`
-                    // made room for count + LANES more; a miss is written over by the next
-                    // candidate or lies past the list's end.
-                    unsafe { out.add(len).write(order[(base + lane).min(count - 1)]) };
+                    // SAFETY: base + lane < full ≤ count is a slot of the run; `len` grew by
+                    // at most the hits so far (≤ count), and `reserve` made room for
+                    // count + LANES more. A miss is written over by the next candidate or
+                    // lies past the list's end.
+                    unsafe { out.add(len).write(*order.add(base + lane)) };
+                    len += ((mask >> lane) & 1) as usize;
+                }
+            }
+            // The last, partial group: the lanes past the run are masked off (they read the
+            // next cells' slots, or the padding).
+            if full < count {
+                let valid = count - full;
+                let mask = test(full) & (0xf >> (LANES - valid));
+                for lane in 0..valid {
+                    // SAFETY: as above, full + lane < count.
+                    unsafe { out.add(len).write(*order.add(full + lane)) };
                     len += ((mask >> lane) & 1) as usize;
                 }
             }
