@@ -144,11 +144,13 @@ fn error_pass(
 pub(super) fn density_rate(nb: &Neighborhoods, lists: &FluidLists, vel: &[Vec3A], i: usize) -> f32 {
     let vi = vel[i];
     let (index, grads) = lists.of(nb, i);
-    let mut r = vi.dot(lists.wall[i]);
+    // Summed by component and reduced once: a dot product per pair is three lanes' worth
+    // of shuffles and adds more.
+    let mut r = Vec3A::ZERO;
     for (&j, &g) in index.iter().zip(grads) {
-        r += (vi - vel[j as usize]).dot(g);
+        r += (vi - vel[j as usize]) * g;
     }
-    r
+    vi.dot(lists.wall[i]) + r.element_sum()
 }
 
 /// Σ f(i, δ_i) over the dynamic particles, in parallel, each writing its own δ_i (static
