@@ -75,7 +75,9 @@ pub trait Solver: Send {
         Ok(())
     }
     /// Brings `world.particles` up to date with the backend's own copy (before a frame or a
-    /// checkpoint is written); CPU solvers work on `world` directly and need nothing here.
+    /// checkpoint is written): a device backend copies its buffers back; the CPU solver,
+    /// which steps `world` directly, fills what only outputs read (the fluid's colour-field
+    /// normals, which its steps leave out without surface tension). Read `world` after it.
     fn sync(&mut self, _world: &mut World) -> Result<()> {
         Ok(())
     }

@@ -6,6 +6,7 @@ use super::config::Config;
 use super::density::{density_pass, psi_pass, Aux};
 use super::forces::{forces_pass, traction_pass, Neighbour};
 use super::grains::grain_pass;
+use super::normals::normals_pass;
 use crate::kernels::KernelImpl;
 use crate::neighbors::{SearchImpl, SkinLists, SortedGrid};
 use crate::with_kernel;
@@ -37,6 +38,9 @@ pub(crate) struct Engine {
     pub psi_nbrs: Neighborhoods,
     /// The step being taken (s): the grains' drag is integrated exactly over it.
     pub step_dt: f32,
+    /// Whether the fluid's `normal`s belong to the last evaluation: the force loop writes
+    /// them only under surface tension, and [`Engine::normals`] otherwise.
+    pub normals_fresh: bool,
 }
 
 fn ms(t: Instant) -> f64 {
@@ -44,8 +48,9 @@ fn ms(t: Instant) -> f64 {
 }
 
 impl Engine {
-    /// Brings `acceleration`, `density`, `pressure`, `normal` and `traction` up to date with
-    /// the positions and velocities (after applying the clamp walls).
+    /// Brings `acceleration`, `density`, `pressure` and `traction` (and, under surface
+    /// tension, `normal`; else [`Engine::normals`] does) up to date with the positions and
+    /// velocities (after applying the clamp walls).
     pub fn evaluate(&mut self, p: &mut Particles) {
         self.lists_and_density(p);
         self.forces(p);
@@ -132,7 +137,20 @@ impl Engine {
                 dt
             ));
         }
+        self.normals_fresh = cfg.sigma > 0.0;
         self.times.forces += ms(t);
+    }
+
+    /// Brings the fluid's colour-field normals up to date with the positions as they are
+    /// (see [`super::normals`]), unless the last evaluation wrote them. Changes nothing the
+    /// dynamics read, so a run gives the same bits however often it is called.
+    pub fn normals(&mut self, p: &mut Particles) {
+        if self.normals_fresh || self.nbrs.len() != p.len() || self.aux.len() != p.len() {
+            return;
+        }
+        let (nb, cfg, aux) = (&self.nbrs, &self.cfg, &self.aux);
+        with_kernel!(&self.tension_k, |k| normals_pass(k, nb, p, cfg, aux));
+        self.normals_fresh = true;
     }
 
     /// Rebuilds the neighbor lists for the particles as they are, leaving every derived

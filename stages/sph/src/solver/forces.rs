@@ -1,6 +1,7 @@
 //! Accelerations of fluid particles: pressure (Müller eq. 10 or the momentum-conserving
 //! form), viscosity (eq. 14), Monaghan artificial viscosity, colour-field surface tension
-//! (eqs. 15–19, whose gradient is also the surface normal renderers use), boundary pressure
+//! (eqs. 15–19, whose gradient is also the surface normal renderers use: without tension it
+//! is left to `normals`, once per frame), boundary pressure
 //! and friction (Akinci et al. 2012), gravity. And the equal-and-opposite force on static
 //! particles (`traction`), which erosion wears solids with. Sediment grains move by
 //! `grains` instead.
@@ -200,16 +201,18 @@ impl<P: SphKernel, V: SphKernel, S: SphKernel> FluidPairs<'_, P, V, S> {
         }
         let vol_j = q.vol;
         sums.a_v += dv * (vol_j * self.kv.lap(r));
-        sums.n += self.ks.grad(d, r) * vol_j;
+        // Without surface tension the colour field is only the renderers' normal, which
+        // `normals::normals_pass` computes once per frame instead.
         if self.tension {
+            sums.n += self.ks.grad(d, r) * vol_j;
             sums.lap_c += self.ks.lap(r) * vol_j;
         }
     }
 }
 
-/// Fills `acceleration` and `normal` of dynamic particles, and marks in `touches` those
-/// with a static neighbor (whose reactions [`traction_pass`] then collects). `packed` is
-/// scratch for the particles' [`Neighbour`] records.
+/// Fills `acceleration` (and, with surface tension, `normal`) of dynamic particles, and
+/// marks in `touches` those with a static neighbor (whose reactions [`traction_pass`] then
+/// collects). `packed` is scratch for the particles' [`Neighbour`] records.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
     kp: &P,
@@ -301,7 +304,9 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                 a -= sums.n * (cfg.sigma * sums.lap_c / (nl * own.rho));
             }
             *acc = a;
-            *nrm = sums.n;
+            if pairs.tension {
+                *nrm = sums.n;
+            }
             *touch = wall;
         });
 }

@@ -16,6 +16,7 @@ mod forces;
 mod grains;
 mod iisph;
 mod mirror;
+mod normals;
 mod plugin_pressure;
 mod settle;
 mod timestep;
@@ -118,6 +119,7 @@ impl CpuSolver {
             psi_grid: Default::default(),
             psi_nbrs: Default::default(),
             step_dt: 0.0,
+            normals_fresh: false,
         };
         CpuSolver {
             engine,
@@ -182,6 +184,7 @@ impl CpuSolver {
     /// (what the first step does for a fresh world); useful to inspect a state.
     pub fn evaluate(&mut self, world: &mut World) {
         self.engine.evaluate(&mut world.particles);
+        self.engine.normals(&mut world.particles);
     }
 
     /// Fills the derived state of a fresh world (ψ with this solver's density kernel,
@@ -194,6 +197,7 @@ impl CpuSolver {
         if world.step == 0 {
             self.engine.compute_psi(&mut world.particles);
             self.engine.evaluate(&mut world.particles);
+            self.engine.normals(&mut world.particles);
         } else {
             // A checkpointed world carries its forces (and any relaxing walls' targets);
             // only the lists are rebuilt.
@@ -321,6 +325,13 @@ impl Solver for CpuSolver {
 
     fn prepare(&mut self, world: &mut World) -> Result<()> {
         CpuSolver::prepare(self, world)
+    }
+
+    /// The fluid's normals, which a step leaves out unless surface tension needs them
+    /// ([`normals`]): everything else a CPU step writes into `world` directly.
+    fn sync(&mut self, world: &mut World) -> Result<()> {
+        self.engine.normals(&mut world.particles);
+        Ok(())
     }
 
     fn step(&mut self, world: &mut World) -> Result<StepStats> {

@@ -39,8 +39,10 @@ impl CpuSolver {
         world.time = 0.0;
         world.step = 0;
         world.dt = dt0;
-        // Forces at the settled state, at rest: what step 0 of the run starts from.
+        // Forces (and normals) at the settled state, at rest: what step 0 of the run starts
+        // from.
         self.engine.evaluate(&mut world.particles);
+        self.engine.normals(&mut world.particles);
         Ok(())
     }
 }
