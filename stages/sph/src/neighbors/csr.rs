@@ -9,6 +9,13 @@ use spherode_core::Neighborhoods;
 pub(crate) trait Scan: Sync {
     /// Appends every j within the radius of point `i` (i itself included) to `list`.
     fn scan_into(&self, i: usize, list: &mut Vec<u32>);
+
+    /// Whether every list comes out ascending already, so [`fill`] need not sort it (a
+    /// filter over sorted lists: checking a sorted list still cost 3.6 % of a `bench_32k`
+    /// step, whose lists are filtered every step).
+    fn ordered(&self) -> bool {
+        false
+    }
 }
 
 /// Points per rayon task: large enough to amortize scheduling, small enough to balance.
@@ -40,7 +47,7 @@ pub(crate) struct Blocks {
 /// Builds `out` for `n` points. Points where `query(i)` is false get an empty list.
 ///
 /// Two passes: the count pass scans each block of [`GRAIN`] points once, storing each list
-/// (sorted) in the block's buffer and its length in `offsets`; after the prefix sum the fill
+/// (sorted, unless the scanner's are [`Scan::ordered`]) in the block's buffer and its length in `offsets`; after the prefix sum the fill
 /// pass copies every block to its place in `indices`. The distance tests run once.
 pub(crate) fn fill<S: Scan>(
     n: usize,
@@ -53,6 +60,7 @@ pub(crate) fn fill<S: Scan>(
     if blocks.lists.len() < nblocks {
         blocks.lists.resize_with(nblocks, Vec::new);
     }
+    let ordered = scanner.ordered();
     out.offsets.resize(n + 1, 0);
     out.offsets[0] = 0;
     blocks.lists[..nblocks]
@@ -69,7 +77,9 @@ pub(crate) fn fill<S: Scan>(
                     // The standard library's small-slice sort: the same order as the insertion
                     // sort it replaced, 4–7 % less of a split search on the splash scene at
                     // 0.4 s, whose lists the flow has shuffled since the last reorder.
-                    list[start..].sort_unstable();
+                    if !ordered {
+                        list[start..].sort_unstable();
+                    }
                 }
                 *c = (list.len() - start) as u32;
             }

@@ -66,6 +66,9 @@ struct Filter<'a> {
     candidates: &'a Neighborhoods,
     pos: &'a [Vec3A],
     r2: f32,
+    /// The candidates are a built-in search's, whose lists are ascending (a plugin's are
+    /// sorted after filtering, whatever it promised).
+    ordered: bool,
 }
 
 impl Scan for Filter<'_> {
@@ -84,6 +87,10 @@ impl Scan for Filter<'_> {
         }
         // SAFETY: slots below `len` were all written above (or were there before).
         unsafe { list.set_len(len) };
+    }
+
+    fn ordered(&self) -> bool {
+        self.ordered
     }
 }
 
@@ -154,6 +161,7 @@ impl SkinLists {
             candidates: &self.candidates,
             pos: &p.position,
             r2: radius * radius,
+            ordered: !matches!(search, SearchImpl::Other(_)),
         };
         // Every list filtered, as the search left it (a plugin's search fills walls' lists
         // too), so the lists are the search's own in every case.
