@@ -67,3 +67,35 @@ fn syncing_every_step_changes_no_bit_of_the_run() {
     assert_eq!(a.particles.position, b.particles.position);
     assert_eq!(a.particles.velocity, b.particles.velocity);
 }
+
+/// Against a clamp face the normals include the mirror images of the neighbours, as the
+/// force loop's do: the same state evaluated once with surface tension (the force loop sums
+/// the colour field) and once without (`sync` does) gives the same normals.
+#[test]
+fn the_normals_sync_fills_are_the_force_loops_at_a_clamp_face() {
+    let mut p = common::free_blob(8, glam::Vec3::ZERO);
+    // The box is the blob's own: every side is a clamp face within reach.
+    let l = 8.0 * p.scene.spacing;
+    p.scene.domain = spherode_core::Aabb::new(glam::Vec3::ZERO, glam::Vec3::splat(l));
+    let reg = common::registry();
+    let (mut plain_world, mut plain) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
+    for _ in 0..5 {
+        plain.step(&mut plain_world).unwrap();
+    }
+    let mut tense = p.clone();
+    tense.sph.surface_tension.coefficient = 0.07;
+    let (_, mut tension) = spherode_sph::cpu_start(&tense, &reg, &[]).unwrap();
+    let mut tense_world = plain_world.clone();
+    plain.evaluate(&mut plain_world);
+    tension.evaluate(&mut tense_world);
+    let pw = &plain_world.particles;
+    let scale = pw.normal.iter().map(|n| n.length()).fold(0.0f32, f32::max);
+    assert!(scale > 0.0);
+    let worst = pw
+        .normal
+        .iter()
+        .zip(&tense_world.particles.normal)
+        .map(|(a, b)| (*a - *b).length())
+        .fold(0.0f32, f32::max);
+    assert!(worst <= 1e-5 * scale, "normals off by {worst} (of {scale})");
+}

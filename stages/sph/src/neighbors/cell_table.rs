@@ -267,7 +267,7 @@ impl CellTable {
             list.reserve(count + LANES);
             let mut len = list.len();
             let out = list.as_mut_ptr();
-            assert!(e + LANES - 1 <= self.xs.len() && e <= self.order.len());
+            assert!(e + LANES - 1 <= self.xs.len());
             let at = |v: &Vec<f32>| v[s..].as_ptr();
             let (xs, ys, zs, order) = (
                 at(&self.xs),

@@ -47,8 +47,9 @@ pub(crate) struct Blocks {
 /// Builds `out` for `n` points. Points where `query(i)` is false get an empty list.
 ///
 /// Two passes: the count pass scans each block of [`GRAIN`] points once, storing each list
-/// (sorted, unless the scanner's are [`Scan::ordered`]) in the block's buffer and its length in `offsets`; after the prefix sum the fill
-/// pass copies every block to its place in `indices`. The distance tests run once.
+/// (sorted, unless the scanner's are [`Scan::ordered`]) in the block's buffer and its length
+/// in `offsets`; after the prefix sum the fill pass copies every block to its place in
+/// `indices`. The distance tests run once.
 pub(crate) fn fill<S: Scan>(
     n: usize,
     scanner: &S,
@@ -80,6 +81,7 @@ pub(crate) fn fill<S: Scan>(
                     if !ordered {
                         list[start..].sort_unstable();
                     }
+                    debug_assert!(list[start..].is_sorted(), "list {i} is not ascending");
                 }
                 *c = (list.len() - start) as u32;
             }
