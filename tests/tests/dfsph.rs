@@ -74,8 +74,9 @@ fn run(p: &Pipeline, seconds: f64) -> Tank {
     }
 }
 
-/// The tank under `solver` keeps rest density and stays at rest at ten times the WCSPH step.
-fn holds_the_tank_at_ten_times_the_wcsph_step(solver: &str) {
+/// The tank under `solver` keeps rest density (mean compression within `compression` at
+/// every step) and stays at rest at ten times the WCSPH step.
+fn holds_the_tank_at_ten_times_the_wcsph_step(solver: &str, compression: f32) {
     let t = run(&tank(solver, "()"), 0.3);
     let dt_w = run(&tank("wcsph", "()"), 0.02).dt;
     println!(
@@ -90,23 +91,27 @@ fn holds_the_tank_at_ten_times_the_wcsph_step(solver: &str) {
         t.max_speed
     );
     assert!(t.dt >= 10.0 * dt_w, "dt {} vs wcsph {dt_w}", t.dt);
-    assert!(t.worst <= 0.001, "mean compression {}", t.worst);
-    // Measured +1.34e-3 (dfsph) and +0.76e-3 (iisph) over 0.3 s: the projections are not exactly energy
+    assert!(t.worst <= compression, "mean compression {}", t.worst);
+    // Measured +0.49e-3 (dfsph) and +0.44e-3 (iisph) over 0.3 s: the projections are not exactly energy
     // neutral (the issue asks for non-increasing; this holds the drift to its measured size).
     assert!(t.rise <= 2e-3, "energy rose {}", t.rise);
-    // Measured 0.079 and 0.096 m/s (the settled tank's residual motion). A warm start carried
+    // Measured 0.104 and 0.055 m/s (the settled tank's residual motion). A warm start carried
     // across the settle's 20× fall of the step threw IISPH's to 1.3 m/s.
     assert!(t.max_speed < 0.15, "moving at {} m/s", t.max_speed);
 }
 
+/// The issue's bound, 0.05 %: measured 0.0463 % averaged over the steps, 0.0468 % at the
+/// worst (0.0516 % while the default η was 0.05 %, on the predicted density).
 #[test]
 fn dfsph_holds_a_tank_at_rest_density_at_ten_times_the_wcsph_step() {
-    holds_the_tank_at_ten_times_the_wcsph_step("dfsph");
+    holds_the_tank_at_ten_times_the_wcsph_step("dfsph", 0.0005);
 }
 
+/// IISPH's η stays 0.05 % on the predicted density: measured 0.0514 % averaged, 0.0530 % at
+/// the worst step.
 #[test]
 fn iisph_holds_a_tank_at_rest_density_at_ten_times_the_wcsph_step() {
-    holds_the_tank_at_ten_times_the_wcsph_step("iisph");
+    holds_the_tank_at_ten_times_the_wcsph_step("iisph", 0.001);
 }
 
 /// The pressure of every layer of the tank under `solver`, 1 s after the settle, averaged
@@ -142,12 +147,12 @@ fn hydrostatic_profile(solver: &str) -> Vec<f64> {
 }
 
 /// Both implicit solvers hold the tank hydrostatic, the first layer above the floor included.
-/// Measured: every layer within 2.7 % (dfsph) and 2.0 % (iisph) of ρ0 g H, the first at
-/// −0.06 % and +0.44 % (+8.8 % and +10.1 % while the walls pushed with p_i alone: the wall's
-/// pressure at its own depth, `forces::wall_pressure`, is what holds it). The issue asks 1 %
-/// at every depth: missed, by the settled particles' vertical gradient normalization, 0.98
-/// (see `hydrostatic.rs` in spherode-sph), and the settle's chaos, which moves single layers
-/// by a percent from one settled state to the next.
+/// Measured: every layer within 1.58 % (dfsph; 2.7 % while its warm start was capped at two
+/// Jacobi steps, which left the tank's pressure to 50-odd iterations a step) and 1.92 %
+/// (iisph) of ρ0 g H, the first at −0.42 % and +1.02 % (+8.8 % and +10.1 % while the walls
+/// pushed with p_i alone: the wall's pressure at its own depth, `forces::wall_pressure`, is
+/// what holds it). The issue asks 1 % at every depth: missed by the top layer (−1.39 %) and
+/// single layers the settle's chaos moves by a percent from one settled state to the next.
 #[test]
 fn implicit_solvers_hold_the_tank_hydrostatic_at_every_depth() {
     for solver in ["dfsph", "iisph"] {
@@ -162,26 +167,31 @@ fn implicit_solvers_hold_the_tank_hydrostatic_at_every_depth() {
             line.join(" ")
         );
         let worst = errors.iter().fold(0.0f64, |m, e| m.max(e.abs()));
-        assert!(worst < 3.5, "{solver}: a layer is off by {worst:.2} %");
+        assert!(worst < 2.5, "{solver}: a layer is off by {worst:.2} %");
     }
 }
 
-/// The same tank takes fewer density iterations per step under `solver` warm than cold.
-fn warm_starting_saves_iterations(solver: &str) {
+/// The same tank takes at most `fraction` of the density iterations per step under
+/// `solver` warm that it takes cold.
+fn warm_starting_saves_iterations(solver: &str, fraction: f64) {
     let cold = run(&tank(solver, "(warm_start: false)"), 0.1).iterations_per_step();
     let warm = run(&tank(solver, "(warm_start: true)"), 0.1).iterations_per_step();
     println!("{solver}: density iterations per step: cold {cold:.1}, warm {warm:.1}");
-    assert!(warm < cold, "warm {warm} vs cold {cold}");
+    assert!(warm <= fraction * cold, "warm {warm} vs cold {cold}");
 }
 
+/// Measured 23.2 warm against 56.4 cold. (52.3 against 52.8 while the warm start was capped
+/// at two Jacobi steps of the error at the start: where the pressure holds a column's weight
+/// the step's own compression is tiny, and so was the cap.)
 #[test]
 fn dfsph_warm_starting_saves_iterations() {
-    warm_starting_saves_iterations("dfsph");
+    warm_starting_saves_iterations("dfsph", 0.6);
 }
 
+/// Measured 64.0 warm against 78.2 cold.
 #[test]
 fn iisph_warm_starting_saves_iterations() {
-    warm_starting_saves_iterations("iisph");
+    warm_starting_saves_iterations("iisph", 0.95);
 }
 
 /// A DFSPH dam break through the run loop reports its pressure solve per frame in

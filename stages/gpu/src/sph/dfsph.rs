@@ -180,7 +180,7 @@ pub struct SolvePasses {
     /// Turns the kept stiffness into the warm start's increment, where the error at the
     /// start asks for pressure (the constant-density solve only: the divergence solve starts
     /// cold, as on the CPU).
-    cap: Option<Pass>,
+    seed: Option<Pass>,
     rate: Pass,
     check: Pass,
     kick: Pass,
@@ -188,12 +188,12 @@ pub struct SolvePasses {
 
 impl SolvePasses {
     /// The solve in order: the start, the warm start when it is on (the error at the start,
-    /// the capped increment, its kick), then `rounds` rounds of rate, check and kick, and a
+    /// the seeded increment, its kick), then `rounds` rounds of rate, check and kick, and a
     /// last rate and check.
     pub fn push<'a>(&'a self, out: &mut Vec<&'a Pass>, params: &DfsphParams, rounds: u32) {
         out.push(&self.warm);
-        if let (true, Some(cap)) = (params.warm_start, &self.cap) {
-            out.extend([&self.rate, cap, &self.kick]);
+        if let (true, Some(seed)) = (params.warm_start, &self.seed) {
+            out.extend([&self.rate, seed, &self.kick]);
         }
         for _ in 0..rounds {
             out.extend([&self.rate, &self.check, &self.kick]);
@@ -226,21 +226,21 @@ pub struct DfsphPasses {
 const SOLVE_PASSES: [[&str; 5]; 3] = [
     [
         "dfsph_warm_density",
-        "dfsph_warm_cap_density",
+        "dfsph_warm_seed_density",
         "dfsph_rate_density",
         "dfsph_check_density",
         "dfsph_kick_density",
     ],
     [
         "dfsph_warm_divergence",
-        "dfsph_warm_cap_divergence", // not built: the divergence solve starts cold
+        "dfsph_warm_seed_divergence", // not built: the divergence solve starts cold
         "dfsph_rate_divergence",
         "dfsph_check_divergence",
         "dfsph_kick_divergence",
     ],
     [
         "dfsph_warm_iisph",
-        "dfsph_warm_cap_iisph",
+        "dfsph_warm_seed_iisph",
         "dfsph_rate_iisph",
         "dfsph_check_iisph",
         "dfsph_kick_iisph",
@@ -268,7 +268,7 @@ impl DfsphPasses {
         // Solve 0 (constant density), 1 (divergence) or 2 (IISPH's constant density), on its
         // stiffness and dispatch args.
         let solve = |which: usize, kappa: &wgpu::Buffer| -> Result<SolvePasses> {
-            let [warm, cap, rate, check, kick] = SOLVE_PASSES[which];
+            let [warm, seed, rate, check, kick] = SOLVE_PASSES[which];
             let first = which != 1;
             let args = &d.args[usize::from(!first)];
             let mut warm = make(warm, &[kappa, &d.delta, args], groups)?;
@@ -294,8 +294,8 @@ impl DfsphPasses {
             };
             Ok(SolvePasses {
                 warm,
-                cap: first
-                    .then(|| make(cap, &[kappa, &d.delta], groups))
+                seed: first
+                    .then(|| make(seed, &[kappa, &d.delta], groups))
                     .transpose()?,
                 rate: indirect(make(rate, &rate_bufs, groups)?, 0),
                 // One workgroup, dispatched directly: it writes the arguments it would read.

@@ -55,8 +55,10 @@ impl PressureSolver for Wcsph {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DfsphParams {
-    /// Stop the constant-density solve when the mean compression max(ρ/ρ0 − 1, 0) is below
-    /// this (0.0005 = 0.05 %).
+    /// Stop the constant-density solve when the mean compression max(ρ/ρ0 − 1, 0) the
+    /// velocities would leave is below this. The default, 0.045 %, leaves 0.05 % measured:
+    /// the solve predicts the density to first order in dt, and the density summed after
+    /// the move reads a few percent of η more (0.0516 % at η = 0.05 % in the 20-layer tank).
     pub max_density_error: f32,
     /// Stop the divergence solve when the mean compression rate times dt is below this.
     pub max_divergence_error: f32,
@@ -71,7 +73,7 @@ pub struct DfsphParams {
     /// constant-density solve.
     pub divergence_solver: bool,
     /// Start the constant-density solve from half the last step's stiffness (where the step
-    /// compresses the fluid, capped), which saves iterations; the divergence solve, one
+    /// compresses the fluid), which saves iterations; the divergence solve, one
     /// iteration or so a step either way, always starts cold.
     pub warm_start: bool,
 }
@@ -79,7 +81,7 @@ pub struct DfsphParams {
 impl Default for DfsphParams {
     fn default() -> Self {
         DfsphParams {
-            max_density_error: 0.0005,
+            max_density_error: 0.00045,
             max_divergence_error: 0.001,
             min_iterations: 2,
             min_divergence_iterations: 1,
@@ -114,8 +116,8 @@ pub struct IisphParams {
     /// way to where the diagonal alone would put each pressure, which keeps the iteration
     /// from overshooting where neighbours push together.
     pub omega: f32,
-    /// Stop when the mean error the step would leave is below this (0.0005 = 0.05 %, as
-    /// `dfsph`'s): the compression max(ρ/ρ0 − 1, 0), and |ρ/ρ0 − 1| where the pressure is
+    /// Stop when the mean error the step would leave is below this (0.0005 = 0.05 %): the
+    /// compression max(ρ/ρ0 − 1, 0), and |ρ/ρ0 − 1| where the pressure is
     /// positive, so a pressure that overshoots (the fluid then expands) is not mistaken for
     /// convergence.
     pub max_density_error: f32,

@@ -48,9 +48,6 @@ pub(crate) struct DfsphState {
     pub warned: bool,
 }
 
-/// The most a warm start may give a particle, in Jacobi steps of its error at the start.
-const WARM_CAP: f32 = 2.0;
-
 /// Fraction of last step's stiffness each solve starts from.
 const WARM: f32 = 0.5;
 
@@ -226,16 +223,15 @@ pub(crate) fn solve(
     // would cost it two passes more.
     if params.warm_start && st.warm && which == Solve::Density {
         // The iterations only ever add stiffness, so a warm start that overshoots stays in
-        // the step (a dam break's front ran 13 % ahead). Like
+        // the step (all of last step's: the tank at rest reached 1.6 m/s). Like
         // SPlisHSPlasH's, it starts only the particles the step compresses without pressure,
-        // from half last step's stiffness, at most WARM_CAP Jacobi steps of the error now.
+        // from half last step's stiffness. (Capped at two Jacobi steps of the error now, as
+        // it was, it gave a tank at rest almost nothing: the step's own compression is tiny
+        // where the pressure holds a column's weight, and the 20-layer tank took 52 iterations
+        // a step cold or warm; 21 uncapped.)
         error_pass(nb, p, &st.lists, cfg.rho0, dt, which, &mut st.delta);
         for (x, &d) in kappa.iter_mut().zip(&st.delta) {
-            *x = if d > 0.0 {
-                (*x * WARM).min(WARM_CAP * d)
-            } else {
-                0.0
-            };
+            *x = if d > 0.0 { *x * WARM } else { 0.0 };
         }
         kick_pass(nb, p, &st.lists, kappa, dt, None);
     } else {

@@ -1,6 +1,6 @@
 // The start of a DFSPH solve (SOLVE 0: constant density, 1: divergence). With warm start on
 // (P.flags.y != 0) the constant-density solve's stiffness kept from the last step (κ itself:
-// a tank at rest needs the same κ at any dt) stays in κ for `dfsph_warm_cap`, which turns it into the first
+// a tank at rest needs the same κ at any dt) stays in κ for `dfsph_warm_seed`, which turns it into the first
 // increment once the rate pass has measured the error at the start; otherwise, and always
 // for the divergence solve, κ starts at zero. δ starts at zero.
 // It also arms the solve's indirect dispatches (rate and kick: every particle's workgroups), which `dfsph_check` switches off once it converges.
