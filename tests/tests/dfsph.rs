@@ -188,7 +188,7 @@ fn dfsph_warm_starting_saves_iterations() {
     warm_starting_saves_iterations("dfsph", 0.6);
 }
 
-/// Measured 64.0 warm against 78.2 cold.
+/// Measured 62.5 and 64.0 warm against 78.2 cold (two runs).
 #[test]
 fn iisph_warm_starting_saves_iterations() {
     warm_starting_saves_iterations("iisph", 0.95);

@@ -10,7 +10,7 @@
 use super::config::Config;
 use super::density::{state_of, Aux};
 use crate::kernels::SphKernel;
-use glam::Vec3A;
+use glam::{Vec3A, Vec4};
 use rayon::prelude::*;
 use spherode_core::{EquationOfState, Neighborhoods, Particles, Phase};
 
@@ -32,6 +32,8 @@ pub(crate) struct FluidLists {
     /// the first sum, only the moving ones in the second (0 where the particle has too few
     /// neighbours to solve for).
     pub factor: Vec<f32>,
+    /// What the walk reads of each neighbour, packed just before it ([`pack`]).
+    pub packed: Vec<Vec4>,
 }
 
 impl FluidLists {
@@ -51,6 +53,27 @@ pub(crate) struct Shared<T>(pub *mut T);
 // outlives the parallel loop.
 unsafe impl<T> Send for Shared<T> {}
 unsafe impl<T> Sync for Shared<T> {}
+
+/// Fills `packed` with each particle's position and, in the fourth lane, its part in the
+/// sums: m_j for fluid, −ψ_b for a wall or solid particle, 0 for a grain (outside the
+/// fluid's sums, see `grains`). One 16-byte load a pair, where the position, phase, mass and
+/// ψ arrays cost four loads from four places (and a jump on the phase).
+fn pack(p: &Particles, packed: &mut Vec<Vec4>) {
+    packed.resize(p.len(), Vec4::ZERO);
+    let (pos, phase, psi, mass) = (&p.position, &p.phase, &p.psi, &p.mass);
+    packed
+        .par_iter_mut()
+        .with_min_len(4096)
+        .enumerate()
+        .for_each(|(j, out)| {
+            let w = match phase[j] {
+                Phase::Fluid => mass[j],
+                Phase::Sediment => 0.0,
+                _ => -psi[j],
+            };
+            *out = pos[j].extend(w);
+        });
+}
 
 /// Fills `out` from the lists `nb` at the particles' current positions, and the densities,
 /// EOS pressures and `aux` as [`super::density::density_pass`] does, in the same walk of the
@@ -78,11 +101,13 @@ pub(crate) fn density_and_lists_pass<K: SphKernel>(
     out.len.resize(n, 0);
     out.wall.resize(n, Vec3A::ZERO);
     out.factor.resize(n, 0.0);
+    pack(p, &mut out.packed);
     let (index, grad) = (
         Shared(out.index.as_mut_ptr()),
         Shared(out.grad.as_mut_ptr()),
     );
-    let (pos, phase, psi, mass) = (&p.position, &p.phase, &p.psi, &p.mass);
+    let packed = &out.packed;
+    let (pos, phase, mass) = (&p.position, &p.phase, &p.mass);
     (
         &mut p.density,
         &mut p.pressure,
@@ -114,31 +139,31 @@ pub(crate) fn density_and_lists_pass<K: SphKernel>(
             let (mut sum, mut sq) = (Vec3A::ZERO, 0.0f32);
             for &j in nb.of(i) {
                 let j = j as usize;
-                let d = xi - pos[j];
+                let at = packed[j];
+                let (d, w) = (xi - Vec3A::from_vec4(at), at.w);
                 let r2 = d.length_squared();
                 let r = r2.sqrt();
-                match phase[j] {
-                    Phase::Sediment => {}
-                    Phase::Fluid => {
-                        fluid += k.w(r, r2);
-                        if j != i {
-                            let g = k.grad(d, r) * (mass[j] / cfg.rho0);
-                            sum += g;
-                            sq += g.length_squared();
-                            // SAFETY: start + kept stays inside particle i's own range
-                            // [offsets[i], offsets[i+1]), which no other iteration touches,
-                            // and both buffers have nb.indices.len() entries.
-                            unsafe {
-                                *index.0.add(start + kept) = j as u32;
-                                *grad.0.add(start + kept) = g;
-                            }
-                            kept += 1;
+                if w > 0.0 {
+                    // Fluid: w = m_j.
+                    fluid += k.w(r, r2);
+                    if j != i {
+                        let g = k.grad(d, r) * (w / cfg.rho0);
+                        sum += g;
+                        sq += g.length_squared();
+                        // SAFETY: start + kept stays inside particle i's own range
+                        // [offsets[i], offsets[i+1]), which no other iteration touches,
+                        // and both buffers have nb.indices.len() entries.
+                        unsafe {
+                            *index.0.add(start + kept) = j as u32;
+                            *grad.0.add(start + kept) = g;
                         }
+                        kept += 1;
                     }
-                    _ => {
-                        wall_w += psi[j] * k.w(r, r2);
-                        *wall += k.grad(d, r) * (psi[j] / cfg.rho0);
-                    }
+                } else if w < 0.0 {
+                    // Wall or solid: w = −ψ_b.
+                    let psi_b = -w;
+                    wall_w += psi_b * k.w(r, r2);
+                    *wall += k.grad(d, r) * (psi_b / cfg.rho0);
                 }
             }
             *len = kept as u32;
