@@ -228,7 +228,7 @@ pub(crate) fn solve(
         // from half last step's stiffness. (Capped at two Jacobi steps of the error now, as
         // it was, it gave a tank at rest almost nothing: the step's own compression is tiny
         // where the pressure holds a column's weight, and the 20-layer tank took 52 iterations
-        // a step cold or warm; 21 uncapped.)
+        // a step cold or warm; 23 uncapped.)
         error_pass(nb, p, &st.lists, cfg.rho0, dt, which, &mut st.delta);
         for (x, &d) in kappa.iter_mut().zip(&st.delta) {
             *x = if d > 0.0 { *x * WARM } else { 0.0 };
