@@ -7,6 +7,7 @@
 use spherode_core::pipeline::StageSpec;
 use spherode_core::{Pipeline, Solver};
 use spherode_run::metrics::compression;
+use spherode_sph::hydrostatic::HydrostaticProfile;
 use spherode_sph::validation::mechanical_energy;
 
 fn tank(pressure_solver: &str, params: &str) -> Pipeline {
@@ -115,44 +116,35 @@ fn iisph_holds_a_tank_at_rest_density_at_ten_times_the_wcsph_step() {
 }
 
 /// The pressure of every layer of the tank under `solver`, 1 s after the settle, averaged
-/// over the last quarter second, against ρ0 g (H − y), in % of ρ0 g H.
+/// over the last quarter second, against the weight of the water above it, in % of ρ0 g H.
 fn hydrostatic_profile(solver: &str) -> Vec<f64> {
     let p = tank(solver, "()");
     let reg = spherode_run::builtin_registry();
     let (mut world, mut cpu) = spherode_sph::cpu_start(&p, &reg, &[]).unwrap();
     let (d, s) = (p.scene.domain, p.scene.spacing);
     let layers = ((p.scene.fluid[0].max.y - p.scene.fluid[0].min.y) / s).round() as usize;
-    let (mut sums, mut samples) = (vec![(0.0, 0.0); layers], 0);
+    let mut profile = HydrostaticProfile::new(layers, s, d, p.sph.gravity.length());
     while world.time < 1.0 {
         cpu.step(&mut world).unwrap();
         if world.time > 0.75 {
-            for (k, acc) in sums.iter_mut().enumerate() {
-                if let Some((pk, yk)) = spherode_sph::validation::layer_pressure(&world, k, s, &d) {
-                    acc.0 += pk;
-                    acc.1 += yk;
-                }
-            }
-            samples += 1;
+            profile.sample(&world);
         }
     }
-    let rho_g = (p.sph.rest_density * p.sph.gravity.length()) as f64;
-    let top = spherode_sph::validation::surface_height(&world) as f64 + 0.5 * s as f64;
-    let full = rho_g * (top - d.min.y as f64);
-    sums.iter()
-        .map(|&(sp, sy)| {
-            let (pk, yk) = (sp / samples as f64, sy / samples as f64);
-            100.0 * (pk - rho_g * (top - yk)) / full
-        })
-        .collect()
+    profile.layers().iter().map(|l| l.error_percent).collect()
 }
 
 /// Both implicit solvers hold the tank hydrostatic, the first layer above the floor included.
-/// Measured: every layer within 1.58 % (dfsph; 2.7 % while its warm start was capped at two
-/// Jacobi steps, which left the tank's pressure to 50-odd iterations a step) and 1.92 %
-/// (iisph) of ρ0 g H, the first at −0.42 % and +1.02 % (+8.8 % and +10.1 % while the walls
-/// pushed with p_i alone: the wall's pressure at its own depth, `forces::wall_pressure`, is
-/// what holds it). The issue asks 1 % at every depth: missed by the top layer (−1.39 %) and
-/// single layers the settle's chaos moves by a percent from one settled state to the next.
+/// Measured against the weight of the water above each layer
+/// ([`spherode_sph::hydrostatic`]): every layer within 1.54 % (dfsph, layer 3; the top
+/// −0.81 %) and 1.57 % (iisph, the first) of ρ0 g H, the first at −0.39 % and +1.57 %.
+/// Against the old reference, the highest particle's height, 1.58 % (the top layer −1.39 %)
+/// and 1.92 %: that height sat 0.28 spacings above the top layer's mean and read every layer
+/// low. (2.7 % while DFSPH's warm start was capped at two Jacobi steps; +8.8 % and +10.1 % at
+/// the first layer while the walls pushed with p_i alone: the wall's pressure at its own
+/// depth, `forces::wall_pressure`, is what holds it.) The issue asks 1 % at every depth:
+/// missed by layer 3 (−1.54 %; its neighbour +0.75 %): the settle does not leave a lattice
+/// (bands of 108, 97, 103, 101, 98 particles from the floor up, where the lattice has 100 a
+/// layer), and its length moves such single layers by a percent.
 #[test]
 fn implicit_solvers_hold_the_tank_hydrostatic_at_every_depth() {
     for solver in ["dfsph", "iisph"] {
@@ -163,11 +155,11 @@ fn implicit_solvers_hold_the_tank_hydrostatic_at_every_depth() {
             .map(|(k, e)| format!("{k}:{e:+.2}"))
             .collect();
         println!(
-            "{solver}: layer pressure − ρ0 g (H − y), % of ρ0 g H: {}",
+            "{solver}: layer pressure − the weight above it, % of ρ0 g H: {}",
             line.join(" ")
         );
         let worst = errors.iter().fold(0.0f64, |m, e| m.max(e.abs()));
-        assert!(worst < 2.5, "{solver}: a layer is off by {worst:.2} %");
+        assert!(worst < 2.0, "{solver}: a layer is off by {worst:.2} %");
     }
 }
 

@@ -10,6 +10,7 @@ pub mod backend;
 pub mod bench;
 pub mod eos;
 pub mod erosion;
+pub mod hydrostatic;
 pub mod integrators;
 pub mod kernels;
 pub mod neighbors;

@@ -1,7 +1,8 @@
 //! A tank at rest stays at rest: 20 particles deep, no artificial viscosity, no XSPH, the
 //! pipeline's own kernels. The fluid is placed hydrostatically compressed and settled
 //! (`scene.settle`, 2 s), then run undamped for 1 s. The pressure of every layer, the first
-//! above the floor included, is held to ρ0 g (H − y), the speeds to a small fraction of
+//! above the floor included, is held to the weight of the water above it (ρ0 g (H − y) at rest
+//! density, `spherode_sph::hydrostatic`), the speeds to a small fraction of
 //! √(gH), and the energy must not grow.
 
 mod common;
@@ -49,10 +50,9 @@ fn a_settled_tank_20_layers_deep_stays_hydrostatic_without_damping() {
     let layers = (depth / s).round() as usize;
     assert!(layers >= 20, "{layers} layers");
     let g = p.sph.gravity;
-    let rho_g = (p.sph.rest_density * g.length()) as f64;
     let e0 = energy(&world);
-    let (mut sums, mut samples, mut vmax, mut e_max) = (vec![(0.0, 0.0); layers], 0, 0.0f32, e0);
-    let mut v_end = 0.0f32;
+    let mut profile = spherode_sph::hydrostatic::HydrostaticProfile::new(layers, s, d, g.length());
+    let (mut vmax, mut e_max, mut v_end) = (0.0f32, e0, 0.0f32);
     while world.time < 1.0 {
         let stats = solver.step(&mut world).unwrap();
         vmax = vmax.max(stats.max_speed);
@@ -62,35 +62,29 @@ fn a_settled_tank_20_layers_deep_stays_hydrostatic_without_damping() {
         }
         // Time-average the last quarter second: WCSPH pressure carries acoustic noise.
         if world.time > 0.75 && world.step % 10 == 0 {
-            for (k, acc) in sums.iter_mut().enumerate() {
-                if let Some((pk, yk)) = spherode_sph::validation::layer_pressure(&world, k, s, &d) {
-                    acc.0 += pk;
-                    acc.1 += yk;
-                }
-            }
-            samples += 1;
+            profile.sample(&world);
         }
     }
-    let top = spherode_sph::validation::surface_height(&world) as f64 + 0.5 * s as f64;
-    let full = rho_g * (top - d.min.y as f64);
-    let mut worst = 0.0f64;
-    for (k, (sp, sy)) in sums.iter().enumerate() {
-        let (pk, yk) = (sp / samples as f64, sy / samples as f64);
-        let want = rho_g * (top - yk);
-        let err = (pk - want) / full;
-        println!("layer {k:2}: y = {yk:.4} m, p = {pk:8.1} Pa, ρ0 g (H − y) = {want:8.1} Pa, error {:+.2} % of ρ0 g H", 100.0 * err);
-        worst = worst.max(err.abs());
+    for (k, l) in profile.layers().iter().enumerate() {
+        println!(
+            "layer {k:2}: y = {:.4} m, p = {:8.1} Pa, weight above {:8.1} Pa, error {:+.2} % of ρ0 g H",
+            l.y, l.pressure, l.hydrostatic, l.error_percent
+        );
     }
+    let worst = profile.worst_percent() / 100.0;
     let limit = 0.001 * (g.length() as f64 * depth as f64).sqrt();
     let median = median_fluid_speed(&world);
     println!(
         "worst layer {:.2} % of ρ0 g H; max speed {vmax:.4} m/s over the run, {v_end:.4} m/s at 1 s, the median particle {median:.5} m/s (0.001 √(gH) = {limit:.4}); energy {e0:.6} J → max {e_max:.6} J",
         100.0 * worst
     );
-    // Measured (see the note of the issue that asked for 2 % and 0.001 √(gH)): the first
-    // layer above the floor +3.0 %, every other layer within 2.5 % (the interior's slope 1.3 %
-    // above ρ0 g: the settled particles' vertical gradient normalization −Σ V_j y_ij ∂W/∂y is
-    // 0.98, the horizontal 0.999), the top layer −1.1 %. The tank's motion is chaotic, and
+    // Measured (see the note of the issue that asked for 2 % and 0.001 √(gH)), against the
+    // weight of the water above each layer (`spherode_sph::hydrostatic`): the first layer
+    // above the floor +2.49 %, the fifth +2.07 %, every other within 1.2 % (the interior's
+    // slope runs a little above ρ0 g: the settled particles' vertical gradient normalization
+    // −Σ V_j y_ij ∂W/∂y is 0.98, the horizontal 0.999), the top layer −0.85 %. (Against the
+    // highest particle's height, the reference before: +2.98 %, +2.42 %, −1.14 %.) The
+    // tank's motion is chaotic, and
     // any change to the order of the sums moves these figures by a few tenths. It moves at
     // about 1 mm/s rms, 14.5 mm/s at the most over the run and 7.5 mm/s at 1 s, the fastest
     // in the top two layers (the median particle 0.17 mm/s at 1 s) (0.33 m/s and
@@ -98,7 +92,7 @@ fn a_settled_tank_20_layers_deep_stays_hydrostatic_without_damping() {
     // the settle lasted 0.5 s damped by 1 % a step), and its energy, the elastic part
     // included, does not rise.
     assert!(
-        worst < 0.045,
+        worst < 0.035,
         "layer pressure off by {:.2} % of ρ0 g H",
         100.0 * worst
     );
