@@ -75,6 +75,18 @@ struct NoParams {}
 /// Below this fraction of h a distance counts as zero (gradients vanish there by symmetry).
 pub(crate) const R_EPS: f32 = 1e-6;
 
+/// max(x, 0) as one compare-and-select: the kernels' pair loops take their support's edge
+/// this way rather than by a branch per pair (`f32::max` also handles NaN, in three more
+/// instructions).
+#[inline(always)]
+pub(crate) fn positive(x: f32) -> f32 {
+    if x > 0.0 {
+        x
+    } else {
+        0.0
+    }
+}
+
 #[cfg(test)]
 pub(crate) mod testing {
     use super::SphKernel;

@@ -1,7 +1,7 @@
 //! Müller's poly6 kernel (eq. 20): smooth, cheap (needs only r²), used for density and the
 //! colour field.
 
-use super::{FixedKernel, SphKernel, R_EPS};
+use super::{positive, FixedKernel, SphKernel, R_EPS};
 use glam::Vec3A;
 use std::f32::consts::PI;
 
@@ -55,12 +55,8 @@ impl SphKernel for Poly6 {
 
     #[inline]
     fn w(&self, _r: f32, r2: f32) -> f32 {
-        let d = self.h2 - r2;
-        if d <= 0.0 {
-            0.0
-        } else {
-            self.cw * d * d * d
-        }
+        let d = positive(self.h2 - r2);
+        self.cw * d * d * d
     }
 
     #[inline]

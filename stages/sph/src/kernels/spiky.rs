@@ -1,7 +1,7 @@
 //! Müller's spiky kernel (eq. 21): its gradient does not vanish at r → 0, so pressure keeps
 //! particles from clumping.
 
-use super::{FixedKernel, SphKernel, R_EPS};
+use super::{positive, FixedKernel, SphKernel, R_EPS};
 use glam::Vec3A;
 use std::f32::consts::PI;
 
@@ -60,12 +60,11 @@ impl SphKernel for Spiky {
 
     #[inline]
     fn grad(&self, d: Vec3A, r: f32) -> Vec3A {
-        let x = self.h - r;
-        if x <= 0.0 || r <= R_EPS * self.h {
-            Vec3A::ZERO
-        } else {
-            d * (-3.0 * self.cw * x * x / r)
-        }
+        // Without a branch: zero past h, and at r = 0 (d = 0) the divisor held off zero.
+        let x = positive(self.h - r);
+        let eps = R_EPS * self.h;
+        let r = if r > eps { r } else { eps };
+        d * (-3.0 * self.cw * x * x / r)
     }
 
     #[inline]

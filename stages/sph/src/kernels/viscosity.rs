@@ -1,7 +1,7 @@
 //! Müller's viscosity kernel (eq. 22): its Laplacian 45/(π h⁶)(h − r) is positive
 //! everywhere, so the viscous force only ever damps relative motion.
 
-use super::{FixedKernel, SphKernel, R_EPS};
+use super::{positive, FixedKernel, SphKernel, R_EPS};
 use glam::Vec3A;
 use std::f32::consts::PI;
 
@@ -75,12 +75,7 @@ impl SphKernel for ViscosityKernel {
 
     #[inline]
     fn lap(&self, r: f32) -> f32 {
-        let x = self.h - r;
-        if x <= 0.0 {
-            0.0
-        } else {
-            self.cl * x
-        }
+        self.cl * positive(self.h - r)
     }
 }
 
