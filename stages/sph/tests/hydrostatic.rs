@@ -79,15 +79,16 @@ fn a_settled_tank_20_layers_deep_stays_hydrostatic_without_damping() {
         100.0 * worst
     );
     // Measured (see the note of the issue that asked for 2 % and 0.001 √(gH)), against the
-    // weight of the water above each layer (`spherode_sph::hydrostatic`): the first layer
-    // above the floor +2.49 %, the fifth +2.07 %, every other within 1.2 % (the interior's
+    // weight of the water above each layer (`spherode_sph::hydrostatic`): the fifth layer
+    // +2.82 %, the first above the floor +1.79 %, every other within 1.2 % (the interior's
     // slope runs a little above ρ0 g: the settled particles' vertical gradient normalization
-    // −Σ V_j y_ij ∂W/∂y is 0.98, the horizontal 0.999), the top layer −0.85 %. (Against the
-    // highest particle's height, the reference before: +2.98 %, +2.42 %, −1.14 %.) The
-    // tank's motion is chaotic, and
-    // any change to the order of the sums moves these figures by a few tenths. It moves at
-    // about 1 mm/s rms, 14.5 mm/s at the most over the run and 7.5 mm/s at 1 s, the fastest
-    // in the top two layers (the median particle 0.17 mm/s at 1 s) (0.33 m/s and
+    // −Σ V_j y_ij ∂W/∂y is 0.98, the horizontal 0.999), the top layer −0.77 %. The settle
+    // leaves no lattice, and where it leaves the 36 particles a layer is measured over moves
+    // single layers by a percent with the rounding of the sums: with the pair sums taken one
+    // at a time, the first +2.49 % and the fifth +2.07 % (+2.98 % and +2.42 % against the
+    // highest particle's height, the reference before). The tank moves at 17.0 mm/s at the
+    // most over the run and 15.6 mm/s at 1 s, the fastest in the top two layers (the median
+    // particle 0.36 mm/s at 1 s; 14.5, 7.5 and 0.17 mm/s with the sums one at a time) (0.33 m/s and
     // 79 mm/s while the side walls pushed with p_i wherever they lay above a particle and
     // the settle lasted 0.5 s damped by 1 % a step), and its energy, the elastic part
     // included, does not rise.

@@ -2,7 +2,7 @@
 //! Müller's convention) instead of twice the smoothing length.
 
 use super::{FixedKernel, SphKernel, R_EPS};
-use glam::Vec3A;
+use glam::Vec4;
 use std::f32::consts::PI;
 
 /// With q = r/h: W = 8/(π h³) · {6(q³ − q²) + 1 for q ≤ ½; 2(1 − q)³ for ½ < q ≤ 1}.
@@ -72,17 +72,39 @@ impl SphKernel for CubicSpline {
     }
 
     #[inline]
-    fn grad(&self, d: Vec3A, r: f32) -> Vec3A {
+    fn grad_over_r(&self, r: f32) -> f32 {
         let q = r * self.inv_h;
         if q >= 1.0 || r <= R_EPS * self.h {
-            return Vec3A::ZERO;
+            return 0.0;
         }
         let dw = if q <= 0.5 {
             6.0 * (3.0 * q * q - 2.0 * q)
         } else {
             -6.0 * (1.0 - q) * (1.0 - q)
         };
-        d * (self.cw * self.inv_h * dw / r)
+        self.cw * self.inv_h * dw / r
+    }
+
+    /// Both pieces in every lane, and a select.
+    #[inline]
+    fn w4(&self, r: Vec4, _r2: Vec4) -> Vec4 {
+        let q = r * self.inv_h;
+        let d = (Vec4::ONE - q).max(Vec4::ZERO);
+        let inner = Vec4::splat(6.0) * (q * q * q - q * q) + Vec4::ONE;
+        let outer = Vec4::splat(2.0) * d * d * d;
+        Vec4::splat(self.cw) * Vec4::select(q.cmple(Vec4::splat(0.5)), inner, outer)
+    }
+
+    /// Both pieces in every lane, and a select.
+    #[inline]
+    fn grad_over_r4(&self, r: Vec4) -> Vec4 {
+        let q = r * self.inv_h;
+        let x = (Vec4::ONE - q).max(Vec4::ZERO);
+        let inner = Vec4::splat(6.0) * (Vec4::splat(3.0) * q * q - Vec4::splat(2.0) * q);
+        let outer = Vec4::splat(-6.0) * x * x;
+        let dw = Vec4::select(q.cmple(Vec4::splat(0.5)), inner, outer);
+        let r = r.max(Vec4::splat(R_EPS * self.h));
+        Vec4::splat(self.cw * self.inv_h) * dw / r
     }
 
     #[inline]

@@ -22,7 +22,7 @@ pub use stage::BuiltinKernel;
 pub use tabulated::TabulatedKernel;
 pub use viscosity::ViscosityKernel;
 
-use glam::Vec3A;
+use glam::{Vec3A, Vec4};
 use spherode_core::registry::KernelKind;
 use spherode_core::Registry;
 
@@ -35,10 +35,42 @@ pub trait SphKernel: Send + Sync {
     fn radius(&self) -> f32;
     /// W at distance `r` (`r2` = r²).
     fn w(&self, r: f32, r2: f32) -> f32;
+    /// (1/r) dW/dr at distance `r`, so that ∇W = d · this at offset d; zero at and beyond
+    /// the support and at r ≈ 0. What a loop that holds its offsets by component (the force
+    /// loop's four pairs at a time) multiplies them by.
+    fn grad_over_r(&self, r: f32) -> f32;
     /// ∇W at offset `d` = x_i − x_j with |d| = `r`; zero at r = 0.
-    fn grad(&self, d: Vec3A, r: f32) -> Vec3A;
+    #[inline]
+    fn grad(&self, d: Vec3A, r: f32) -> Vec3A {
+        d * self.grad_over_r(r)
+    }
     /// ∇²W at distance `r`.
     fn lap(&self, r: f32) -> f32;
+    /// [`SphKernel::w`] at four distances (lane by lane unless a kernel has its own).
+    #[inline]
+    fn w4(&self, r: Vec4, r2: Vec4) -> Vec4 {
+        Vec4::new(
+            self.w(r.x, r2.x),
+            self.w(r.y, r2.y),
+            self.w(r.z, r2.z),
+            self.w(r.w, r2.w),
+        )
+    }
+    /// [`SphKernel::grad_over_r`] at four distances (lane by lane unless a kernel has its own).
+    #[inline]
+    fn grad_over_r4(&self, r: Vec4) -> Vec4 {
+        Vec4::new(
+            self.grad_over_r(r.x),
+            self.grad_over_r(r.y),
+            self.grad_over_r(r.z),
+            self.grad_over_r(r.w),
+        )
+    }
+    /// [`SphKernel::lap`] at four distances (lane by lane unless a kernel has its own).
+    #[inline]
+    fn lap4(&self, r: Vec4) -> Vec4 {
+        Vec4::new(self.lap(r.x), self.lap(r.y), self.lap(r.z), self.lap(r.w))
+    }
 }
 
 /// A built-in kernel: constructible for any h, with a registered name and WGSL source.
@@ -74,6 +106,20 @@ struct NoParams {}
 
 /// Below this fraction of h a distance counts as zero (gradients vanish there by symmetry).
 pub(crate) const R_EPS: f32 = 1e-6;
+
+/// Four square roots in one instruction where the target has one.
+#[inline(always)]
+pub(crate) fn sqrt4(v: Vec4) -> Vec4 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        // SAFETY: SSE is part of every x86_64 target, so the instruction always exists.
+        Vec4::from(unsafe { std::arch::x86_64::_mm_sqrt_ps(v.into()) })
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        Vec4::new(v.x.sqrt(), v.y.sqrt(), v.z.sqrt(), v.w.sqrt())
+    }
+}
 
 /// max(x, 0) as one compare-and-select: the kernels' pair loops take their support's edge
 /// this way rather than by a branch per pair (`f32::max` also handles NaN, in three more

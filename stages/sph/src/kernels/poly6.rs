@@ -2,7 +2,7 @@
 //! colour field.
 
 use super::{positive, FixedKernel, SphKernel, R_EPS};
-use glam::Vec3A;
+use glam::Vec4;
 use std::f32::consts::PI;
 
 /// W = 315/(64π h⁹) (h² − r²)³.
@@ -60,12 +60,18 @@ impl SphKernel for Poly6 {
     }
 
     #[inline]
-    fn grad(&self, d: Vec3A, r: f32) -> Vec3A {
+    fn w4(&self, _r: Vec4, r2: Vec4) -> Vec4 {
+        let d = (Vec4::splat(self.h2) - r2).max(Vec4::ZERO);
+        Vec4::splat(self.cw) * d * d * d
+    }
+
+    #[inline]
+    fn grad_over_r(&self, r: f32) -> f32 {
         let x = self.h2 - r * r;
         if x <= 0.0 || r <= R_EPS * self.h {
-            Vec3A::ZERO
+            0.0
         } else {
-            d * (self.cg * x * x)
+            self.cg * x * x
         }
     }
 

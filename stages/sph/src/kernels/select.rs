@@ -5,7 +5,7 @@ use super::{
     BuiltinKernel, CubicSpline, FixedKernel, Poly6, SphKernel, Spiky, TabulatedKernel,
     ViscosityKernel,
 };
-use glam::Vec3A;
+use glam::Vec4;
 
 /// One of the built-in kernels at a fixed h, or a tabulated plugin kernel.
 #[derive(Debug, Clone)]
@@ -73,8 +73,23 @@ impl SphKernel for KernelImpl {
     }
 
     #[inline]
-    fn grad(&self, d: Vec3A, r: f32) -> Vec3A {
-        with_kernel!(self, |k| k.grad(d, r))
+    fn grad_over_r(&self, r: f32) -> f32 {
+        with_kernel!(self, |k| k.grad_over_r(r))
+    }
+
+    #[inline]
+    fn w4(&self, r: Vec4, r2: Vec4) -> Vec4 {
+        with_kernel!(self, |k| k.w4(r, r2))
+    }
+
+    #[inline]
+    fn grad_over_r4(&self, r: Vec4) -> Vec4 {
+        with_kernel!(self, |k| k.grad_over_r4(r))
+    }
+
+    #[inline]
+    fn lap4(&self, r: Vec4) -> Vec4 {
+        with_kernel!(self, |k| k.lap4(r))
     }
 
     #[inline]

@@ -2,7 +2,7 @@
 //! particles from clumping.
 
 use super::{positive, FixedKernel, SphKernel, R_EPS};
-use glam::Vec3A;
+use glam::Vec4;
 use std::f32::consts::PI;
 
 /// W = 15/(π h⁶) (h − r)³.
@@ -59,12 +59,19 @@ impl SphKernel for Spiky {
     }
 
     #[inline]
-    fn grad(&self, d: Vec3A, r: f32) -> Vec3A {
+    fn grad_over_r(&self, r: f32) -> f32 {
         // Without a branch: zero past h, and at r = 0 (d = 0) the divisor held off zero.
         let x = positive(self.h - r);
         let eps = R_EPS * self.h;
         let r = if r > eps { r } else { eps };
-        d * (-3.0 * self.cw * x * x / r)
+        -3.0 * self.cw * x * x / r
+    }
+
+    #[inline]
+    fn grad_over_r4(&self, r: Vec4) -> Vec4 {
+        let x = (Vec4::splat(self.h) - r).max(Vec4::ZERO);
+        let r = r.max(Vec4::splat(R_EPS * self.h));
+        Vec4::splat(-3.0 * self.cw) * x * x / r
     }
 
     #[inline]

@@ -81,11 +81,11 @@ impl SphKernel for TabulatedKernel {
     }
 
     #[inline]
-    fn grad(&self, d: Vec3A, r: f32) -> Vec3A {
+    fn grad_over_r(&self, r: f32) -> f32 {
         if r <= super::R_EPS * self.h {
-            return Vec3A::ZERO;
+            return 0.0;
         }
-        d * (self.lookup(&self.dw, r) / r)
+        self.lookup(&self.dw, r) / r
     }
 
     #[inline]

@@ -2,7 +2,7 @@
 //! everywhere, so the viscous force only ever damps relative motion.
 
 use super::{positive, FixedKernel, SphKernel, R_EPS};
-use glam::Vec3A;
+use glam::Vec4;
 use std::f32::consts::PI;
 
 /// W = 15/(2π h³) (−r³/(2h³) + r²/h² + h/(2r) − 1).
@@ -64,18 +64,23 @@ impl SphKernel for ViscosityKernel {
     }
 
     #[inline]
-    fn grad(&self, d: Vec3A, r: f32) -> Vec3A {
+    fn grad_over_r(&self, r: f32) -> f32 {
         let h = self.h;
         if r >= h || r <= R_EPS * h {
-            return Vec3A::ZERO;
+            return 0.0;
         }
         let s = -1.5 * r / (h * h * h) + 2.0 / (h * h) - h / (2.0 * r * r * r);
-        d * (self.cw * s)
+        self.cw * s
     }
 
     #[inline]
     fn lap(&self, r: f32) -> f32 {
         self.cl * positive(self.h - r)
+    }
+
+    #[inline]
+    fn lap4(&self, r: Vec4) -> Vec4 {
+        Vec4::splat(self.cl) * (Vec4::splat(self.h) - r).max(Vec4::ZERO)
     }
 }
 

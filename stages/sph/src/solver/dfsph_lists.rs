@@ -8,9 +8,9 @@
 //! walk only the fluid pairs, with no phase test per pair.
 
 use super::config::Config;
-use super::density::{state_of, Aux};
-use crate::kernels::SphKernel;
-use glam::{Vec3A, Vec4};
+use super::density::{pack_sums, state_of, Aux};
+use crate::kernels::{sqrt4, SphKernel};
+use glam::{BVec4A, Mat4, Vec3A, Vec4};
 use rayon::prelude::*;
 use spherode_core::{EquationOfState, Neighborhoods, Particles, Phase};
 
@@ -32,7 +32,8 @@ pub(crate) struct FluidLists {
     /// the first sum, only the moving ones in the second (0 where the particle has too few
     /// neighbours to solve for).
     pub factor: Vec<f32>,
-    /// What the walk reads of each neighbour, packed just before it ([`pack`]).
+    /// What the walk reads of each neighbour, packed just before it
+    /// ([`super::density::pack_sums`]).
     pub packed: Vec<Vec4>,
 }
 
@@ -54,25 +55,106 @@ pub(crate) struct Shared<T>(pub *mut T);
 unsafe impl<T> Send for Shared<T> {}
 unsafe impl<T> Sync for Shared<T> {}
 
-/// Fills `packed` with each particle's position and, in the fourth lane, its part in the
-/// sums: m_j for fluid, −ψ_b for a wall or solid particle, 0 for a grain (outside the
-/// fluid's sums, see `grains`). One 16-byte load a pair, where the position, phase, mass and
-/// ψ arrays cost four loads from four places (and a jump on the phase).
-fn pack(p: &Particles, packed: &mut Vec<Vec4>) {
-    packed.resize(p.len(), Vec4::ZERO);
-    let (pos, phase, psi, mass) = (&p.position, &p.phase, &p.psi, &p.mass);
-    packed
-        .par_iter_mut()
-        .with_min_len(4096)
-        .enumerate()
-        .for_each(|(j, out)| {
-            let w = match phase[j] {
-                Phase::Fluid => mass[j],
-                Phase::Sediment => 0.0,
-                _ => -psi[j],
-            };
-            *out = pos[j].extend(w);
-        });
+/// What [`lists_quads`] summed over the whole groups of four of a particle's list.
+struct QuadSums {
+    /// Entries taken (a multiple of four) and fluid pairs written.
+    done: usize,
+    kept: usize,
+    /// Σ_fluid W, Σ_static ψ W, Σ_fluid V_j ∇W, Σ_fluid |V_j ∇W|², Σ_static V_b ∇W.
+    fluid: f32,
+    wall_w: f32,
+    sum: Vec3A,
+    sq: f32,
+    wall: Vec3A,
+}
+
+/// The density walk's whole groups of four neighbours of particle `i` at `xi`: four
+/// [`pack_sums`] records transposed into lanes, one square root and the kernel for the four,
+/// fluid and static lanes told apart by the sign of the record's fourth lane; each fluid
+/// pair's index and V_j ∇W_ij written at `start + kept`, every lane written and `kept`
+/// advanced by the lane's fluid bit (no branch a pair).
+///
+/// # Safety
+/// `index` and `grad` must point to buffers of at least `start + list.len()` entries, of
+/// which `start..start + list.len()` no other thread touches.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn lists_quads<K: SphKernel>(
+    k: &K,
+    i: usize,
+    xi: Vec3A,
+    list: &[u32],
+    packed: &[Vec4],
+    inv_rho0: f32,
+    start: usize,
+    index: &Shared<u32>,
+    grad: &Shared<Vec3A>,
+) -> QuadSums {
+    let whole = list.len() / 4 * 4;
+    let (px, py, pz) = (Vec4::splat(xi.x), Vec4::splat(xi.y), Vec4::splat(xi.z));
+    let (mut fluid, mut wall_w, mut sq) = (Vec4::ZERO, Vec4::ZERO, Vec4::ZERO);
+    let (mut sx, mut sy, mut sz) = (Vec4::ZERO, Vec4::ZERO, Vec4::ZERO);
+    let (mut bx, mut by, mut bz) = (Vec4::ZERO, Vec4::ZERO, Vec4::ZERO);
+    let mut kept = 0;
+    for g in list[..whole].chunks_exact(4) {
+        let m = Mat4::from_cols(
+            packed[g[0] as usize],
+            packed[g[1] as usize],
+            packed[g[2] as usize],
+            packed[g[3] as usize],
+        )
+        .transpose();
+        let (dx, dy, dz) = (px - m.x_axis, py - m.y_axis, pz - m.z_axis);
+        let r2 = dx * dx + dy * dy + dz * dz;
+        let r = sqrt4(r2);
+        let w = m.w_axis;
+        let kw = k.w4(r, r2);
+        fluid += Vec4::select(w.cmpgt(Vec4::ZERO), kw, Vec4::ZERO);
+        let psi = (-w).max(Vec4::ZERO);
+        wall_w += psi * kw;
+        let c = k.grad_over_r4(r) * inv_rho0;
+        let not_self = BVec4A::new(
+            g[0] as usize != i,
+            g[1] as usize != i,
+            g[2] as usize != i,
+            g[3] as usize != i,
+        );
+        let pair = w.cmpgt(Vec4::ZERO) & not_self;
+        let cf = Vec4::select(pair, c * w, Vec4::ZERO);
+        let (gx, gy, gz) = (dx * cf, dy * cf, dz * cf);
+        sx += gx;
+        sy += gy;
+        sz += gz;
+        sq += gx * gx + gy * gy + gz * gz;
+        let cb = c * psi;
+        bx += dx * cb;
+        by += dy * cb;
+        bz += dz * cb;
+        let bits = pair.bitmask();
+        if bits != 0 {
+            let lanes = Mat4::from_cols(gx, gy, gz, Vec4::ZERO).transpose();
+            for (n, &j) in g.iter().enumerate() {
+                // SAFETY: kept ≤ the entries before this group, so start + kept + n lies
+                // below start + list.len(), inside particle i's own range.
+                unsafe {
+                    *index.0.add(start + kept) = j;
+                    *grad.0.add(start + kept) = Vec3A::from_vec4(lanes.col(n));
+                }
+                kept += ((bits >> n) & 1) as usize;
+            }
+        }
+    }
+    let v3 =
+        |a: Vec4, b: Vec4, c: Vec4| Vec3A::new(a.element_sum(), b.element_sum(), c.element_sum());
+    QuadSums {
+        done: whole,
+        kept,
+        fluid: fluid.element_sum(),
+        wall_w: wall_w.element_sum(),
+        sum: v3(sx, sy, sz),
+        sq: sq.element_sum(),
+        wall: v3(bx, by, bz),
+    }
 }
 
 /// Fills `out` from the lists `nb` at the particles' current positions, and the densities,
@@ -101,7 +183,7 @@ pub(crate) fn density_and_lists_pass<K: SphKernel>(
     out.len.resize(n, 0);
     out.wall.resize(n, Vec3A::ZERO);
     out.factor.resize(n, 0.0);
-    pack(p, &mut out.packed);
+    pack_sums(p, &mut out.packed);
     let (index, grad) = (
         Shared(out.index.as_mut_ptr()),
         Shared(out.grad.as_mut_ptr()),
@@ -134,10 +216,15 @@ pub(crate) fn density_and_lists_pass<K: SphKernel>(
             }
             let start = nb.offsets[i] as usize;
             let xi = pos[i];
-            let mut kept = 0;
-            let (mut fluid, mut wall_w) = (0.0f32, 0.0f32);
-            let (mut sum, mut sq) = (Vec3A::ZERO, 0.0f32);
-            for &j in nb.of(i) {
+            let list = nb.of(i);
+            // SAFETY: the quads write only inside particle i's own range (see there).
+            let quads =
+                unsafe { lists_quads(k, i, xi, list, packed, 1.0 / cfg.rho0, start, index, grad) };
+            let mut kept = quads.kept;
+            let (mut fluid, mut wall_w) = (quads.fluid, quads.wall_w);
+            let (mut sum, mut sq) = (quads.sum, quads.sq);
+            *wall = quads.wall;
+            for &j in &list[quads.done..] {
                 let j = j as usize;
                 let at = packed[j];
                 let (d, w) = (xi - Vec3A::from_vec4(at), at.w);
@@ -172,4 +259,114 @@ pub(crate) fn density_and_lists_pass<K: SphKernel>(
             *rho = mass[i] * fluid + wall_w;
             (*pr, *ax) = state_of(*rho, mass[i], cfg, eos);
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernels::{CubicSpline, FixedKernel};
+    use rand::{Rng, SeedableRng};
+
+    /// The walk four neighbours at a time builds what a plain walk does: every fluid pair in
+    /// list order with V_j ∇W_ij, the walls' summed gradient, the densities and factors, to
+    /// round-off; itself, grains and walls kept out of the pairs.
+    #[test]
+    fn four_at_a_time_lists_match_a_plain_walk() {
+        let mut reg = spherode_core::Registry::new();
+        crate::register_builtin(&mut reg);
+        let mut pipeline = spherode_core::Pipeline::default();
+        pipeline.scene.fluid = vec![spherode_core::pipeline::FluidBlock {
+            min: glam::Vec3::ZERO,
+            max: glam::Vec3::splat(0.1),
+            ..Default::default()
+        }];
+        let setup = crate::setup::SphSetup::resolve(&pipeline, &reg).unwrap();
+        let cfg = Config::from_setup(&setup);
+        let k = CubicSpline::new(cfg.h);
+        let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+        let mut p = Particles::default();
+        for _ in 0..300 {
+            let x = Vec3A::new(rng.random(), rng.random(), rng.random()) * (3.0 * cfg.h);
+            let phase = match rng.random_range(0..8) {
+                0 | 1 => Phase::Boundary,
+                2 => Phase::Sediment,
+                _ => Phase::Fluid,
+            };
+            p.push(x, Vec3A::ZERO, 1e-3, phase);
+        }
+        for i in 0..p.len() {
+            p.psi[i] = if p.phase[i] == Phase::Boundary {
+                1.5e-3
+            } else {
+                0.0
+            };
+        }
+        let mut nb = Neighborhoods::default();
+        nb.offsets.push(0);
+        for i in 0..p.len() {
+            for j in 0..p.len() {
+                if (p.position[j] - p.position[i]).length() < cfg.h {
+                    nb.indices.push(j as u32);
+                }
+            }
+            nb.offsets.push(nb.indices.len() as u32);
+        }
+        let eos = crate::eos::Linear::new(crate::eos::LinearParams {
+            k: 1000.0,
+            clamp_negative: true,
+        })
+        .unwrap();
+        let (mut aux, mut out) = (Vec::new(), FluidLists::default());
+        density_and_lists_pass(&k, &nb, &mut p, &cfg, &eos, &mut aux, &mut out);
+        let close = |a: f32, b: f32, scale: f32| (a - b).abs() <= 1e-5 * scale.max(1e-9);
+        let mut pairs = 0;
+        for i in (0..p.len()).filter(|&i| p.phase[i] == Phase::Fluid) {
+            let xi = p.position[i];
+            let (mut fluid, mut wall_w, mut wall) = (0.0f32, 0.0f32, Vec3A::ZERO);
+            let mut want = Vec::new();
+            for &j in nb.of(i) {
+                let j = j as usize;
+                let d = xi - p.position[j];
+                let r = d.length();
+                match p.phase[j] {
+                    Phase::Fluid => {
+                        fluid += k.w(r, r * r);
+                        if j != i {
+                            want.push((j as u32, k.grad(d, r) * (p.mass[j] / cfg.rho0)));
+                        }
+                    }
+                    Phase::Boundary => {
+                        wall_w += p.psi[j] * k.w(r, r * r);
+                        wall += k.grad(d, r) * (p.psi[j] / cfg.rho0);
+                    }
+                    _ => {}
+                }
+            }
+            let (index, grad) = out.of(&nb, i);
+            assert_eq!(
+                index,
+                want.iter().map(|w| w.0).collect::<Vec<_>>().as_slice(),
+                "{i}"
+            );
+            for (g, w) in grad.iter().zip(&want) {
+                assert!(
+                    (*g - w.1).length() <= 1e-5 * w.1.length().max(1e-3),
+                    "{i}: {g} vs {}",
+                    w.1
+                );
+            }
+            pairs += index.len();
+            let rho = p.mass[i] * fluid + wall_w;
+            assert!(
+                close(p.density[i], rho, rho),
+                "{i}: {} vs {rho}",
+                p.density[i]
+            );
+            assert!(
+                (out.wall[i] - wall).length() <= 1e-5 * wall.length().max(1e-3),
+                "{i}"
+            );
+        }
+        assert!(pairs > 1000, "{pairs} fluid pairs");
+    }
 }

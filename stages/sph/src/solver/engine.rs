@@ -31,6 +31,8 @@ pub(crate) struct Engine {
     pub aux: Vec<Aux>,
     /// The force loop's packed per-particle records, reused every evaluation.
     pub packed: Vec<Neighbour>,
+    /// The density walk's packed records (`density::pack_sums`), likewise.
+    pub sums: Vec<glam::Vec4>,
     pub times: PhaseTimes,
     /// Search and lists over static particles for ψ, kept so that re-deriving ψ after an
     /// erosion step reuses their buffers instead of allocating.
@@ -61,7 +63,10 @@ impl Engine {
         self.lists(p);
         let t = Instant::now();
         let (nb, cfg, eos, aux) = (&self.nbrs, &self.cfg, self.eos.as_ref(), &mut self.aux);
-        with_kernel!(&self.density_k, |k| density_pass(k, nb, p, cfg, eos, aux));
+        let sums = &mut self.sums;
+        with_kernel!(&self.density_k, |k| density_pass(
+            k, nb, p, cfg, eos, aux, sums
+        ));
         self.times.density += ms(t);
     }
 

@@ -8,9 +8,10 @@
 
 use super::config::Config;
 use super::density::Aux;
+use super::fluid_quads::{fluid_quads, QuadTerms};
 use super::mirror::for_each_image;
 use crate::kernels::SphKernel;
-use glam::Vec3A;
+use glam::{Vec3A, Vec4};
 use rayon::prelude::*;
 use spherode_core::pipeline::PressureForm;
 use spherode_core::{Neighborhoods, Particles, Phase};
@@ -70,37 +71,63 @@ pub(crate) fn wall_pressure(cfg: &Config, d: Vec3A, p_i: f32) -> f32 {
 /// before the loop: one load (and one index test) brings a neighbour, where seven arrays
 /// cost seven base pointers, seven index tests and as many cache lines, and left the loop
 /// about 140 instructions a pair.
+///
+/// Position, velocity and the four numbers a fluid pair reads are each one 16-byte vector,
+/// so four records transpose into lanes (`fluid_quads`).
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 pub(crate) struct Neighbour {
-    x: Vec3A,
-    v: Vec3A,
-    /// m/ρ, and (m/ρ)² p ([`Aux`]).
-    vol: f32,
-    vol2p: f32,
-    mass: f32,
-    rho: f32,
+    /// Position (w = 0).
+    pub(super) x: Vec4,
+    /// Velocity (w = 0).
+    pub(super) v: Vec4,
+    /// m/ρ, (m/ρ)² p ([`Aux`]), m, ρ.
+    pub(super) s: Vec4,
     p: f32,
     /// The Akinci weight of a static particle.
     psi: f32,
     /// 1 for fluid, 0 for anything else: tested first, as a plain compare (a test of the
-    /// phase itself compiled to a jump table per pair).
-    fluid: u32,
+    /// phase itself compiled to a jump table per pair), and a lane mask four at a time.
+    pub(super) fluid: f32,
     phase: Phase,
+}
+
+impl Neighbour {
+    #[inline(always)]
+    fn x3(&self) -> Vec3A {
+        Vec3A::from_vec4(self.x)
+    }
+    #[inline(always)]
+    fn v3(&self) -> Vec3A {
+        Vec3A::from_vec4(self.v)
+    }
+    #[inline(always)]
+    fn vol(&self) -> f32 {
+        self.s.x
+    }
+    #[inline(always)]
+    fn vol2p(&self) -> f32 {
+        self.s.y
+    }
+    #[inline(always)]
+    fn mass(&self) -> f32 {
+        self.s.z
+    }
+    #[inline(always)]
+    fn rho(&self) -> f32 {
+        self.s.w
+    }
 }
 
 impl Default for Neighbour {
     fn default() -> Self {
         Neighbour {
-            x: Vec3A::ZERO,
-            v: Vec3A::ZERO,
-            vol: 0.0,
-            vol2p: 0.0,
-            mass: 0.0,
-            rho: 0.0,
+            x: Vec4::ZERO,
+            v: Vec4::ZERO,
+            s: Vec4::ZERO,
             p: 0.0,
             psi: 0.0,
-            fluid: 1,
+            fluid: 1.0,
             phase: Phase::Fluid,
         }
     }
@@ -115,15 +142,12 @@ fn pack(p: &Particles, aux: &[Aux], out: &mut Vec<Neighbour>) {
         .for_each(|(i, q)| {
             let a = aux.get(i).copied().unwrap_or_default();
             *q = Neighbour {
-                x: p.position[i],
-                v: p.velocity[i],
-                vol: a.vol,
-                vol2p: a.vol2p,
-                mass: p.mass[i],
-                rho: p.density[i],
+                x: p.position[i].extend(0.0),
+                v: p.velocity[i].extend(0.0),
+                s: Vec4::new(a.vol, a.vol2p, p.mass[i], p.density[i]),
                 p: p.pressure[i],
                 psi: p.psi[i],
-                fluid: u32::from(p.phase[i] == Phase::Fluid),
+                fluid: if p.phase[i] == Phase::Fluid { 1.0 } else { 0.0 },
                 phase: p.phase[i],
             }
         });
@@ -147,16 +171,18 @@ struct FluidPairs<'a, P, V, S> {
     /// these copies, not the configuration behind a pointer.
     viscous: bool,
     tension: bool,
+    /// The same terms for `fluid_quads`.
+    quad: QuadTerms,
 }
 
 /// The particle whose pairs are being summed.
-struct Own {
-    v: Vec3A,
-    rho: f32,
+pub(super) struct Own {
+    pub(super) v: Vec3A,
+    pub(super) rho: f32,
     p: f32,
     /// (m/ρ)² p of the particle.
-    vol2p: f32,
-    inv_m: f32,
+    pub(super) vol2p: f32,
+    pub(super) inv_m: f32,
 }
 
 /// The fluid-pair sums of one particle: the pressure and artificial-viscosity terms, which
@@ -183,9 +209,9 @@ impl<P: SphKernel, V: SphKernel, S: SphKernel> FluidPairs<'_, P, V, S> {
             let mut k = 0.0;
             if self.pressure {
                 k += if self.momentum {
-                    (own.vol2p + q.vol2p) * own.inv_m
+                    (own.vol2p + q.vol2p()) * own.inv_m
                 } else {
-                    q.vol * (own.p + q.p) / (2.0 * own.rho)
+                    q.vol() * (own.p + q.p) / (2.0 * own.rho)
                 };
             }
             if self.viscous {
@@ -195,11 +221,11 @@ impl<P: SphKernel, V: SphKernel, S: SphKernel> FluidPairs<'_, P, V, S> {
                 // −α c ℓ m_j v_ij·x_ij / ((r² + 0.01 ℓ²) ρ̄_ij), with one division.
                 let vr = (-dv.dot(d)).min(0.0);
                 let ls = self.ls;
-                k -= self.av * q.mass * vr / ((r * r + 0.01 * ls * ls) * (own.rho + q.rho));
+                k -= self.av * q.mass() * vr / ((r * r + 0.01 * ls * ls) * (own.rho + q.rho()));
             }
             sums.a_g -= self.kp.grad(d, r) * k;
         }
-        let vol_j = q.vol;
+        let vol_j = q.vol();
         sums.a_v += dv * (vol_j * self.kv.lap(r));
         // Without surface tension the colour field is only the renderers' normal, which
         // `normals::normals_pass` computes once per frame instead.
@@ -238,7 +264,15 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
         momentum: cfg.form == PressureForm::Momentum,
         viscous: cfg.alpha > 0.0,
         tension: cfg.sigma > 0.0,
+        quad: QuadTerms {
+            pressure,
+            viscous: cfg.alpha > 0.0,
+            av: cfg.alpha * cfg.c * cfg.h,
+            eps2: 0.01 * (0.5 * cfg.h) * (0.5 * cfg.h),
+        },
     };
+    // Müller's symmetric pressure and the colour field stay on the one-pair path.
+    let quads = pairs.momentum && !pairs.tension;
     (&mut p.acceleration, &mut p.normal, touches)
         .into_par_iter()
         .with_min_len(128)
@@ -251,36 +285,62 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                 *touch = false;
                 return;
             }
-            let xi = me.x;
+            let xi = me.x3();
             // (m_i/ρ_i)² p_i: the momentum pressure force m_j(p_i/ρ_i² + p_j/ρ_j²) written
             // with volumes, so the pair loop reads one precomputed number per neighbour.
             let own = Own {
-                v: me.v,
-                rho: me.rho,
+                v: me.v3(),
+                rho: me.rho(),
                 p: me.p,
-                vol2p: me.vol2p,
-                inv_m: 1.0 / me.mass,
+                vol2p: me.vol2p(),
+                inv_m: 1.0 / me.mass(),
             };
             let mut sums = PairSums::default();
             let mut a_w = Vec3A::ZERO;
             let mut wall = false;
-            for &j in nb.of(i) {
+            // A static neighbour: walls push with their pressure and drag (grains are left to
+            // `grains`).
+            let mut other = |q: &Neighbour| {
+                if q.phase.is_static() {
+                    wall = true;
+                    let d = xi - q.x3();
+                    let wall_j = q.phase == Phase::Boundary;
+                    a_w += wall_accel(
+                        kp,
+                        kv,
+                        cfg,
+                        d,
+                        d.length(),
+                        q.psi,
+                        wall_j,
+                        own.p,
+                        own.rho,
+                        own.v,
+                        pressure,
+                    );
+                }
+            };
+            let list = nb.of(i);
+            // Four fluid pairs at a time where the pair terms allow it; the rest one by one.
+            let done = if quads {
+                let (a_g, a_v, done) =
+                    fluid_quads(kp, kv, &pairs.quad, &own, xi, list, packed, &mut other);
+                sums.a_g = a_g;
+                sums.a_v = a_v;
+                done
+            } else {
+                0
+            };
+            for &j in &list[done..] {
                 let Some(q) = packed.get(j as usize) else {
                     continue;
                 };
-                let d = xi - q.x;
-                let r = d.length();
-                if q.fluid == 0 {
-                    if q.phase.is_static() {
-                        wall = true;
-                        let wall_j = q.phase == Phase::Boundary;
-                        a_w += wall_accel(
-                            kp, kv, cfg, d, r, q.psi, wall_j, own.p, own.rho, own.v, pressure,
-                        );
-                    }
+                if q.fluid == 0.0 {
+                    other(q);
                     continue;
                 }
-                pairs.add(&own, &mut sums, d, r, q.v, q);
+                let d = xi - q.x3();
+                pairs.add(&own, &mut sums, d, d.length(), q.v3(), q);
             }
             // Clamp faces as mirrors: the images of the fluid neighbours push and drag as
             // the neighbours do.
@@ -288,7 +348,7 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
                 for &j in nb.of(i) {
                     let q = &packed[j as usize];
                     if q.phase == Phase::Fluid {
-                        for_each_image(&near, q.x, q.v, |xm, vm| {
+                        for_each_image(&near, q.x3(), q.v3(), |xm, vm| {
                             let d = xi - xm;
                             let r = d.length();
                             if r > 0.0 && r < cfg.h {
@@ -400,6 +460,143 @@ mod tests {
     use super::*;
     use crate::kernels::{FixedKernel, Poly6};
     use spherode_core::Phase;
+
+    /// The four-at-a-time fluid pairs (`fluid_quads`) sum what the one-pair path sums, walls
+    /// among them handed to the wall law, and the particle's own entry contributing nothing:
+    /// on a jittered cluster of fluid above a wall layer, every term to round-off.
+    #[test]
+    fn four_pairs_at_a_time_sum_what_one_at_a_time_does() {
+        use rand::{Rng, SeedableRng};
+        let mut reg = spherode_core::Registry::new();
+        crate::register_builtin(&mut reg);
+        let mut pipeline = spherode_core::Pipeline::default();
+        pipeline.scene.fluid = vec![spherode_core::pipeline::FluidBlock {
+            min: glam::Vec3::ZERO,
+            max: glam::Vec3::splat(0.1),
+            ..Default::default()
+        }];
+        pipeline.sph.artificial_viscosity = 0.3;
+        let setup = crate::setup::SphSetup::resolve(&pipeline, &reg).unwrap();
+        let cfg = Config::from_setup(&setup);
+        let (h, s) = (cfg.h, 0.5 * cfg.h);
+        let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+        let mut p = Particles::default();
+        for ix in 0..5 {
+            for iy in 0..5 {
+                for iz in 0..5 {
+                    let base = Vec3A::new(ix as f32, iy as f32 + 1.0, iz as f32) * s;
+                    let jitter = Vec3A::new(rng.random(), rng.random(), rng.random()) - 0.5;
+                    let v = Vec3A::new(rng.random(), rng.random(), rng.random()) - 0.5;
+                    p.push(base + jitter * (0.3 * s), v, 1e-3, Phase::Fluid);
+                }
+            }
+        }
+        for ix in 0..5 {
+            for iz in 0..5 {
+                p.push(
+                    Vec3A::new(ix as f32, 0.0, iz as f32) * s,
+                    Vec3A::ZERO,
+                    1e-3,
+                    Phase::Boundary,
+                );
+            }
+        }
+        let n = p.len();
+        let aux: Vec<Aux> = (0..n)
+            .map(|i| {
+                let rho: f32 = 1000.0 + rng.random_range(-20.0..20.0);
+                let pressure: f32 = rng.random_range(0.0..500.0);
+                p.density[i] = rho;
+                p.pressure[i] = pressure;
+                p.psi[i] = if p.phase[i] == Phase::Boundary {
+                    0.8e-3
+                } else {
+                    0.0
+                };
+                let vol = 1e-3 / rho;
+                if p.phase[i] == Phase::Fluid {
+                    Aux {
+                        vol,
+                        vol2p: vol * vol * pressure,
+                    }
+                } else {
+                    Aux::default()
+                }
+            })
+            .collect();
+        let mut packed = Vec::new();
+        pack(&p, &aux, &mut packed);
+        let (kp, kv) = (
+            crate::kernels::Spiky::new(h),
+            crate::kernels::ViscosityKernel::new(h),
+        );
+        let ks = crate::kernels::Poly6::new(h);
+        let pairs = FluidPairs {
+            kp: &kp,
+            kv: &kv,
+            ks: &ks,
+            ls: 0.5 * h,
+            av: cfg.alpha * cfg.c * h,
+            pressure: true,
+            momentum: true,
+            viscous: true,
+            tension: false,
+            quad: QuadTerms {
+                pressure: true,
+                viscous: true,
+                av: cfg.alpha * cfg.c * h,
+                eps2: 0.01 * (0.5 * h) * (0.5 * h),
+            },
+        };
+        let mut checked = 0;
+        for i in (0..n).filter(|&i| p.phase[i] == Phase::Fluid) {
+            let xi = p.position[i];
+            let list: Vec<u32> = (0..n as u32)
+                .filter(|&j| (p.position[j as usize] - xi).length() < h)
+                .collect();
+            let me = &packed[i];
+            let own = Own {
+                v: me.v3(),
+                rho: me.rho(),
+                p: me.p,
+                vol2p: me.vol2p(),
+                inv_m: 1.0 / me.mass(),
+            };
+            let (mut walls_one, mut walls_four) = (0, 0);
+            let mut one = PairSums::default();
+            for &j in &list {
+                let q = &packed[j as usize];
+                if q.fluid == 0.0 {
+                    walls_one += 1;
+                    continue;
+                }
+                let d = xi - q.x3();
+                pairs.add(&own, &mut one, d, d.length(), q.v3(), q);
+            }
+            let (mut a_g, mut a_v, done) =
+                fluid_quads(&kp, &kv, &pairs.quad, &own, xi, &list, &packed, |_| {
+                    walls_four += 1
+                });
+            let mut rest = PairSums::default();
+            for &j in &list[done..] {
+                let q = &packed[j as usize];
+                if q.fluid == 0.0 {
+                    walls_four += 1;
+                    continue;
+                }
+                let d = xi - q.x3();
+                pairs.add(&own, &mut rest, d, d.length(), q.v3(), q);
+            }
+            a_g += rest.a_g;
+            a_v += rest.a_v;
+            assert_eq!(walls_one, walls_four, "particle {i}");
+            let close = |a: Vec3A, b: Vec3A| (a - b).length() <= 1e-5 * b.length().max(1e-6);
+            assert!(close(a_g, one.a_g), "particle {i}: {a_g} vs {}", one.a_g);
+            assert!(close(a_v, one.a_v), "particle {i}: {a_v} vs {}", one.a_v);
+            checked += usize::from(done >= 8 && one.a_g.length() > 0.0);
+        }
+        assert!(checked > 50, "{checked} particles had two groups of four");
+    }
 
     /// A fluid particle beside a side wall, with a wall particle as far above it as another
     /// lies below: the pair presses it off the wall as fluid of a hydrostatic pressure

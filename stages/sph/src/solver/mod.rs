@@ -12,6 +12,7 @@ mod density;
 mod dfsph;
 mod dfsph_lists;
 mod engine;
+mod fluid_quads;
 mod forces;
 mod grains;
 mod iisph;
@@ -115,6 +116,7 @@ impl CpuSolver {
             touches: Vec::new(),
             aux: Vec::new(),
             packed: Vec::new(),
+            sums: Vec::new(),
             times: Default::default(),
             psi_grid: Default::default(),
             psi_nbrs: Default::default(),
