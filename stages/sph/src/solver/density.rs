@@ -187,31 +187,13 @@ pub(crate) fn psi_pass<D: SphKernel>(
 mod tests {
     use super::*;
     use crate::kernels::{CubicSpline, FixedKernel, Poly6};
-    use rand::{Rng, SeedableRng};
 
     /// The four-at-a-time density walk sums what the plain sums do: W over the fluid, ψ W
     /// over walls, grains left out, for lists of every length (the last partial group too).
     #[test]
     fn four_at_a_time_density_sums_match_the_plain_sums() {
         let h = 0.1f32;
-        let mut rng = rand::rngs::StdRng::seed_from_u64(11);
-        let mut p = Particles::default();
-        for _ in 0..200 {
-            let x = Vec3A::new(rng.random(), rng.random(), rng.random()) * 0.3;
-            let phase = match rng.random_range(0..6) {
-                0 => Phase::Boundary,
-                1 => Phase::Sediment,
-                _ => Phase::Fluid,
-            };
-            p.push(x, Vec3A::ZERO, 1e-3, phase);
-        }
-        for i in 0..p.len() {
-            p.psi[i] = if p.phase[i] == Phase::Boundary {
-                2e-3
-            } else {
-                0.0
-            };
-        }
+        let p = super::super::test_support::random_cloud(200, 0.3, 11, 2e-3);
         let mut packed = Vec::new();
         pack_sums(&p, &mut packed);
         fn check<K: SphKernel>(k: &K, p: &Particles, packed: &[Vec4]) {

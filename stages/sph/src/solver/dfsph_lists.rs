@@ -265,42 +265,15 @@ pub(crate) fn density_and_lists_pass<K: SphKernel>(
 mod tests {
     use super::*;
     use crate::kernels::{CubicSpline, FixedKernel};
-    use rand::{Rng, SeedableRng};
 
     /// The walk four neighbours at a time builds what a plain walk does: every fluid pair in
     /// list order with V_j ∇W_ij, the walls' summed gradient, the densities and factors, to
     /// round-off; itself, grains and walls kept out of the pairs.
     #[test]
     fn four_at_a_time_lists_match_a_plain_walk() {
-        let mut reg = spherode_core::Registry::new();
-        crate::register_builtin(&mut reg);
-        let mut pipeline = spherode_core::Pipeline::default();
-        pipeline.scene.fluid = vec![spherode_core::pipeline::FluidBlock {
-            min: glam::Vec3::ZERO,
-            max: glam::Vec3::splat(0.1),
-            ..Default::default()
-        }];
-        let setup = crate::setup::SphSetup::resolve(&pipeline, &reg).unwrap();
-        let cfg = Config::from_setup(&setup);
+        let cfg = super::super::test_support::default_config(0.0);
         let k = CubicSpline::new(cfg.h);
-        let mut rng = rand::rngs::StdRng::seed_from_u64(5);
-        let mut p = Particles::default();
-        for _ in 0..300 {
-            let x = Vec3A::new(rng.random(), rng.random(), rng.random()) * (3.0 * cfg.h);
-            let phase = match rng.random_range(0..8) {
-                0 | 1 => Phase::Boundary,
-                2 => Phase::Sediment,
-                _ => Phase::Fluid,
-            };
-            p.push(x, Vec3A::ZERO, 1e-3, phase);
-        }
-        for i in 0..p.len() {
-            p.psi[i] = if p.phase[i] == Phase::Boundary {
-                1.5e-3
-            } else {
-                0.0
-            };
-        }
+        let mut p = super::super::test_support::random_cloud(300, 3.0 * cfg.h, 5, 1.5e-3);
         let mut nb = Neighborhoods::default();
         nb.offsets.push(0);
         for i in 0..p.len() {

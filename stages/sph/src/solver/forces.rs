@@ -467,17 +467,7 @@ mod tests {
     #[test]
     fn four_pairs_at_a_time_sum_what_one_at_a_time_does() {
         use rand::{Rng, SeedableRng};
-        let mut reg = spherode_core::Registry::new();
-        crate::register_builtin(&mut reg);
-        let mut pipeline = spherode_core::Pipeline::default();
-        pipeline.scene.fluid = vec![spherode_core::pipeline::FluidBlock {
-            min: glam::Vec3::ZERO,
-            max: glam::Vec3::splat(0.1),
-            ..Default::default()
-        }];
-        pipeline.sph.artificial_viscosity = 0.3;
-        let setup = crate::setup::SphSetup::resolve(&pipeline, &reg).unwrap();
-        let cfg = Config::from_setup(&setup);
+        let cfg = super::super::test_support::default_config(0.3);
         let (h, s) = (cfg.h, 0.5 * cfg.h);
         let mut rng = rand::rngs::StdRng::seed_from_u64(3);
         let mut p = Particles::default();
@@ -604,16 +594,7 @@ mod tests {
     /// difference. At the surface (p_i = 0) the wall above pulls nothing.
     #[test]
     fn a_side_wall_pushes_as_hydrostatic_water_would() {
-        let mut reg = spherode_core::Registry::new();
-        crate::register_builtin(&mut reg);
-        let mut p = spherode_core::Pipeline::default();
-        p.scene.fluid = vec![spherode_core::pipeline::FluidBlock {
-            min: glam::Vec3::ZERO,
-            max: glam::Vec3::splat(0.1),
-            ..Default::default()
-        }];
-        let setup = crate::setup::SphSetup::resolve(&p, &reg).unwrap();
-        let cfg = Config::from_setup(&setup);
+        let cfg = super::super::test_support::default_config(0.0);
         let (h, rho) = (cfg.h, cfg.rho0);
         let k = crate::kernels::CubicSpline::new(h);
         let push = |d: Vec3A, p_i: f32| {

@@ -20,6 +20,8 @@ mod mirror;
 mod normals;
 mod plugin_pressure;
 mod settle;
+#[cfg(test)]
+mod test_support;
 mod timestep;
 mod wall_relax;
 
