@@ -107,6 +107,20 @@ struct NoParams {}
 /// Below this fraction of h a distance counts as zero (gradients vanish there by symmetry).
 pub(crate) const R_EPS: f32 = 1e-6;
 
+/// A `Vec3A` as the four lanes it is held in (the fourth unspecified), for transposing four
+/// of them; no instruction where the target keeps both in one register.
+#[inline(always)]
+pub(crate) fn as_lanes(v: Vec3A) -> Vec4 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        Vec4::from(std::arch::x86_64::__m128::from(v))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        v.extend(0.0)
+    }
+}
+
 /// Four square roots in one instruction where the target has one.
 #[inline(always)]
 pub(crate) fn sqrt4(v: Vec4) -> Vec4 {

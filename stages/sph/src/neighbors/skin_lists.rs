@@ -18,7 +18,8 @@
 
 use super::csr::{fill, Blocks, Scan};
 use super::{within, SearchImpl};
-use glam::Vec3A;
+use crate::kernels::as_lanes;
+use glam::{Mat4, Vec3A, Vec4};
 use rayon::prelude::*;
 use spherode_core::{Neighborhoods, Particles, Phase};
 
@@ -79,7 +80,23 @@ impl Scan for Filter<'_> {
         list.reserve(cands.len());
         let mut len = list.len();
         let out = list.as_mut_ptr();
-        for &j in cands {
+        // Four candidates at a time: their positions transposed into lanes and the test
+        // `within`'s own, (dx² + dy²) + dz² < r², so the lists stay the search's bit for bit.
+        let whole = cands.len() / 4 * 4;
+        let (px, py, pz) = (Vec4::splat(xi.x), Vec4::splat(xi.y), Vec4::splat(xi.z));
+        let r2 = Vec4::splat(self.r2);
+        for g in cands[..whole].chunks_exact(4) {
+            let at = |n: usize| as_lanes(self.pos[g[n] as usize]);
+            let m = Mat4::from_cols(at(0), at(1), at(2), at(3)).transpose();
+            let (dx, dy, dz) = (px - m.x_axis, py - m.y_axis, pz - m.z_axis);
+            let hits = ((dx * dx + dy * dy) + dz * dz).cmplt(r2).bitmask();
+            for (n, &j) in g.iter().enumerate() {
+                // SAFETY: as below, one slot per candidate at most.
+                unsafe { out.add(len).write(j) };
+                len += ((hits >> n) & 1) as usize;
+            }
+        }
+        for &j in &cands[whole..] {
             // SAFETY: `reserve` made room for every candidate; at most one slot per
             // candidate is written past the length.
             unsafe { out.add(len).write(j) };
