@@ -4,22 +4,9 @@
 //! two divisions for all of them. One pair at a time the loop waited on a square root and two
 //! divisions a pair.
 
-use super::forces::{Neighbour, Own};
+use super::forces::{FluidPairs, Neighbour, Own};
 use crate::kernels::{sqrt4, SphKernel};
 use glam::{Mat4, Vec3A, Vec4};
-
-/// What the pair terms read besides the two particles.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct QuadTerms {
-    /// Pressure pushes (false: an implicit solver's non-pressure forces).
-    pub pressure: bool,
-    /// Artificial viscosity acts (α > 0).
-    pub viscous: bool,
-    /// 2 α c ℓ (ℓ = h/2; 2 for the mean density ρ̄_ij).
-    pub av: f32,
-    /// 0.01 ℓ²: keeps the artificial viscosity finite as r → 0.
-    pub eps2: f32,
-}
 
 /// Sums particle i's fluid pairs over the whole groups of four at the start of `list`:
 /// returns Σ −k_ij ∇W_ij (pressure and artificial viscosity), Σ V_j (v_j − v_i) ∇²W_ij, and how
@@ -29,10 +16,8 @@ pub(super) struct QuadTerms {
 /// so a group of four needs no branch unless it holds one.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(super) fn fluid_quads<P: SphKernel, V: SphKernel>(
-    kp: &P,
-    kv: &V,
-    t: &QuadTerms,
+pub(super) fn fluid_quads<P: SphKernel, V: SphKernel, S: SphKernel>(
+    t: &FluidPairs<'_, P, V, S>,
     own: &Own,
     xi: Vec3A,
     list: &[u32],
@@ -83,12 +68,12 @@ pub(super) fn fluid_quads<P: SphKernel, V: SphKernel>(
                 let vr = (-(wx * dx + wy * dy + wz * dz)).min(Vec4::ZERO);
                 k -= av * s.z_axis * vr / ((r2 + eps2) * (rho_i + s.w_axis));
             }
-            let c = kp.grad_over_r4(r) * k * fluid;
+            let c = t.kp.grad_over_r4(r) * k * fluid;
             gx -= dx * c;
             gy -= dy * c;
             gz -= dz * c;
         }
-        let l = kv.lap4(r) * s.x_axis * fluid;
+        let l = t.kv.lap4(r) * s.x_axis * fluid;
         lx += wx * l;
         ly += wy * l;
         lz += wz * l;

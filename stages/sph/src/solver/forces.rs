@@ -8,7 +8,7 @@
 
 use super::config::Config;
 use super::density::Aux;
-use super::fluid_quads::{fluid_quads, QuadTerms};
+use super::fluid_quads::fluid_quads;
 use super::mirror::for_each_image;
 use crate::kernels::SphKernel;
 use glam::{Vec3A, Vec4};
@@ -153,26 +153,25 @@ fn pack(p: &Particles, aux: &[Aux], out: &mut Vec<Neighbour>) {
         });
 }
 
-/// What the fluid-pair terms read besides the neighbours, shared by the pairs of one pass.
-struct FluidPairs<'a, P, V, S> {
-    kp: &'a P,
-    kv: &'a V,
+/// What the fluid-pair terms read besides the neighbours, shared by the pairs of one pass
+/// (one at a time here, four at a time in `fluid_quads`).
+pub(super) struct FluidPairs<'a, P, V, S> {
+    pub(super) kp: &'a P,
+    pub(super) kv: &'a V,
     ks: &'a S,
-    /// Artificial viscosity's length scale ℓ = h/2, and its constant 2 α c ℓ (2 for the mean
-    /// density ρ̄_ij).
-    ls: f32,
-    av: f32,
+    /// Artificial viscosity's 0.01 ℓ² (ℓ = h/2: it keeps the term finite as r → 0), and its
+    /// constant 2 α c ℓ (2 for the mean density ρ̄_ij).
+    pub(super) eps2: f32,
+    pub(super) av: f32,
     /// Whether pressure pushes (false: an implicit solver's non-pressure forces, whose
     /// pressures are all zero, so no pair evaluates the pressure kernel's gradient for them).
-    pressure: bool,
+    pub(super) pressure: bool,
     /// The pressure force in the momentum-conserving form (else Müller's symmetric one).
     momentum: bool,
     /// Artificial viscosity and surface tension act (α > 0, σ > 0): the pair loop tests
     /// these copies, not the configuration behind a pointer.
-    viscous: bool,
+    pub(super) viscous: bool,
     tension: bool,
-    /// The same terms for `fluid_quads`.
-    quad: QuadTerms,
 }
 
 /// The particle whose pairs are being summed.
@@ -220,8 +219,7 @@ impl<P: SphKernel, V: SphKernel, S: SphKernel> FluidPairs<'_, P, V, S> {
                 // mispredicted branch cost more than the whole term. m_j Π_ij =
                 // −α c ℓ m_j v_ij·x_ij / ((r² + 0.01 ℓ²) ρ̄_ij), with one division.
                 let vr = (-dv.dot(d)).min(0.0);
-                let ls = self.ls;
-                k -= self.av * q.mass() * vr / ((r * r + 0.01 * ls * ls) * (own.rho + q.rho()));
+                k -= self.av * q.mass() * vr / ((r * r + self.eps2) * (own.rho + q.rho()));
             }
             sums.a_g -= self.kp.grad(d, r) * k;
         }
@@ -258,18 +256,12 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
         kp,
         kv,
         ks,
-        ls: 0.5 * cfg.h,
+        eps2: 0.01 * (0.5 * cfg.h) * (0.5 * cfg.h),
         av: cfg.alpha * cfg.c * cfg.h,
         pressure,
         momentum: cfg.form == PressureForm::Momentum,
         viscous: cfg.alpha > 0.0,
         tension: cfg.sigma > 0.0,
-        quad: QuadTerms {
-            pressure,
-            viscous: cfg.alpha > 0.0,
-            av: cfg.alpha * cfg.c * cfg.h,
-            eps2: 0.01 * (0.5 * cfg.h) * (0.5 * cfg.h),
-        },
     };
     // Müller's symmetric pressure and the colour field stay on the one-pair path.
     let quads = pairs.momentum && !pairs.tension;
@@ -323,8 +315,7 @@ pub(crate) fn forces_pass<P: SphKernel, V: SphKernel, S: SphKernel>(
             let list = nb.of(i);
             // Four fluid pairs at a time where the pair terms allow it; the rest one by one.
             let done = if quads {
-                let (a_g, a_v, done) =
-                    fluid_quads(kp, kv, &pairs.quad, &own, xi, list, packed, &mut other);
+                let (a_g, a_v, done) = fluid_quads(&pairs, &own, xi, list, packed, &mut other);
                 sums.a_g = a_g;
                 sums.a_v = a_v;
                 done
@@ -525,18 +516,12 @@ mod tests {
             kp: &kp,
             kv: &kv,
             ks: &ks,
-            ls: 0.5 * h,
+            eps2: 0.01 * (0.5 * h) * (0.5 * h),
             av: cfg.alpha * cfg.c * h,
             pressure: true,
             momentum: true,
             viscous: true,
             tension: false,
-            quad: QuadTerms {
-                pressure: true,
-                viscous: true,
-                av: cfg.alpha * cfg.c * h,
-                eps2: 0.01 * (0.5 * h) * (0.5 * h),
-            },
         };
         let mut checked = 0;
         for i in (0..n).filter(|&i| p.phase[i] == Phase::Fluid) {
@@ -564,9 +549,7 @@ mod tests {
                 pairs.add(&own, &mut one, d, d.length(), q.v3(), q);
             }
             let (mut a_g, mut a_v, done) =
-                fluid_quads(&kp, &kv, &pairs.quad, &own, xi, &list, &packed, |_| {
-                    walls_four += 1
-                });
+                fluid_quads(&pairs, &own, xi, &list, &packed, |_| walls_four += 1);
             let mut rest = PairSums::default();
             for &j in &list[done..] {
                 let q = &packed[j as usize];
