@@ -141,20 +141,18 @@ fn hydrostatic_profile(solver: &str) -> Vec<f64> {
     profile.layers().iter().map(|l| l.error_percent).collect()
 }
 
-/// Both implicit solvers hold the tank hydrostatic, the first layer above the floor included.
-/// Measured against the weight of the water above each layer
+/// Both implicit solvers hold the tank hydrostatic, the first layer above the floor included,
+/// within the issue's 1 % of ρ0 g H. Measured against the weight of the water above each layer
 /// ([`spherode_sph::hydrostatic`]), in the tank twice as wide and long: every layer within
-/// 1.82 % (dfsph, the first above the floor; every other within 1.25 %, the top −0.80 %) and
-/// 0.98 % (iisph) of ρ0 g H. In the tank as shipped, whose layers are measured over 36
-/// particles, 1.54 % and 1.57 % with the pair sums taken one at a time, and 2.40 % (dfsph)
-/// with the same sums four at a time: the settle leaves no lattice (bands of 108, 97, 103,
-/// 101, 98 particles from the floor up, where the lattice has 100 a layer), and the rounding
-/// of the sums moves where it leaves them. Against the old reference, the highest particle's
-/// height, 1.58 % and 1.92 %: that height sat 0.28 spacings above the top layer's mean and
-/// read every layer low. (2.7 % while DFSPH's warm start was capped at two Jacobi steps;
-/// +8.8 % and +10.1 % at the first layer while the walls pushed with p_i alone: the wall's
-/// pressure at its own depth, `forces::wall_pressure`, is what holds it.) The issue asks 1 %
-/// at every depth: IISPH meets it in the wider tank, DFSPH misses it by its first layer.
+/// 0.86 % (dfsph, the first above the floor; every other within 0.52 %) and 0.98 % (iisph).
+/// DFSPH's pressure is both its solves' (κ + κ^v), which push with the same kick: from the
+/// constant-density solve's κ alone most layers read low, the first by 1.82 %. In the tank
+/// as shipped, whose layers are measured over 36 particles, the settle leaves no lattice
+/// (bands of 108, 97, 103, 101, 98 particles from the floor up, where the lattice has 100 a
+/// layer), and the rounding of the sums moved single layers by a percent. Against the old reference, the highest particle's height,
+/// every layer read low: that height sat 0.28 spacings above the top layer's mean. (+8.8 %
+/// and +10.1 % at the first layer while the walls pushed with p_i alone: the wall's pressure
+/// at its own depth, `forces::wall_pressure`, is what holds it.)
 #[test]
 fn implicit_solvers_hold_the_tank_hydrostatic_at_every_depth() {
     for solver in ["dfsph", "iisph"] {
@@ -169,7 +167,7 @@ fn implicit_solvers_hold_the_tank_hydrostatic_at_every_depth() {
             line.join(" ")
         );
         let worst = errors.iter().fold(0.0f64, |m, e| m.max(e.abs()));
-        assert!(worst < 2.5, "{solver}: a layer is off by {worst:.2} %");
+        assert!(worst < 1.0, "{solver}: a layer is off by {worst:.2} %");
     }
 }
 

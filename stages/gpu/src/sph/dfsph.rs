@@ -315,7 +315,11 @@ impl DfsphPasses {
             } else {
                 None
             },
-            finish: make("dfsph_finish", &[&b.phase, &b.rho_p, &d.kappa], groups)?,
+            finish: make(
+                "dfsph_finish",
+                &[&b.phase, &b.rho_p, &d.kappa, &d.kappa_v],
+                groups,
+            )?,
             params,
         })
     }

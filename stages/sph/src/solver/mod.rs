@@ -283,12 +283,17 @@ impl CpuSolver {
             _ => (0, 0.0),
         };
         e.times.pressure += t.elapsed().as_secs_f64() * 1e3;
-        // The pressure this step's density solve applied (the density pass put the EOS's
-        // there): p_i = κ_i ρ_i² / ρ0.
-        let (dens, phase) = (&p.density, &p.phase);
+        // The pressure this step's solves applied (the density pass put the EOS's there):
+        // p_i = (κ_i + κ^v_i) ρ_i² / ρ0. Both solves push the particle over the step with
+        // the same kick, so both are its pressure: from κ alone most of the wide tank's
+        // layers read low against the weight above them, the first above the floor by 1.82 %
+        // of ρ0 g H; from both, every layer is within 0.86 %.
+        let (dens, phase, kappa_v) = (&p.density, &p.phase, &st.kappa_v);
         for (i, pr) in p.pressure.iter_mut().enumerate() {
             if phase[i].is_dynamic() {
-                *pr = st.kappa[i] * dens[i] * dens[i] / e.cfg.rho0;
+                // IISPH, or DFSPH without its divergence solve, has no κ^v.
+                let k = st.kappa[i] + kappa_v.get(i).copied().unwrap_or(0.0);
+                *pr = k * dens[i] * dens[i] / e.cfg.rho0;
             }
         }
         st.fresh = true;
