@@ -91,7 +91,11 @@ fn a_settled_tank_20_layers_deep_stays_hydrostatic_without_damping() {
     // particle 0.36 mm/s at 1 s; 14.5, 7.5 and 0.17 mm/s with the sums one at a time) (0.33 m/s and
     // 79 mm/s while the side walls pushed with p_i wherever they lay above a particle and
     // the settle lasted 0.5 s damped by 1 % a step), and its energy, the elastic part
-    // included, does not rise.
+    // included, does not rise. The fast top layers move sideways, their speed growing over
+    // the second: the surface has almost no lateral stiffness and its particles keep finding
+    // lower places. A longer settle helps slowly (22, 15.6 and 12.6 mm/s at 1 s after 1, 2
+    // and 4 s), and zeroing the velocities at each peak of the kinetic energy instead of
+    // damping them left 0.29 m/s at the most.
     assert!(
         worst < 0.035,
         "layer pressure off by {:.2} % of ρ0 g H",

@@ -11,7 +11,8 @@
 //!
 //! Densities are normalized (ρ̃ = ρ/ρ0_i), a neighbour's volume is V_j = m_j/ρ0_j (fluid) or
 //! ψ_b/ρ0 (wall and solid, Akinci), and the pressure acceleration of stiffnesses κ is
-//! −Σ_j V_j (κ_i + κ_j) ∇W_ij − Σ_b V_b κ_i ∇W_ib: the momentum form with p_i = κ_i ρ_i²/ρ0.
+//! −Σ_j V_j (κ_i + κ_j) ∇W_ij − Σ_b V_b κ_i ∇W_ib: the momentum form with p_i = κ_i ρ_i²/ρ0
+//! (the step's pressure sums both solves' stiffnesses, which push with the same kick).
 //! Every sum uses the density kernel's gradient, which the solve's factor is built from.
 
 use super::config::Config;
