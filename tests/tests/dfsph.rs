@@ -149,10 +149,11 @@ fn hydrostatic_profile(solver: &str) -> Vec<f64> {
 /// constant-density solve's κ alone most layers read low, the first by 1.82 %. In the tank
 /// as shipped, whose layers are measured over 36 particles, the settle leaves no lattice
 /// (bands of 108, 97, 103, 101, 98 particles from the floor up, where the lattice has 100 a
-/// layer), and the rounding of the sums moved single layers by a percent. Against the old reference, the highest particle's height,
-/// every layer read low: that height sat 0.28 spacings above the top layer's mean. (+8.8 %
-/// and +10.1 % at the first layer while the walls pushed with p_i alone: the wall's pressure
-/// at its own depth, `forces::wall_pressure`, is what holds it.)
+/// layer), and the rounding of the sums moved single layers by a percent. Against the old
+/// reference, the highest particle's height, every layer read low: that height sat 0.28
+/// spacings above the top layer's mean. (+8.8 % and +10.1 % at the first layer while the
+/// walls pushed with p_i alone: the wall's pressure at its own depth,
+/// `forces::wall_pressure`, is what holds it.)
 #[test]
 fn implicit_solvers_hold_the_tank_hydrostatic_at_every_depth() {
     for solver in ["dfsph", "iisph"] {
