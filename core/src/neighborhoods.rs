@@ -4,7 +4,9 @@
 //! and the same layout a GPU buffer or a plugin's caller-owned slice can hold.
 
 /// For each particle `i`, the indices `j` with |x_i − x_j| < radius, **including `i` itself**,
-/// stored in `indices[offsets[i]..offsets[i+1]]`, sorted ascending.
+/// stored in `indices[offsets[i]..offsets[i+1]]`, sorted ascending: the order every search's
+/// `find` gives and a plugin is handed. (The SPH solver keeps its own lists in its search's
+/// cell order under a built-in implicit pressure solver, which reads them only as sets.)
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Neighborhoods {
     /// `len + 1` offsets into `indices`.

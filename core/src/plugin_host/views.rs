@@ -106,6 +106,14 @@ pub(crate) fn neighbors_view(
             format!("{stage}: the neighbour lists do not cover the {n} particles"),
         ));
     }
+    // The ABI promises ascending lists; a solver that keeps its own in cell order must not
+    // hand them to a plugin.
+    if let Some(i) = (0..n).find(|&i| !nb.of(i).is_sorted()) {
+        return Err(plugin_error(
+            path,
+            format!("{stage}: particle {i}'s neighbour list is not ascending, as the plugin ABI promises"),
+        ));
+    }
     Ok(NeighborsView {
         n,
         offsets: nb.offsets.as_ptr(),

@@ -69,8 +69,10 @@ fn all_searches_and_integrators_give_identical_or_sane_runs() {
 
 #[test]
 fn a_verlet_skin_changes_no_bit_of_the_run() {
-    // Every integrator, and an implicit solver (whose long steps pause the skin), with the
-    // reorders every 7 steps: the run with a skin is the run without one.
+    // Every integrator, with the reorders every 7 steps: the run with a skin is the run
+    // without one. An implicit solver takes no skin: it searches every step, its lists in
+    // the search's cell order (a skin's, found in a wider search's cells, would come in
+    // another order and so round its sums differently).
     let reg = common::registry();
     for (integrator, solver) in [
         ("leapfrog", "wcsph"),
@@ -94,7 +96,9 @@ fn a_verlet_skin_changes_no_bit_of_the_run() {
         assert!(plain.particles.velocity.iter().any(|v| v.length() > 0.1));
         for (world, (searches, reuses)) in &runs[1..] {
             assert_eq!(world, plain, "{integrator}, {solver}");
-            if solver == "wcsph" {
+            if solver == "dfsph" {
+                assert_eq!(*reuses, 0, "{solver} reused a skin's candidates");
+            } else {
                 // The skin served most evaluations (with a reorder every 7 steps, 2 in 7 search
                 // anyway).
                 assert!(

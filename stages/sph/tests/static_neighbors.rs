@@ -11,13 +11,24 @@ fn point() -> impl Strategy<Value = Vec3A> {
     (-1.0f32..1.0, -1.0f32..1.0, -1.0f32..1.0).prop_map(|(x, y, z)| Vec3A::new(x, y, z))
 }
 
-/// Searches once with the split search and checks its lists against brute force.
+/// Searches with the split search and checks its lists against brute force: ascending, and
+/// in cell order (the same sets).
 fn check(grid: &mut SortedGrid, pos: &[Vec3A], fixed: &[bool], radius: f32) {
     let mut want = Neighborhoods::default();
     BruteForce::default().find(pos, radius, &mut want);
     let mut got = Neighborhoods::default();
     grid.find_split(pos, radius, &|i| fixed[i], &|_| true, &mut got);
     assert_eq!(got, want, "split search differs from brute force");
+    grid.set_cell_order(true);
+    grid.find_split(pos, radius, &|i| fixed[i], &|_| true, &mut got);
+    grid.set_cell_order(false);
+    assert_eq!(got.offsets, want.offsets, "cell order: other list lengths");
+    for i in 0..pos.len() {
+        let list = got.of(i);
+        let mut set = list.to_vec();
+        set.sort_unstable();
+        assert_eq!(set, want.of(i), "cell order: list {i} is another set");
+    }
 }
 
 /// Reorders points and flags by the grid's hint, as the solver does, and tells the grid.

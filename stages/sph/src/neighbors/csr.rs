@@ -10,12 +10,26 @@ pub(crate) trait Scan: Sync {
     /// Appends every j within the radius of point `i` (i itself included) to `list`.
     fn scan_into(&self, i: usize, list: &mut Vec<u32>);
 
-    /// Whether every list comes out ascending already, so [`fill`] need not sort it (a
-    /// filter over sorted lists: checking a sorted list still cost 3.6 % of a `bench_32k`
-    /// step, whose lists are filtered every step).
-    fn ordered(&self) -> bool {
-        false
+    /// What [`fill`] does to the order each list comes out in.
+    fn order(&self) -> ListOrder {
+        ListOrder::Sort
     }
+}
+
+/// The order of the lists [`fill`] writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ListOrder {
+    /// Each list sorted ascending.
+    Sort,
+    /// The scanner's lists are ascending already, so they need no sort (a filter over
+    /// sorted lists: checking a sorted list still cost 3.6 % of a `bench_32k` step, whose
+    /// lists are filtered every step). Debug builds check it.
+    Ascending,
+    /// Left in the order the scanner found them, for callers that read a list as a set and
+    /// whose sums need only run in the same order on every run (the cell table's order is
+    /// fixed by the positions): sorting each list cost the splash scene's DFSPH step 2.4 ms of
+    /// its 10 ms search.
+    AsFound,
 }
 
 /// Points per rayon task: large enough to amortize scheduling, small enough to balance.
@@ -47,7 +61,7 @@ pub(crate) struct Blocks {
 /// Builds `out` for `n` points. Points where `query(i)` is false get an empty list.
 ///
 /// Two passes: the count pass scans each block of [`GRAIN`] points once, storing each list
-/// (sorted, unless the scanner's are [`Scan::ordered`]) in the block's buffer and its length
+/// (in the scanner's [`Scan::order`]) in the block's buffer and its length
 /// in `offsets`; after the prefix sum the fill pass copies every block to its place in
 /// `indices`. The distance tests run once.
 pub(crate) fn fill<S: Scan>(
@@ -61,7 +75,7 @@ pub(crate) fn fill<S: Scan>(
     if blocks.lists.len() < nblocks {
         blocks.lists.resize_with(nblocks, Vec::new);
     }
-    let ordered = scanner.ordered();
+    let order = scanner.order();
     out.offsets.resize(n + 1, 0);
     out.offsets[0] = 0;
     blocks.lists[..nblocks]
@@ -78,10 +92,13 @@ pub(crate) fn fill<S: Scan>(
                     // The standard library's small-slice sort: the same order as the insertion
                     // sort it replaced, 4–7 % less of a split search on the splash scene at
                     // 0.4 s, whose lists the flow has shuffled since the last reorder.
-                    if !ordered {
-                        list[start..].sort_unstable();
+                    match order {
+                        ListOrder::Sort => list[start..].sort_unstable(),
+                        ListOrder::Ascending => {
+                            debug_assert!(list[start..].is_sorted(), "list {i} is not ascending")
+                        }
+                        ListOrder::AsFound => {}
                     }
-                    debug_assert!(list[start..].is_sorted(), "list {i} is not ascending");
                 }
                 *c = (list.len() - start) as u32;
             }

@@ -88,6 +88,19 @@ impl SearchImpl {
         }
     }
 
+    /// Leaves `sorted_grid`'s lists in its cell tables' order instead of ascending (see
+    /// [`SortedGrid::set_cell_order`]); the other searches keep theirs ascending.
+    pub fn set_cell_order(&mut self, on: bool) {
+        if let SearchImpl::SortedGrid(s) = self {
+            s.set_cell_order(on);
+        }
+    }
+
+    /// Whether the lists come in the search's cell order rather than ascending.
+    pub fn cell_order(&self) -> bool {
+        matches!(self, SearchImpl::SortedGrid(s) if s.cell_order())
+    }
+
     /// Tells the search the particles were reordered by its last hint.
     pub fn hint_applied(&mut self) {
         if let SearchImpl::SortedGrid(s) = self {

@@ -16,7 +16,7 @@
 //! caller writing positions), a particle that became or stopped being a wall particle (which
 //! has no list), a different particle count or radius each start a search.
 
-use super::csr::{fill, Blocks, Scan};
+use super::csr::{fill, Blocks, ListOrder, Scan};
 use super::{within, SearchImpl};
 use crate::kernels::as_lanes;
 use glam::{Mat4, Vec3A, Vec4};
@@ -67,9 +67,10 @@ struct Filter<'a> {
     candidates: &'a Neighborhoods,
     pos: &'a [Vec3A],
     r2: f32,
-    /// The candidates are a built-in search's, whose lists are ascending (a plugin's are
-    /// sorted after filtering, whatever it promised).
-    ordered: bool,
+    /// The candidates' order, which filtering keeps: a built-in search's lists are
+    /// ascending or in its cell order, and a plugin's are sorted after filtering, whatever
+    /// it promised.
+    order: ListOrder,
 }
 
 impl Scan for Filter<'_> {
@@ -106,8 +107,8 @@ impl Scan for Filter<'_> {
         unsafe { list.set_len(len) };
     }
 
-    fn ordered(&self) -> bool {
-        self.ordered
+    fn order(&self) -> ListOrder {
+        self.order
     }
 }
 
@@ -178,7 +179,11 @@ impl SkinLists {
             candidates: &self.candidates,
             pos: &p.position,
             r2: radius * radius,
-            ordered: !matches!(search, SearchImpl::Other(_)),
+            order: match search {
+                SearchImpl::Other(_) => ListOrder::Sort,
+                s if s.cell_order() => ListOrder::AsFound,
+                _ => ListOrder::Ascending,
+            },
         };
         // Every list filtered, as the search left it (a plugin's search fills walls' lists
         // too), so the lists are the search's own in every case.

@@ -11,7 +11,7 @@
 //! that move (see [`super::static_cells`]).
 
 use super::cell_table::CellTable;
-use super::csr::{fill, Blocks, Scan};
+use super::csr::{fill, Blocks, ListOrder, Scan};
 use super::static_cells::StaticCells;
 use super::GridParams;
 use glam::Vec3A;
@@ -43,6 +43,8 @@ pub struct SortedGrid {
     split: bool,
     blocks: Blocks,
     has_hint: bool,
+    /// Lists left in the tables' order (see [`Self::set_cell_order`]).
+    cell_order: bool,
 }
 
 /// The tables a lookup walks: the moving points, then (in a split search) the static ones.
@@ -50,6 +52,7 @@ struct Lookup<'a> {
     pos: &'a [Vec3A],
     moving: &'a CellTable,
     fixed: Option<&'a CellTable>,
+    order: ListOrder,
 }
 
 impl Scan for Lookup<'_> {
@@ -61,6 +64,10 @@ impl Scan for Lookup<'_> {
             fixed.scan_into(p, list);
         }
     }
+
+    fn order(&self) -> ListOrder {
+        self.order
+    }
 }
 
 impl SortedGrid {
@@ -71,6 +78,32 @@ impl SortedGrid {
             params,
             ..Default::default()
         })
+    }
+
+    /// With `on`, every list is left in the order the lookup finds it (the moving table's
+    /// hits, then the static table's, each in cell order) instead of sorted ascending: the
+    /// same order on every run, since the tables' order follows the positions alone, and
+    /// the static neighbours still after the moving ones. A list sorted is a set in one
+    /// canonical order, which a caller needs only to compare lists from different searches
+    /// (or to keep a promise of ascending lists to a plugin); sorting each one cost the splash
+    /// scene's DFSPH step 2.4 ms of its 10 ms search (alternated runs over 0.5 s: the
+    /// neighbour phase 9.7–11.5 → 7.7–8.5 ms a step).
+    pub fn set_cell_order(&mut self, on: bool) {
+        self.cell_order = on;
+    }
+
+    /// Whether the lists are left in cell order ([`Self::set_cell_order`]).
+    pub fn cell_order(&self) -> bool {
+        self.cell_order
+    }
+
+    /// The order [`fill`] leaves a lookup's lists in.
+    fn list_order(&self) -> ListOrder {
+        if self.cell_order {
+            ListOrder::AsFound
+        } else {
+            ListOrder::Sort
+        }
     }
 
     /// Like [`NeighborSearch::find`], but leaves the lists of points where `query` is false
@@ -94,6 +127,7 @@ impl SortedGrid {
             pos: positions,
             moving: &self.moving,
             fixed: None,
+            order: self.list_order(),
         };
         fill(n, &lookup, query, &mut self.blocks, out);
         self.has_hint = true;
@@ -139,6 +173,7 @@ impl SortedGrid {
             pos: positions,
             moving: &self.moving,
             fixed: Some(self.fixed.table()),
+            order: self.list_order(),
         };
         fill(n, &lookup, query, &mut self.blocks, out);
         self.hint.clear();
