@@ -31,10 +31,15 @@ fn run(p: &Pipeline, threads: usize, steps: u64) -> World {
 
 #[test]
 fn one_and_two_threads_agree_bit_for_bit() {
-    let p = scene();
-    let (a, b) = (run(&p, 1, 40), run(&p, 2, 40));
-    assert!(a.particles.velocity.iter().any(|v| v.length() > 0.0));
-    assert_eq!(a, b);
+    // WCSPH's lists ascending, DFSPH's in the search's cell order: both the same on any
+    // number of threads.
+    for solver in ["wcsph", "dfsph"] {
+        let mut p = scene();
+        p.sph.pressure_solver.kind = solver.into();
+        let (a, b) = (run(&p, 1, 40), run(&p, 2, 40));
+        assert!(a.particles.velocity.iter().any(|v| v.length() > 0.0));
+        assert_eq!(a, b, "{solver}");
+    }
 }
 
 #[test]
