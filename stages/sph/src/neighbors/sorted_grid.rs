@@ -82,8 +82,8 @@ impl SortedGrid {
 
     /// With `on`, every list is left in the order the lookup finds it (the moving table's
     /// hits, then the static table's, each in cell order) instead of sorted ascending: the
-    /// same order on every run, since the tables' order follows the positions alone, and
-    /// the static neighbours still after the moving ones. A list sorted is a set in one
+    /// same order on every run of a pipeline, since the tables' order follows the particles'
+    /// positions and indices, on any number of threads. A list sorted is a set in one
     /// canonical order, which a caller needs only to compare lists from different searches
     /// (or to keep a promise of ascending lists to a plugin); sorting each one cost the splash
     /// scene's DFSPH step 2.4 ms of its 10 ms search (alternated runs over 0.5 s: the
