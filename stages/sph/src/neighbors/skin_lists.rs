@@ -68,8 +68,8 @@ struct Filter<'a> {
     pos: &'a [Vec3A],
     r2: f32,
     /// The candidates' order, which filtering keeps: a built-in search's lists are
-    /// ascending or in its cell order, and a plugin's are sorted after filtering, whatever
-    /// it promised.
+    /// ascending (one in cell order never gets here), and a plugin's are sorted after
+    /// filtering, whatever it promised.
     order: ListOrder,
 }
 
@@ -142,7 +142,10 @@ impl SkinLists {
         if self.paused > 0 && !self.always {
             self.paused -= 1;
         }
-        let mut plain = self.skin == 0.0 || self.always || self.paused > 0;
+        // A search that leaves its lists in cell order takes no skin: the skin's lists,
+        // found in a wider search's cells, would hold the same pairs in another order, and
+        // the run with a skin would round its sums differently from the run without one.
+        let mut plain = self.skin == 0.0 || self.always || self.paused > 0 || search.cell_order();
         let serves = !plain && self.still_serve(p, radius);
         if !plain && !serves && self.radius > 0.0 {
             // The candidates are spent: did they serve any call but their first?
@@ -181,7 +184,6 @@ impl SkinLists {
             r2: radius * radius,
             order: match search {
                 SearchImpl::Other(_) => ListOrder::Sort,
-                s if s.cell_order() => ListOrder::AsFound,
                 _ => ListOrder::Ascending,
             },
         };

@@ -106,20 +106,16 @@ impl CpuSolver {
         };
         // A built-in implicit solver reads its lists as sets: they stay in the search's cell
         // order, unsorted, unless a plugin erosion model is handed them (the plugin ABI
-        // promises ascending lists). Such a solver searches every step: its CFL step carries
-        // the fastest particle 0.4 diameters, past any skin worth keeping, and a skin's
-        // lists, found in a wider search's cells, would come in another order than that
-        // step's own search (the run with a skin would no longer be the run without one).
+        // promises ascending lists). Such a search takes no skin (see `SkinLists::find`).
         let cell_order = implicit_solver.is_some()
             && setup.erosion.as_ref().is_none_or(|m| m.as_any().is_some());
         let mut search = setup.search;
         search.set_cell_order(cell_order);
-        let skin = if cell_order { 0.0 } else { sph.neighbor_skin };
         let k = setup.kernels;
         let engine = Engine {
             cfg,
             search,
-            skin: crate::neighbors::SkinLists::new(skin),
+            skin: crate::neighbors::SkinLists::new(sph.neighbor_skin),
             nbrs: Default::default(),
             density_k: k.density.kernel,
             pressure_k: k.pressure.kernel,
